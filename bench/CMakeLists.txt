@@ -1,0 +1,11 @@
+# Benchmarks live apart from the tests: nothing here is asserted, only measured.
+file(GLOB _bench CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(f ${_bench})
+  get_filename_component(stem ${f} NAME_WE)
+  add_executable(${stem} ${f})
+  target_link_libraries(${stem} PRIVATE grug_platform benchmark::benchmark grug_warnings)
+  if(embree_FOUND)
+    target_link_libraries(${stem} PRIVATE embree)
+    target_compile_definitions(${stem} PRIVATE GRUG_HAVE_EMBREE=1)
+  endif()
+endforeach()

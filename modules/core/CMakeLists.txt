@@ -1,0 +1,7 @@
+# Pure behaviour of the processor core: ray/triangle intersection and the
+# kd-tree traversal step machine. No SystemC.
+file(GLOB GRUG_CORE_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kernel/*.cpp)
+add_library(grug_core_kernel STATIC ${GRUG_CORE_KERNEL_SOURCES})
+add_library(grug::core_kernel ALIAS grug_core_kernel)
+target_include_directories(grug_core_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kernel)
+target_link_libraries(grug_core_kernel PUBLIC grug::workloads PRIVATE grug_warnings)

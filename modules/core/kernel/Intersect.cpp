@@ -1,0 +1,78 @@
+#include "Intersect.h"
+
+#include <cmath>
+#include <utility>
+
+namespace grug {
+
+bool rayIsValid(const Ray& r)
+{
+    auto finite3 = [](const glm::vec3& a) {
+        return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
+    };
+    if (!finite3(r.o) || !finite3(r.d)) return false;
+    if (r.d.x == 0.0f && r.d.y == 0.0f && r.d.z == 0.0f) return false;
+    if (std::isnan(r.tmin) || std::isnan(r.tmax)) return false;
+    return r.tmin <= r.tmax;
+}
+
+RayPre precompute(const Ray& r)
+{
+    RayPre p;
+    p.o = r.o;
+    const glm::vec3 ad = glm::abs(r.d);
+    p.kz = (ad.x >= ad.y && ad.x >= ad.z) ? 0 : (ad.y >= ad.z ? 1 : 2);
+    p.kx = (p.kz + 1) % 3;
+    p.ky = (p.kx + 1) % 3;
+    if (r.d[p.kz] < 0.0f) std::swap(p.kx, p.ky); // keep the winding
+    p.sx = r.d[p.kx] / r.d[p.kz];
+    p.sy = r.d[p.ky] / r.d[p.kz];
+    p.sz = 1.0f / r.d[p.kz];
+    return p;
+}
+
+bool intersectTriangle(const RayPre& p, const glm::vec3& v0, const glm::vec3& v1,
+                       const glm::vec3& v2, float tmin, float tmax, float& t, float& u, float& v)
+{
+    const glm::vec3 a = v0 - p.o;
+    const glm::vec3 b = v1 - p.o;
+    const glm::vec3 c = v2 - p.o;
+
+    const float ax = a[p.kx] - p.sx * a[p.kz];
+    const float ay = a[p.ky] - p.sy * a[p.kz];
+    const float bx = b[p.kx] - p.sx * b[p.kz];
+    const float by = b[p.ky] - p.sy * b[p.kz];
+    const float cx = c[p.kx] - p.sx * c[p.kz];
+    const float cy = c[p.ky] - p.sy * c[p.kz];
+
+    float eu = cx * by - cy * bx;
+    float ev = ax * cy - ay * cx;
+    float ew = bx * ay - by * ax;
+
+    if (eu == 0.0f || ev == 0.0f || ew == 0.0f) {
+        // Exactly on an edge in float: decide in double so shared edges stay consistent.
+        eu = float(double(cx) * double(by) - double(cy) * double(bx));
+        ev = float(double(ax) * double(cy) - double(ay) * double(cx));
+        ew = float(double(bx) * double(ay) - double(by) * double(ax));
+    }
+
+    if ((eu < 0.0f || ev < 0.0f || ew < 0.0f) && (eu > 0.0f || ev > 0.0f || ew > 0.0f))
+        return false;
+    const float det = eu + ev + ew;
+    if (det == 0.0f || !std::isfinite(det)) return false;
+
+    const float az = p.sz * a[p.kz];
+    const float bz = p.sz * b[p.kz];
+    const float cz = p.sz * c[p.kz];
+    const float tt = eu * az + ev * bz + ew * cz;
+
+    const float rcp = 1.0f / det;
+    const float th = tt * rcp;
+    if (!(th >= tmin && th <= tmax)) return false; // also rejects NaN
+    t = th;
+    u = ev * rcp;
+    v = ew * rcp;
+    return true;
+}
+
+} // namespace grug

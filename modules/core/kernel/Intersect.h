@@ -1,0 +1,42 @@
+// Watertight ray/triangle intersection (Woop, Benthin & Wald, JCGT 2013).
+//
+// Why this test: edges are evaluated with the same operands, in the same order, by
+// the two triangles that share them, so a ray through a shared edge or vertex can
+// never slip between them (no "cracks"). The 2-D edge functions U, V, W are
+// recomputed in double when one comes out exactly zero, as the paper recommends.
+//
+// Error bounds: U, V, W and T are each a few float operations on the ray-relative
+// vertices; the reported t has a relative error of a few ulps with respect to the
+// magnitude of the vertex coordinates relative to the origin (pbrt-v4 §6.8.4 derives
+// deltaT = 3 (gamma3 maxE + deltaE) for the same construction). The traversals keep a
+// conservative margin of 2^-18 (relative) well above that, see TraversalMath.h.
+//
+// Interval convention: a hit is reported when tmin <= t <= tmax (closed at both ends),
+// t is finite, and the determinant is non-zero. Back faces are hit too (no culling).
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include "geometry/Ray.h"
+
+namespace grug {
+
+// Per-ray constants of the test (the shear and axis permutation).
+struct RayPre {
+    glm::vec3 o;
+    int kx = 0, ky = 1, kz = 2;
+    float sx = 0, sy = 0, sz = 1;
+};
+
+// A ray is valid when origin and direction are finite, the direction is not zero,
+// and tmin <= tmax with neither NaN. Invalid rays miss everything, in every scheme,
+// without touching memory.
+bool rayIsValid(const Ray& r);
+
+RayPre precompute(const Ray& r);
+
+// Returns true and sets t, u, v (barycentrics of v1, v2) on a hit inside [tmin, tmax].
+bool intersectTriangle(const RayPre& pre, const glm::vec3& v0, const glm::vec3& v1,
+                       const glm::vec3& v2, float tmin, float tmax, float& t, float& u, float& v);
+
+} // namespace grug

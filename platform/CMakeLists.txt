@@ -1,0 +1,18 @@
+# platform: putting a machine together and running it: config, the grugsim
+# command, stats, reports and image outputs.
+file(GLOB GRUG_PLATFORM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER GRUG_PLATFORM_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+if(GRUG_PLATFORM_SOURCES)
+  add_library(grug_platform STATIC ${GRUG_PLATFORM_SOURCES})
+  add_library(grug::platform ALIAS grug_platform)
+  target_include_directories(grug_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(grug_platform
+    PUBLIC grug::workloads grug::core_kernel grug::grug_kernel nlohmann_json::nlohmann_json
+    PRIVATE OpenEXR::OpenEXR PNG::PNG CLI11::CLI11 grug_warnings)
+  target_compile_definitions(grug_platform PRIVATE GRUGSIM_VERSION="${PROJECT_VERSION}")
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
+  add_executable(grugsim src/main.cpp)
+  target_link_libraries(grugsim PRIVATE grug_platform CLI11::CLI11 grug_warnings)
+  target_compile_definitions(grugsim PRIVATE GRUGSIM_VERSION="${PROJECT_VERSION}")
+endif()

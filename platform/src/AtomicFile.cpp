@@ -1,0 +1,110 @@
+// Atomic result files: temp file in the same folder, fsync, rename (POSIX).
+#include "AtomicFile.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "geometry/Error.h"
+
+namespace grug {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what, int err)
+{
+    throw InputError("cannot write " + path + ": " + what + ": " + std::strerror(err));
+}
+
+// Folder part of a path, for the directory fsync; "." for a bare file name.
+std::string parentDir(const std::string& path)
+{
+    const auto slash = path.find_last_of('/');
+    if (slash == std::string::npos) return ".";
+    if (slash == 0) return "/";
+    return path.substr(0, slash);
+}
+
+// fsync of the folder makes the rename itself durable. Best effort: some
+// filesystems refuse to fsync a directory, and the result is already in place.
+void syncDir(const std::string& dir)
+{
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return;
+    (void)::fsync(fd);
+    ::close(fd);
+}
+
+// fsync + close a file descriptor; returns 0 or the errno of the first failure.
+int syncAndClose(int fd)
+{
+    int err = 0;
+    if (::fsync(fd) != 0) err = errno;
+    if (::close(fd) != 0 && err == 0) err = errno;
+    return err;
+}
+
+} // namespace
+
+std::string tempPathFor(const std::string& finalPath)
+{
+    return finalPath + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+}
+
+void writeFileAtomic(const std::string& path, const std::string& bytes)
+{
+    const std::string tmp = tempPathFor(path);
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) fail(path, "cannot create temp file " + tmp, errno);
+
+    const char* p = bytes.data();
+    size_t left = bytes.size();
+    while (left > 0) {
+        const ssize_t n = ::write(fd, p, left);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            const int err = errno;
+            ::close(fd);
+            std::remove(tmp.c_str());
+            fail(path, "write failed", err);
+        }
+        p += n;
+        left -= static_cast<size_t>(n);
+    }
+    if (const int err = syncAndClose(fd); err != 0) {
+        std::remove(tmp.c_str());
+        fail(path, "fsync failed", err);
+    }
+    if (::rename(tmp.c_str(), path.c_str()) != 0) {
+        const int err = errno;
+        std::remove(tmp.c_str());
+        fail(path, "rename from " + tmp + " failed", err);
+    }
+    syncDir(parentDir(path));
+}
+
+void commitFileAtomic(const std::string& tmpPath, const std::string& finalPath)
+{
+    // The writer has closed the file; reopening it is enough to fsync its data.
+    const int fd = ::open(tmpPath.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+        const int err = errno;
+        std::remove(tmpPath.c_str());
+        fail(finalPath, "cannot open temp file " + tmpPath, err);
+    }
+    if (const int err = syncAndClose(fd); err != 0) {
+        std::remove(tmpPath.c_str());
+        fail(finalPath, "fsync failed", err);
+    }
+    if (::rename(tmpPath.c_str(), finalPath.c_str()) != 0) {
+        const int err = errno;
+        std::remove(tmpPath.c_str());
+        fail(finalPath, "rename from " + tmpPath + " failed", err);
+    }
+    syncDir(parentDir(finalPath));
+}
+
+} // namespace grug

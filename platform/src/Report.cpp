@@ -1,0 +1,94 @@
+#include "Report.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+namespace grug {
+
+Distribution distribution(const std::vector<uint32_t>& v)
+{
+    Distribution d;
+    if (v.empty()) return d;
+    std::vector<uint32_t> s(v);
+    std::sort(s.begin(), s.end());
+    double sum = 0;
+    for (auto x : s) sum += x;
+    d.mean = sum / double(s.size());
+    auto q = [&](double f) { return s[std::min(s.size() - 1, size_t(f * double(s.size())))]; };
+    d.p50 = q(0.5);
+    d.p90 = q(0.9);
+    d.p99 = q(0.99);
+    d.max = s.back();
+    return d;
+}
+
+static nlohmann::json distJson(const Distribution& d)
+{
+    return {{"mean", d.mean}, {"p50", d.p50}, {"p90", d.p90}, {"p99", d.p99}, {"max", d.max}};
+}
+
+nlohmann::json schemeStatsJson(const SchemeStats& st)
+{
+    nlohmann::json reads = nlohmann::json::object(), bytes = nlohmann::json::object();
+    for (int i = 0; i < kRegionCount; ++i) {
+        if (st.reads[i] == 0) continue;
+        reads[regionName(Region(i))] = st.reads[i];
+        bytes[regionName(Region(i))] = st.bytes[i];
+    }
+    const double perRay = st.rays ? 1.0 / double(st.rays) : 0.0;
+    return {
+        {"rays", st.rays},
+        {"valid_rays", st.validRays},
+        {"hits", st.hits},
+        {"reads", {{"total", st.totalReads()}, {"traversal", st.traversalReads()}, {"by_region", reads}}},
+        {"bytes", {{"by_region", bytes}}},
+        {"per_ray",
+         {{"traversal_reads", distJson(distribution(st.traversalReadsPerRay))},
+          {"reads", distJson(distribution(st.readsPerRay))},
+          {"node_visits_mean", double(st.ops.nodeVisits) * perRay},
+          {"tri_tests_mean", double(st.ops.triTests) * perRay}}},
+        {"ops",
+         {{"node_visits", st.ops.nodeVisits},
+          {"leaf_visits", st.ops.leafVisits},
+          {"tri_tests", st.ops.triTests},
+          {"pushes", st.ops.pushes},
+          {"pops", st.ops.pops}}},
+    };
+}
+
+nlohmann::json schemeTimingJson(const SchemeStats& st)
+{
+    return {{"wall_seconds", st.wallSeconds},
+            {"rays_per_wall_second", st.wallSeconds > 0 ? double(st.rays) / st.wallSeconds : 0.0}};
+}
+
+std::string summaryTable(const nlohmann::json& j, const std::vector<SchemeStats>& schemes)
+{
+    std::ostringstream os;
+    char buf[256];
+    os << "grugsim run: " << j["scene"]["source"].get<std::string>() << "  ("
+       << j["scene"]["triangles"].get<uint64_t>() << " triangles, " << j["workload"]["rays"].get<uint64_t>()
+       << " rays, mode functional)\n";
+    os << "  image " << j["image"]["content_hash"].get<std::string>() << ", "
+       << j["image"]["total_bytes"].get<uint64_t>() << " bytes\n";
+    std::snprintf(buf, sizeof buf, "  %-6s %10s %12s %12s %10s %10s %10s %12s\n", "scheme", "hits", "trav.reads",
+                  "tri reads", "reads/ray", "p99/ray", "tri/ray", "Mrays/s");
+    os << buf;
+    for (const auto& st : schemes) {
+        const Distribution d = distribution(st.traversalReadsPerRay);
+        const double n = st.rays ? double(st.rays) : 1.0;
+        std::snprintf(buf, sizeof buf, "  %-6s %10llu %12llu %12llu %10.2f %10u %10.2f %12.3f\n",
+                      schemeName(st.scheme), (unsigned long long)st.hits,
+                      (unsigned long long)st.traversalReads(),
+                      (unsigned long long)st.reads[int(Region::Triangles)], d.mean, d.p99,
+                      double(st.ops.triTests) / n,
+                      st.wallSeconds > 0 ? double(st.rays) / st.wallSeconds * 1e-6 : 0.0);
+        os << buf;
+    }
+    if (schemes.size() > 1)
+        os << "  hits agree across schemes: " << (j["hits_agree"].get<bool>() ? "yes" : "NO") << "\n";
+    return os.str();
+}
+
+} // namespace grug

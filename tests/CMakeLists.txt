@@ -1,0 +1,29 @@
+# Test labels: unit (no SystemC kernel), integration (SystemC, one process per
+# test), golden (whole program on tiny scenes), hard (numerical cases), slow
+# (excluded from the default run), scenes (needs the shared benchmark scenes).
+# Every tests/<label>/<name>.cpp is its own executable, <label>_<name>.
+set(GRUG_SCENES_DIR "${PROJECT_SOURCE_DIR}/../shared/scenes" CACHE PATH "Shared benchmark scenes (.glb)")
+
+add_library(grug_testsupport STATIC support/TestSupport.cpp support/RayGenerators.cpp support/SceneFixtures.cpp support/Oracle.cpp)
+target_include_directories(grug_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(grug_testsupport PUBLIC GTest::gtest grug::workloads grug::core_kernel grug_platform)
+target_compile_definitions(grug_testsupport PRIVATE GRUG_SCENES_DIR="${GRUG_SCENES_DIR}")
+
+# grug_gtest(<label> <file.cpp> LIBS <targets...>)
+function(grug_gtest label file)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  get_filename_component(stem ${file} NAME_WE)
+  set(name ${label}_${stem})
+  add_executable(${name} ${file})
+  target_link_libraries(${name} PRIVATE grug_testsupport GTest::gtest_main grug_warnings ${ARG_LIBS})
+  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
+add_subdirectory(unit)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hard/CMakeLists.txt)
+  add_subdirectory(hard)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/golden/CMakeLists.txt)
+  add_subdirectory(golden)
+endif()

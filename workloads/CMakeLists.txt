@@ -1,0 +1,35 @@
+# workloads: what the hardware is fed. No SystemC here.
+# One static library per folder; grug::workloads is the room's umbrella target.
+function(grug_workloads_part name)
+  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(NOT _src)
+    # A folder whose sources are not written yet still configures.
+    add_library(grug_wl_${name} INTERFACE)
+    target_include_directories(grug_wl_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+    return()
+  endif()
+  add_library(grug_wl_${name} STATIC ${_src})
+  target_include_directories(grug_wl_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(grug_wl_${name} PUBLIC glm::glm PRIVATE grug_warnings ${ARGN})
+endfunction()
+
+grug_workloads_part(geometry)
+grug_workloads_part(scene grug_wl_geometry TinyGLTF::TinyGLTF)
+grug_workloads_part(procedural grug_wl_geometry)
+grug_workloads_part(build grug_wl_geometry)
+grug_workloads_part(image grug_wl_geometry grug_wl_build nlohmann_json::nlohmann_json)
+grug_workloads_part(rays grug_wl_geometry)
+foreach(part scene procedural build rays)
+  get_target_property(_type grug_wl_${part} TYPE)
+  if(_type STREQUAL "INTERFACE_LIBRARY")
+    target_link_libraries(grug_wl_${part} INTERFACE grug_wl_geometry)
+  else()
+    target_link_libraries(grug_wl_${part} PUBLIC grug_wl_geometry)
+  endif()
+endforeach()
+target_link_libraries(grug_wl_image PUBLIC grug_wl_geometry grug_wl_build nlohmann_json::nlohmann_json)
+
+add_library(grug_workloads INTERFACE)
+add_library(grug::workloads ALIAS grug_workloads)
+target_link_libraries(grug_workloads INTERFACE
+  grug_wl_geometry grug_wl_scene grug_wl_procedural grug_wl_build grug_wl_image grug_wl_rays)

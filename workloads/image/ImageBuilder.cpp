@@ -1,0 +1,137 @@
+#include "image/ImageBuilder.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <numeric>
+#include <sstream>
+
+#include "geometry/Hash.h"
+
+namespace fs = std::filesystem;
+
+namespace grug {
+
+namespace {
+
+std::vector<uint8_t> triangleBytes(const Scene& s)
+{
+    std::vector<uint8_t> out(s.triangles.size() * kTriangleBytes);
+    uint8_t* p = out.data();
+    for (const auto& t : s.triangles)
+        for (int k = 0; k < 3; ++k) {
+            std::memcpy(p, &s.positions[t[k]], 12);
+            p += 12;
+        }
+    return out;
+}
+
+template <typename T>
+std::vector<uint8_t> asBytes(const std::vector<T>& v)
+{
+    std::vector<uint8_t> out(v.size() * sizeof(T));
+    if (!v.empty()) std::memcpy(out.data(), v.data(), out.size());
+    return out;
+}
+
+nlohmann::json kdStatsJson(const KdBuildStats& s)
+{
+    return {{"nodes", s.nodes},
+            {"interior_nodes", s.interiorNodes},
+            {"leaves", s.leaves},
+            {"empty_leaves", s.emptyLeaves},
+            {"leaf_refs", s.leafRefs},
+            {"max_depth", s.maxDepth},
+            {"avg_leaf_depth", s.avgLeafDepth},
+            {"sah_cost", s.sahCost},
+            {"leaf_histogram", s.leafHistogram}};
+    // Build wall time is not part of the manifest: an image's bytes are deterministic.
+}
+
+} // namespace
+
+std::string ImageBuildParams::canonical() const
+{
+    std::ostringstream os;
+    os.precision(17);
+    os << "format=" << kImageFormatVersion << ";kd=" << buildKd << ";kt=" << kd.traversalCost
+       << ";ki=" << kd.intersectCost << ";eb=" << kd.emptyBonus << ";md=" << kd.maxDepth
+       << ";mlp=" << kd.maxLeafPrims;
+    return os.str();
+}
+
+MemoryImage buildImage(const Scene& scene, const ImageBuildParams& p)
+{
+    MemoryImage img;
+    const Aabb box = scene.bounds();
+    for (int a = 0; a < 3; ++a) {
+        img.constants.sceneLo[a] = box.empty() ? 0.0f : box.lo[a];
+        img.constants.sceneHi[a] = box.empty() ? 0.0f : box.hi[a];
+    }
+    img.setRegion(Region::Triangles, triangleBytes(scene), kTriangleBytes);
+    img.manifest["scene"] = {{"name", scene.name},
+                             {"triangles", scene.triangles.size()},
+                             {"content_hash", hex64(scene.contentHash())}};
+    img.manifest["build_params"] = p.canonical();
+    if (p.buildKd) {
+        std::vector<uint32_t> prims(scene.triangles.size());
+        std::iota(prims.begin(), prims.end(), 0u);
+        const KdTree tree = buildKdTree(scene, prims, toDouble(img.constants.sceneBox()), p.kd);
+        img.setRegion(Region::KdNodes, asBytes(tree.nodes), kKdNodeBytes);
+        img.setRegion(Region::KdLeafLists, asBytes(tree.leafIndices), kLeafIndexBytes);
+        img.constants.hasKd = 1;
+        img.constants.kdRoot = 0;
+        img.manifest["kd_build"] = kdStatsJson(tree.stats);
+    }
+    img.layout();
+    return img;
+}
+
+std::string defaultCacheDir()
+{
+    if (const char* e = std::getenv("GRUG_CACHE_DIR"); e && *e) return e;
+    if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/grugsim";
+    if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.cache/grugsim";
+    return "";
+}
+
+CacheResult buildOrLoadImage(const Scene& scene, const ImageBuildParams& p, const std::string& cacheDir)
+{
+    CacheResult r;
+    Fnv1a h;
+    h.add(scene.contentHash());
+    h.add(p.canonical());
+    r.key = hex64(h.value());
+    const auto t0 = std::chrono::steady_clock::now();
+    fs::path file;
+    if (!cacheDir.empty()) {
+        file = fs::path(cacheDir) / ("img-" + r.key + ".grugimg");
+        std::error_code ec;
+        if (fs::exists(file, ec)) {
+            try {
+                r.image = MemoryImage::load(file.string());
+                r.fromCache = true;
+            } catch (const InputError&) {
+                // A stale or damaged cache entry is rebuilt, never trusted.
+                r.fromCache = false;
+            }
+        }
+    }
+    if (!r.fromCache) {
+        r.image = buildImage(scene, p);
+        if (!cacheDir.empty()) {
+            std::error_code ec;
+            fs::create_directories(cacheDir, ec);
+            try {
+                r.image.save(file.string());
+            } catch (const InputError&) {
+                // The cache is an optimisation: failing to write it is not an error.
+            }
+        }
+    }
+    r.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+}
+
+} // namespace grug

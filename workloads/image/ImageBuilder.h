@@ -1,0 +1,38 @@
+// Scene -> memory image: builds the structures a run needs and lays them out,
+// and caches the result keyed by the scene's content hash plus every build
+// parameter, so runs that differ only in timing reuse one image.
+#pragma once
+
+#include <string>
+
+#include "build/KdBuilder.h"
+#include "geometry/Scene.h"
+#include "image/MemoryImage.h"
+
+namespace grug {
+
+struct ImageBuildParams {
+    KdBuildParams kd;
+    bool buildKd = true;
+
+    // Canonical text of every parameter that changes the image's bytes.
+    std::string canonical() const;
+};
+
+MemoryImage buildImage(const Scene& scene, const ImageBuildParams& p);
+
+struct CacheResult {
+    MemoryImage image;
+    std::string key;     // hex cache key
+    bool fromCache = false;
+    double buildSeconds = 0.0;
+};
+
+// Builds, or loads from cacheDir when a valid cached image exists. An empty cacheDir
+// disables the cache. Concurrent processes may race safely: files are renamed into place.
+CacheResult buildOrLoadImage(const Scene& scene, const ImageBuildParams& p, const std::string& cacheDir);
+
+// Default cache folder: $GRUG_CACHE_DIR, else $XDG_CACHE_HOME/grugsim, else ~/.cache/grugsim.
+std::string defaultCacheDir();
+
+} // namespace grug
