@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "GrugTraversal.h"
 #include "KdTraversal.h"
 
 namespace grug {
@@ -27,8 +28,18 @@ std::unique_ptr<Kernel> makeKernel(Scheme s, const MemoryImage& img)
         cfg.sceneBox = img.constants.sceneBox();
         return std::make_unique<KdTraversal>(cfg);
     }
-    case Scheme::Grug:
-        break;
+    case Scheme::Grug: {
+        if (!img.constants.hasGrug) throw InputError("the memory image has no GrUG structure");
+        GrugKernelConfig cfg;
+        cfg.grid = img.constants.grid();
+        cfg.marginUnits = img.constants.marginUnits;
+        cfg.tableBase = img.base(Region::HashTable);
+        cfg.recordBase = img.base(Region::GrugRecords);
+        cfg.refs = {img.base(Region::GrugNodes), img.base(Region::GrugLeafLists), img.base(Region::Triangles),
+                    Region::GrugNodes, Region::GrugLeafLists};
+        cfg.sceneBox = img.constants.sceneBox();
+        return std::make_unique<GrugTraversal>(cfg);
+    }
     }
     throw InputError(std::string("scheme '") + schemeName(s) + "' is not available in this build");
 }

@@ -47,13 +47,19 @@ nlohmann::json schemeStatsJson(const SchemeStats& st)
          {{"traversal_reads", distJson(distribution(st.traversalReadsPerRay))},
           {"reads", distJson(distribution(st.readsPerRay))},
           {"node_visits_mean", double(st.ops.nodeVisits) * perRay},
-          {"tri_tests_mean", double(st.ops.triTests) * perRay}}},
+          {"tri_tests_mean", double(st.ops.triTests) * perRay},
+          {"hash_lookups_mean", double(st.ops.hashLookups) * perRay},
+          {"groups_visited_mean", double(st.ops.groupsVisited) * perRay},
+          {"dda_steps_mean", double(st.ops.ddaSteps) * perRay}}},
         {"ops",
          {{"node_visits", st.ops.nodeVisits},
           {"leaf_visits", st.ops.leafVisits},
           {"tri_tests", st.ops.triTests},
           {"pushes", st.ops.pushes},
-          {"pops", st.ops.pops}}},
+          {"pops", st.ops.pops},
+          {"hash_lookups", st.ops.hashLookups},
+          {"groups_visited", st.ops.groupsVisited},
+          {"dda_steps", st.ops.ddaSteps}}},
     };
 }
 
@@ -72,17 +78,18 @@ std::string summaryTable(const nlohmann::json& j, const std::vector<SchemeStats>
        << " rays, mode functional)\n";
     os << "  image " << j["image"]["content_hash"].get<std::string>() << ", "
        << j["image"]["total_bytes"].get<uint64_t>() << " bytes\n";
-    std::snprintf(buf, sizeof buf, "  %-6s %10s %12s %12s %10s %10s %10s %12s\n", "scheme", "hits", "trav.reads",
-                  "tri reads", "reads/ray", "p99/ray", "tri/ray", "Mrays/s");
+    std::snprintf(buf, sizeof buf, "  %-6s %9s %12s %11s %9s %7s %7s %7s %7s %8s\n", "scheme", "hits",
+                  "trav.reads", "tri reads", "reads/ray", "p99", "tri/ray", "grp/ray", "dda/ray", "Mrays/s");
     os << buf;
     for (const auto& st : schemes) {
         const Distribution d = distribution(st.traversalReadsPerRay);
         const double n = st.rays ? double(st.rays) : 1.0;
-        std::snprintf(buf, sizeof buf, "  %-6s %10llu %12llu %12llu %10.2f %10u %10.2f %12.3f\n",
+        std::snprintf(buf, sizeof buf, "  %-6s %9llu %12llu %11llu %9.2f %7u %7.2f %7.2f %7.2f %8.3f\n",
                       schemeName(st.scheme), (unsigned long long)st.hits,
                       (unsigned long long)st.traversalReads(),
                       (unsigned long long)st.reads[int(Region::Triangles)], d.mean, d.p99,
-                      double(st.ops.triTests) / n,
+                      double(st.ops.triTests) / n, double(st.ops.groupsVisited) / n,
+                      double(st.ops.ddaSteps) / n,
                       st.wallSeconds > 0 ? double(st.rays) / st.wallSeconds * 1e-6 : 0.0);
         os << buf;
     }

@@ -27,11 +27,46 @@ namespace {
 
 constexpr int kStatsSchemaVersion = 1;
 
-nlohmann::json optionsJson(const RunOptions& o, const std::string& sceneResolved)
+nlohmann::json optionsJson(const RunOptions& o, const std::string& sceneResolved, const ImageBuildParams& bp)
 {
-    return {{"scene", sceneResolved}, {"camera", o.camera},  {"width", o.width},
-            {"height", o.height},     {"rays", o.raysFile},  {"scheme", o.scheme},
-            {"query", o.query},       {"mode", "functional"}};
+    return {{"scene", sceneResolved},
+            {"camera", o.camera},
+            {"width", o.width},
+            {"height", o.height},
+            {"rays", o.raysFile},
+            {"scheme", o.scheme},
+            {"query", o.query},
+            {"mode", "functional"},
+            {"grug",
+             {{"grid_cells", o.gridCells},
+              {"fixed_bits", o.fixedBits},
+              {"threshold", o.threshold},
+              {"threshold_value", o.thresholdValue},
+              {"margin_units", bp.grug.effectiveMargin()}}}};
+}
+
+ImageBuildParams buildParamsFrom(const RunOptions& o)
+{
+    ImageBuildParams bp;
+    if (o.gridCells <= 0 || (o.gridCells & (o.gridCells - 1)) != 0 || o.gridCells > (1 << kMaxGridLog2))
+        throw InputError("--grid: " + std::to_string(o.gridCells) + " is not a power of two in 1.." +
+                         std::to_string(1 << kMaxGridLog2));
+    int k = 0;
+    while ((1 << k) < o.gridCells) ++k;
+    bp.grug.log2Cells = k;
+    if (o.fixedBits < kMinFixedBits || o.fixedBits > kMaxFixedBits || o.fixedBits < k)
+        throw InputError("--fixed-bits: " + std::to_string(o.fixedBits) + " must be in " +
+                         std::to_string(kMinFixedBits) + ".." + std::to_string(kMaxFixedBits) +
+                         " and at least log2 of --grid (" + std::to_string(k) + ")");
+    bp.grug.fixedBits = o.fixedBits;
+    if (!parseThreshold(o.threshold, bp.grug.threshold))
+        throw InputError("--threshold: '" + o.threshold + "' is not one of sah, prims, cells, depth");
+    bp.grug.thresholdValue = o.thresholdValue;
+    bp.grug.marginUnits = o.marginUnits;
+    // Build only what the run needs.
+    bp.buildKd = o.scheme != "grug";
+    bp.buildGrug = o.scheme != "kd";
+    return bp;
 }
 
 FrameLayers shade(const Scene& scene, const std::vector<Ray>& rays, const std::vector<Hit>& hits, int w, int h)
@@ -82,6 +117,7 @@ int runCommand(const RunOptions& opt)
         throw InputError("--width/--height: " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
                          " is outside 1..16384");
 
+    const ImageBuildParams bp = buildParamsFrom(opt);
     const Scene scene = loadSceneSpec(opt.scene, opt.camera);
     scene.validate(opt.scene.empty() ? "proc:default" : opt.scene);
     const std::string sceneName = opt.scene.empty() ? "proc:default" : opt.scene;
@@ -102,7 +138,6 @@ int runCommand(const RunOptions& opt)
         if (ec) throw InputError("--out " + opt.outDir + ": cannot create folder: " + ec.message());
     }
 
-    ImageBuildParams bp;
     const std::string cacheDir = opt.cacheDir == "none" ? "" : (opt.cacheDir.empty() ? defaultCacheDir() : opt.cacheDir);
     const CacheResult img = buildOrLoadImage(scene, bp, cacheDir);
 
@@ -125,7 +160,7 @@ int runCommand(const RunOptions& opt)
     nlohmann::json j;
     j["schema_version"] = kStatsSchemaVersion;
     j["grugsim_version"] = GRUGSIM_VERSION;
-    j["config"] = optionsJson(opt, sceneName);
+    j["config"] = optionsJson(opt, sceneName, bp);
     const Aabb sb = scene.bounds();
     j["scene"] = {{"source", sceneName},
                   {"name", scene.name},

@@ -16,6 +16,11 @@ struct RunOptions {
     std::string query = "closest";
     std::string outDir;     // stats.json and images
     std::string cacheDir;   // memory-image cache; "" = default, "none" = off
+    int gridCells = 64;          // GrUG cells per axis (power of two)
+    int fixedBits = 24;          // N
+    std::string threshold = "sah"; // sah | prims | cells | depth
+    uint32_t thresholdValue = 8;
+    uint32_t marginUnits = 0;    // 0: default
     bool quiet = false;
 };
 

@@ -29,6 +29,12 @@ int main(int argc, char** argv)
     runCmd->add_option("--out", run.outDir, "Output folder for stats.json, frame.exr and PNG previews");
     runCmd->add_option("--cache-dir", run.cacheDir,
                        "Memory-image cache folder (default $GRUG_CACHE_DIR or ~/.cache/grugsim; 'none' disables)");
+    runCmd->add_option("--grid", run.gridCells, "GrUG grid cells per axis, a power of two (paper: 512)");
+    runCmd->add_option("--fixed-bits", run.fixedBits, "GrUG fixed-point bits per axis (N)");
+    runCmd->add_option("--threshold", run.threshold, "GrUG threshold criterion: sah, prims, cells or depth");
+    runCmd->add_option("--threshold-value", run.thresholdValue,
+                       "Parameter of the threshold criterion (triangles, cells or depth)");
+    runCmd->add_option("--margin-units", run.marginUnits, "GrUG group margin in grid units (0: default)");
     runCmd->add_flag("--quiet,-q", run.quiet, "No summary table");
 
     try {

@@ -73,7 +73,8 @@ public:
     }
     int addVec3(const std::vector<glm::vec3>& p)
     {
-        return addAccessor(addView(p.data(), p.size() * sizeof(glm::vec3)), kFloat, "VEC3", p.size());
+        int view = addView(p.data(), p.size() * sizeof(glm::vec3));
+        return addAccessor(view, kFloat, "VEC3", p.size());
     }
     template <typename T>
     int addIndices(const std::vector<T>& idx)
@@ -109,7 +110,8 @@ public:
         std::string bin(m_bin.begin(), m_bin.end());
         while (bin.size() % 4) bin += '\0';
         auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
-        std::string out = u32(0x46546C67) + u32(2) + u32(uint32_t(12 + 8 + js.size() + (bin.empty() ? 0 : 8 + bin.size())));
+        const size_t total = 12 + 8 + js.size() + (bin.empty() ? 0 : 8 + bin.size());
+        std::string out = u32(0x46546C67) + u32(2) + u32(uint32_t(total)); // "glTF", version 2
         out += u32(uint32_t(js.size())) + u32(0x4E4F534A) + js;
         if (!bin.empty()) out += u32(uint32_t(bin.size())) + u32(0x004E4942) + bin;
         std::string path = dir + "/" + name + ".glb";
@@ -196,7 +198,9 @@ TEST(GltfLoader, TriangleOrderAcrossRootsChildrenAndPrimitives)
 {
     GltfDoc d;
     for (int m = 0; m < 6; ++m) d.push("materials", {{"name", "m" + std::to_string(m)}});
-    auto prim = [&](int mat) { return json{{"attributes", {{"POSITION", d.addVec3(kTri)}}}, {"material", mat}}; };
+    auto prim = [&](int mat) {
+        return json{{"attributes", {{"POSITION", d.addVec3(kTri)}}}, {"material", mat}};
+    };
     int meshA = d.push("meshes", {{"primitives", {prim(0), prim(1)}}});
     int meshB = d.push("meshes", {{"primitives", {prim(2)}}});
     int meshC = d.push("meshes", {{"primitives", {prim(3), prim(4)}}});
@@ -232,7 +236,9 @@ TEST(GltfLoader, IndexedU8U16U32AndNonIndexed)
     GltfDoc d;
     const std::vector<glm::vec3> quad = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
     int pos = d.addVec3(quad);
-    auto indexed = [&](int acc) { return json{{"attributes", {{"POSITION", pos}}}, {"indices", acc}, {"mode", 4}}; };
+    auto indexed = [&](int acc) {
+        return json{{"attributes", {{"POSITION", pos}}}, {"indices", acc}, {"mode", 4}};
+    };
     json prims = {indexed(d.addIndices(std::vector<uint8_t>{0, 1, 2, 2, 1, 3})),
                   indexed(d.addIndices(std::vector<uint16_t>{0, 1, 2, 2, 1, 3})),
                   indexed(d.addIndices(std::vector<uint32_t>{0, 1, 2, 2, 1, 3})),
@@ -349,7 +355,8 @@ TEST(GltfLoader, MaterialsExtensionsAndDefaults)
     GltfDoc d;
     d.push("materials",
            {{"name", "full"},
-            {"pbrMetallicRoughness", {{"baseColorFactor", {0.1, 0.2, 0.3, 0.4}}, {"metallicFactor", 0.25},
+            {"pbrMetallicRoughness", {{"baseColorFactor", {0.1, 0.2, 0.3, 0.4}},
+                                      {"metallicFactor", 0.25},
                                       {"roughnessFactor", 0.75}}},
             {"emissiveFactor", {1, 0.5, 0.25}},
             {"doubleSided", true},
@@ -402,8 +409,10 @@ TEST(GltfLoader, CamerasAndPunctualLights)
     GltfDoc d;
     d.j()["extensionsUsed"] = {"KHR_lights_punctual"};
     d.j()["extensions"]["KHR_lights_punctual"]["lights"] = {
-        {{"name", "bulb"}, {"type", "point"}, {"color", {1, 0.5, 0.25}}, {"intensity", 3}, {"range", 7}},
-        {{"name", "spot"}, {"type", "spot"}, {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.5}}}},
+        {{"name", "bulb"}, {"type", "point"}, {"color", {1, 0.5, 0.25}}, {"intensity", 3},
+         {"range", 7}},
+        {{"name", "spot"}, {"type", "spot"},
+         {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.5}}}},
         {{"name", "sun"}, {"type", "directional"}, {"intensity", 2}},
         {{"name", "lonely"}, {"type", "point"}}};
     d.push("cameras", {{"name", "Main"}, {"type", "perspective"},
@@ -414,8 +423,10 @@ TEST(GltfLoader, CamerasAndPunctualLights)
     d.push("nodes", {{"camera", 0}, {"translation", {1, 2, 3}}, {"rotation", quat(0, kS, 0, kS)}});
     d.push("nodes", {{"camera", 1}, {"name", "nodeB"}});
     d.push("nodes", {{"translation", {0, 5, 0}}, {"extensions", light(0)}});
-    d.push("nodes", {{"translation", {1, 1, 1}}, {"rotation", quat(-kS, 0, 0, kS)}, {"extensions", light(1)}});
-    d.push("nodes", {{"scale", {3, 3, 3}}, {"rotation", quat(0, kS, 0, kS)}, {"extensions", light(2)}});
+    d.push("nodes", {{"translation", {1, 1, 1}}, {"rotation", quat(-kS, 0, 0, kS)},
+                     {"extensions", light(1)}});
+    d.push("nodes", {{"scale", {3, 3, 3}}, {"rotation", quat(0, kS, 0, kS)},
+                     {"extensions", light(2)}});
     d.push("scenes", {{"nodes", {0, 5}}});
     const std::string path = d.writeGltf(test::makeTempDir("gltf"), "camlight");
     Scene s = loadGltf(path);
@@ -454,7 +465,8 @@ TEST(GltfLoader, CamerasAndPunctualLights)
         loadGltf(path, LoadOptions{"Nope"});
         ADD_FAILURE() << "unknown camera name accepted";
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("no camera named 'Nope'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("no camera named 'Nope'"), std::string::npos)
+            << e.what();
     }
 }
 
@@ -539,7 +551,8 @@ TEST(GltfLoaderErrors, MalformedJson)
 
 TEST(GltfLoaderErrors, NonFiniteVertices)
 {
-    for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+    using Lim = std::numeric_limits<float>;
+    for (float bad : {Lim::quiet_NaN(), Lim::infinity(), -Lim::infinity()}) {
         GltfDoc d;
         d.push("meshes", json{{"name", "m"}, {"primitives", json::array()}}); // mesh 0: empty
         std::vector<glm::vec3> p = kTri;
@@ -623,8 +636,10 @@ TEST(GltfLoaderErrors, WrongComponentTypesAndSparse)
     {
         GltfDoc d;
         int pos = d.addVec3(kTri);
-        int idx = d.addAccessor(d.addView(std::vector<float>{0, 1, 2}.data(), 12), kFloat, "SCALAR", 3);
-        d.push("meshes", {{"primitives", {{{"attributes", {{"POSITION", pos}}}, {"indices", idx}}}}});
+        int view = d.addView(std::vector<float>{0, 1, 2}.data(), 12);
+        int idx = d.addAccessor(view, kFloat, "SCALAR", 3);
+        d.push("meshes",
+               {{"primitives", {{{"attributes", {{"POSITION", pos}}}, {"indices", idx}}}}});
         d.push("nodes", {{"mesh", 0}});
         EXPECT_INPUT_ERROR(d.writeGltf(dir, "idxtype"), "indices must be SCALAR UNSIGNED_BYTE");
     }
@@ -633,10 +648,23 @@ TEST(GltfLoaderErrors, WrongComponentTypesAndSparse)
         d.push("nodes", {{"mesh", d.addMesh(kTri)}});
         int iv = d.addView(std::vector<uint16_t>{0, 0}.data(), 4);
         int vv = d.addView(kTri.data(), 12);
-        d.j()["accessors"][0]["sparse"] = {{"count", 1},
-                                           {"indices", {{"bufferView", iv}, {"componentType", kU16}}},
-                                           {"values", {{"bufferView", vv}}}};
+        d.j()["accessors"][0]["sparse"] = {
+            {"count", 1},
+            {"indices", {{"bufferView", iv}, {"componentType", kU16}}},
+            {"values", {{"bufferView", vv}}}};
         EXPECT_INPUT_ERROR(d.writeGltf(dir, "sparse"), "sparse accessors are not supported");
+    }
+    {
+        GltfDoc d;
+        d.push("nodes", {{"mesh", d.addMesh(kTri)}});
+        d.j()["accessors"][0].erase("bufferView");
+        EXPECT_INPUT_ERROR(d.writeGltf(dir, "noview"), "without a bufferView");
+    }
+    {
+        GltfDoc d;
+        d.push("nodes", {{"mesh", d.addMesh(kTri)}});
+        d.j()["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+        EXPECT_INPUT_ERROR(d.writeGltf(dir, "draco"), "KHR_draco_mesh_compression");
     }
 }
 
@@ -665,7 +693,8 @@ TEST(GltfLoaderSharedScenes, CornellBox)
     EXPECT_EQ(s.materials.size(), 8u);
     EXPECT_TRUE(s.normals.empty());
     EXPECT_TRUE(s.warnings.empty());
-    const Material* light = findMaterial(s, [](const Material& m) { return m.emissiveStrength == 17.0f; });
+    const Material* light =
+        findMaterial(s, [](const Material& m) { return m.emissiveStrength == 17.0f; });
     ASSERT_NE(light, nullptr);
     EXPECT_EQ(light->name, "light");
     EXPECT_NEAR(light->emissive.x, 1.0f, 1e-6);
@@ -682,7 +711,8 @@ TEST(GltfLoaderSharedScenes, CornellBoxSpheres)
     EXPECT_EQ(s.materials.size(), 8u);
     EXPECT_EQ(s.normals.size(), s.positions.size());
     EXPECT_NE(findMaterial(s, [](const Material& m) { return m.metallic == 1.0f; }), nullptr);
-    const Material* glass = findMaterial(s, [](const Material& m) { return m.transmission == 1.0f; });
+    const Material* glass =
+        findMaterial(s, [](const Material& m) { return m.transmission == 1.0f; });
     ASSERT_NE(glass, nullptr);
     EXPECT_FLOAT_EQ(glass->ior, 2.5f);
 }

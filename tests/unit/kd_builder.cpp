@@ -42,14 +42,14 @@ std::vector<uint32_t> allPrims(const Scene& s)
     return p;
 }
 
-// Small and medium triangles in [0,10]^3, plus a few spanning the whole cube.
-Scene randomSoup(size_t n, uint32_t seed, float size = 0.5f)
+// Small and medium triangles in [0,10]^3, plus (every bigEvery-th) some spanning the cube.
+Scene randomSoup(size_t n, uint32_t seed, float size = 0.5f, size_t bigEvery = 200)
 {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> pos(0.0f, 10.0f), off(-size, size), big(0.0f, 10.0f);
     std::vector<vec3> v;
     for (size_t i = 0; i < n; ++i) {
-        if (i % 200 == 7) {
+        if (bigEvery && i % bigEvery == 7) {
             for (int k = 0; k < 3; ++k) v.push_back({big(rng), big(rng), big(rng)});
             continue;
         }
@@ -595,7 +595,7 @@ TEST(KdBuilder, DISABLED_Speed)
     if (const char* e = std::getenv("GRUG_KD_SPEED_TRIS")) n = size_t(std::atoll(e));
     // Triangles of about the mean spacing, like a tessellated scene.
     float size = 10.0f / std::cbrt(float(n));
-    Scene s = randomSoup(n, 1234, size);
+    Scene s = randomSoup(n, 1234, size, 0);
     KdBuildParams p;
     KdTree t = buildAll(s, p);
     const KdBuildStats& st = t.stats;

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "build/Clip.h"
@@ -34,11 +35,33 @@ struct Split {
     double cost = std::numeric_limits<double>::infinity();
 };
 
-// Largest float <= x (as double).
+// Neighbouring floats by bit stepping (IEEE order is the integer order of the magnitude).
+float nextFloatDown(float f)
+{
+    if (f == 0.0f) return -std::numeric_limits<float>::denorm_min();
+    uint32_t u;
+    std::memcpy(&u, &f, 4);
+    u = f > 0.0f ? u - 1 : u + 1;
+    std::memcpy(&f, &u, 4);
+    return f;
+}
+
+float nextFloatUp(float f)
+{
+    if (f == 0.0f) return std::numeric_limits<float>::denorm_min();
+    uint32_t u;
+    std::memcpy(&u, &f, 4);
+    u = f > 0.0f ? u + 1 : u - 1;
+    std::memcpy(&f, &u, 4);
+    return f;
+}
+
+// Largest float <= x (as double). x is finite and within float range in practice; an
+// overflow gives +-inf, which no node interval contains, so the candidate is dropped.
 double floatAtOrBelow(double x)
 {
     float f = float(x);
-    if (double(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+    if (double(f) > x) f = nextFloatDown(f);
     return double(f);
 }
 
@@ -46,7 +69,7 @@ double floatAtOrBelow(double x)
 double floatAtOrAbove(double x)
 {
     float f = float(x);
-    if (double(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    if (double(f) < x) f = nextFloatUp(f);
     return double(f);
 }
 
@@ -184,45 +207,66 @@ private:
     // --- split search -------------------------------------------------------------
 
     struct Search {
-        const AabbD* box;
-        double invMeasure;
         size_t n;
         Split best;     // cheapest candidate
         Split progress; // cheapest candidate with fewer than n refs on each side
     };
 
-    void evaluate(Search& S, int a, double s, size_t nL, size_t nR) const
+    // Per-axis constants: a child's measure is cap + side * (its length along the axis).
+    struct Axis {
+        int a;
+        double lo, hi;
+        double cap, side, invMeasure;
+    };
+
+    Axis axisOf(const AabbD& box, int a) const
     {
-        if (!(S.box->lo[a] < s && s < S.box->hi[a])) return;
-        AabbD l = *S.box, r = *S.box;
-        l.hi[a] = s;
-        r.lo[a] = s;
-        double pL = kdBoxMeasure(l) * S.invMeasure;
-        double pR = kdBoxMeasure(r) * S.invMeasure;
+        glm::dvec3 e = box.hi - box.lo;
+        double eb = e[(a + 1) % 3], ec = e[(a + 2) % 3];
+        double sa = kdBoxMeasure(box);
+        Axis ax{a, box.lo[a], box.hi[a], 0, 1, 1.0 / sa};
+        // Same measure as kdBoxMeasure: area while the box has any, else length (then eb = ec = 0).
+        if (2.0 * (e.x * e.y + e.y * e.z + e.z * e.x) > 0) {
+            ax.cap = 2.0 * eb * ec;
+            ax.side = 2.0 * (eb + ec);
+        }
+        return ax;
+    }
+
+    void evaluate(Search& S, const Axis& ax, double s, size_t nL, size_t nR) const
+    {
+        if (!(ax.lo < s && s < ax.hi)) return;
+        double pL = (ax.cap + ax.side * (s - ax.lo)) * ax.invMeasure;
+        double pR = (ax.cap + ax.side * (ax.hi - s)) * ax.invMeasure;
         double cost = m_p.traversalCost + m_p.intersectCost * (pL * double(nL) + pR * double(nR));
         if (nL == 0 || nR == 0) cost *= 1.0 - m_p.emptyBonus;
-        if (cost < S.best.cost) S.best = {a, s, cost};
-        if (nL < S.n && nR < S.n && cost < S.progress.cost) S.progress = {a, s, cost};
+        if (cost < S.best.cost) S.best = {ax.a, s, cost};
+        if (nL < S.n && nR < S.n && cost < S.progress.cost) S.progress = {ax.a, s, cost};
     }
 
     Split findSplit(const AabbD& box, size_t begin)
     {
         const size_t end = m_arena.size();
         Search S;
-        S.box = &box;
         S.n = end - begin;
-        double measure = kdBoxMeasure(box);
-        if (!(measure > 0)) return {}; // a point: nothing to split
-        S.invMeasure = 1.0 / measure;
+        if (!(kdBoxMeasure(box) > 0)) return {}; // a point: nothing to split
 
         if (S.n > kKdExactThreshold) {
             AabbD u;
             for (size_t i = begin; i < end; ++i) u.extend(m_arena[i].b);
             for (int a = 0; a < 3; ++a)
-                if (box.hi[a] > box.lo[a]) binnedAxis(S, begin, a, u.lo[a], u.hi[a]);
+                if (box.hi[a] > box.lo[a]) binnedAxis(S, axisOf(box, a), begin, u.lo[a], u.hi[a]);
         } else {
+            for (int k = 0; k < 6; ++k) m_ev[k].resize(S.n);
+            for (size_t i = 0; i < S.n; ++i) {
+                const AabbD& b = m_arena[begin + i].b;
+                for (int a = 0; a < 3; ++a) {
+                    m_ev[2 * a][i] = b.lo[a];
+                    m_ev[2 * a + 1][i] = b.hi[a];
+                }
+            }
             for (int a = 0; a < 3; ++a)
-                if (box.hi[a] > box.lo[a]) exactAxis(S, begin, a);
+                if (box.hi[a] > box.lo[a]) exactAxis(S, axisOf(box, a));
         }
 
         const double leafCost = m_p.intersectCost * double(S.n);
@@ -231,31 +275,28 @@ private:
         return {};
     }
 
-    // Exact sweep: N_L(s) = #(lo <= s), N_R(s) = #(hi >= s) at every event candidate.
-    void exactAxis(Search& S, size_t begin, int a)
+    // Exact sweep over m_ev[2a] (lo values) and m_ev[2a+1] (hi values):
+    // N_L(s) = #(lo <= s), N_R(s) = #(hi >= s) at every event candidate.
+    void exactAxis(Search& S, const Axis& ax)
     {
         const size_t n = S.n;
-        m_lo.resize(n);
-        m_hi.resize(n);
-        for (size_t i = 0; i < n; ++i) {
-            m_lo[i] = m_arena[begin + i].b.lo[a];
-            m_hi[i] = m_arena[begin + i].b.hi[a];
-        }
-        std::sort(m_lo.begin(), m_lo.end());
-        std::sort(m_hi.begin(), m_hi.end());
+        std::vector<double>& los = m_ev[2 * ax.a];
+        std::vector<double>& his = m_ev[2 * ax.a + 1];
+        std::sort(los.begin(), los.end());
+        std::sort(his.begin(), his.end());
         const double gap = 2.0 * m_margin;
         // Both candidate sequences are non-decreasing, so the counting pointers only advance.
         for (int pass = 0; pass < 2; ++pass) {
-            const std::vector<double>& src = pass == 0 ? m_lo : m_hi;
+            const std::vector<double>& src = pass == 0 ? los : his;
             size_t iL = 0, iH = 0;
             double prev = std::numeric_limits<double>::quiet_NaN();
             for (size_t i = 0; i < n; ++i) {
                 double s = pass == 0 ? floatAtOrBelow(src[i] - gap) : floatAtOrAbove(src[i] + gap);
                 if (s == prev) continue;
                 prev = s;
-                while (iL < n && m_lo[iL] <= s) ++iL;
-                while (iH < n && m_hi[iH] < s) ++iH;
-                evaluate(S, a, s, iL, n - iH);
+                while (iL < n && los[iL] <= s) ++iL;
+                while (iH < n && his[iH] < s) ++iH;
+                evaluate(S, ax, s, iL, n - iH);
             }
         }
     }
@@ -263,13 +304,14 @@ private:
     // Binned SAH over [L, H], the references' union on this axis. Edge 0 lies just below L
     // and edge kKdBins just above H (empty-space cuts); the inner edges are float-rounded
     // uniform positions. Counts are exact with respect to the rounded edges.
-    void binnedAxis(Search& S, size_t begin, int a, double L, double H)
+    void binnedAxis(Search& S, const Axis& ax, size_t begin, double L, double H)
     {
+        const int a = ax.a;
         const double gap = 2.0 * m_margin;
         const size_t end = m_arena.size();
         if (!(H > L)) {
-            evaluate(S, a, floatAtOrBelow(L - gap), 0, S.n);
-            evaluate(S, a, floatAtOrAbove(H + gap), S.n, 0);
+            evaluate(S, ax, floatAtOrBelow(L - gap), 0, S.n);
+            evaluate(S, ax, floatAtOrAbove(H + gap), S.n, 0);
             return;
         }
         constexpr int B = kKdBins;
@@ -279,7 +321,7 @@ private:
         e[0] = floatAtOrBelow(L - gap);
         e[B] = floatAtOrAbove(H + gap);
         for (int k = 1; k < B; ++k) e[k] = double(float(L + k * w));
-        // e is non-decreasing: rounding is monotone and e[0] < L <= e[k] rounded, e[k] <= H < e[B].
+        // e is non-decreasing: rounding is monotone, e[0] < L <= e[k] <= H < e[B] up to rounding.
         uint32_t startAt[B + 1] = {}; // refs whose smallest k with lo <= e[k] is this k
         uint32_t endAt[B + 1] = {};   // refs whose largest k with e[k] <= hi is this k
         for (size_t i = begin; i < end; ++i) {
@@ -304,7 +346,7 @@ private:
         for (int k = 0; k <= B; ++k) {
             nL += startAt[k];
             if (k > 0 && e[k] == e[k - 1]) continue; // same plane as the previous edge
-            evaluate(S, a, e[k], nL, nR[k]);
+            evaluate(S, ax, e[k], nL, nR[k]);
         }
     }
 
@@ -312,7 +354,7 @@ private:
     const KdBuildParams& m_p;
     KdTree& m_tree;
     std::vector<Ref> m_arena;
-    std::vector<double> m_lo, m_hi; // exact-sweep scratch
+    std::vector<double> m_ev[6]; // exact-sweep scratch: lo and hi values per axis
     int m_maxDepth = 0;
     double m_margin = 0;
 };

@@ -57,7 +57,14 @@ std::string ImageBuildParams::canonical() const
     os.precision(17);
     os << "format=" << kImageFormatVersion << ";kd=" << buildKd << ";kt=" << kd.traversalCost
        << ";ki=" << kd.intersectCost << ";eb=" << kd.emptyBonus << ";md=" << kd.maxDepth
-       << ";mlp=" << kd.maxLeafPrims;
+       << ";mlp=" << kd.maxLeafPrims << ";grug=" << buildGrug;
+    if (buildGrug) {
+        const KdBuildParams& st = grug.subtree;
+        os << ";k=" << grug.log2Cells << ";n=" << grug.fixedBits << ";th=" << thresholdName(grug.threshold)
+           << ";thv=" << grug.thresholdValue << ";margin=" << grug.effectiveMargin() << ";skt=" << st.traversalCost
+           << ";ski=" << st.intersectCost << ";seb=" << st.emptyBonus << ";smd=" << st.maxDepth
+           << ";smlp=" << st.maxLeafPrims;
+    }
     return os.str();
 }
 
@@ -83,6 +90,38 @@ MemoryImage buildImage(const Scene& scene, const ImageBuildParams& p)
         img.constants.hasKd = 1;
         img.constants.kdRoot = 0;
         img.manifest["kd_build"] = kdStatsJson(tree.stats);
+    }
+    if (p.buildGrug) {
+        const GrugForest f = buildGrug(scene, p.grug);
+        img.setRegion(Region::GrugNodes, asBytes(f.nodes), kKdNodeBytes);
+        img.setRegion(Region::GrugLeafLists, asBytes(f.leafIndices), kLeafIndexBytes);
+        img.setRegion(Region::GrugRecords, asBytes(f.records), kGroupRecordBytes);
+        img.setRegion(Region::HashTable, asBytes(f.table), kHashEntryBytes);
+        ImageConstants& c = img.constants;
+        c.hasGrug = 1;
+        c.gridLog2 = f.grid.log2Cells;
+        c.gridBits = f.grid.bits;
+        for (int a = 0; a < 3; ++a) {
+            c.gridExp[a] = f.grid.exp[a];
+            c.gridOriginUnits[a] = f.grid.originUnits[a];
+        }
+        c.marginUnits = f.marginUnits;
+        c.grugRecords = uint32_t(f.records.size());
+        const GrugBuildStats& g = f.stats;
+        img.manifest["grug_build"] = {{"cells_per_axis", f.grid.cellsPerAxis()},
+                                      {"fixed_bits", f.grid.bits},
+                                      {"margin_units", f.marginUnits},
+                                      {"threshold", thresholdName(p.grug.threshold)},
+                                      {"threshold_value", p.grug.thresholdValue},
+                                      {"groups", g.groups},
+                                      {"empty_groups", g.emptyGroups},
+                                      {"aligned_nodes", g.alignedNodes},
+                                      {"max_aligned_depth", g.maxAlignedDepth},
+                                      {"subtree_nodes", g.subtreeNodes},
+                                      {"subtree_leaf_refs", g.subtreeLeafRefs},
+                                      {"max_subtree_depth", g.maxSubtreeDepth},
+                                      {"mean_cells_per_group", g.meanCellsPerGroup},
+                                      {"mean_triangles_per_group", g.meanTrianglesPerGroup}};
     }
     img.layout();
     return img;

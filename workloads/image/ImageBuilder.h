@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "build/GrugBuilder.h"
 #include "build/KdBuilder.h"
 #include "geometry/Scene.h"
 #include "image/MemoryImage.h"
@@ -14,6 +15,8 @@ namespace grug {
 struct ImageBuildParams {
     KdBuildParams kd;
     bool buildKd = true;
+    GrugBuildParams grug;
+    bool buildGrug = true;
 
     // Canonical text of every parameter that changes the image's bytes.
     std::string canonical() const;

@@ -24,13 +24,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "build/GridSpace.h"
 #include "geometry/Aabb.h"
 #include "geometry/Error.h"
 #include "image/Layout.h"
 
 namespace grug {
 
-constexpr uint32_t kImageFormatVersion = 1;
+constexpr uint32_t kImageFormatVersion = 2;
 constexpr uint64_t kRegionAlign = 4096;
 constexpr uint64_t kFirstBase = 0x10000; // address 0 is never valid
 
@@ -41,7 +42,26 @@ struct ImageConstants {
     uint32_t kdRoot = 0;
     uint32_t hasKd = 0;
     uint32_t hasGrug = 0;
+    // GrUG grid (GridSpace) and forest, valid when hasGrug.
+    int32_t gridLog2 = 0;
+    int32_t gridBits = 0;
+    int32_t gridExp[3] = {0, 0, 0};
+    uint32_t marginUnits = 0;
+    int64_t gridOriginUnits[3] = {0, 0, 0};
+    uint32_t grugRecords = 0;
     uint32_t reserved = 0;
+
+    GridSpace grid() const
+    {
+        GridSpace g;
+        g.log2Cells = gridLog2;
+        g.bits = gridBits;
+        for (int a = 0; a < 3; ++a) {
+            g.exp[a] = gridExp[a];
+            g.originUnits[a] = gridOriginUnits[a];
+        }
+        return g;
+    }
 
     Aabb sceneBox() const
     {

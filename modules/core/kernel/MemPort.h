@@ -23,9 +23,16 @@ struct OpCounts {
     uint64_t triTests = 0;
     uint64_t pushes = 0;
     uint64_t pops = 0;
+    // GrUG unit work (zero for the kd baseline).
+    uint64_t hashLookups = 0;
+    uint64_t groupsVisited = 0;
+    uint64_t ddaSteps = 0;
 
     OpCounts& operator+=(const OpCounts& o)
     {
+        hashLookups += o.hashLookups;
+        groupsVisited += o.groupsVisited;
+        ddaSteps += o.ddaSteps;
         nodeVisits += o.nodeVisits;
         leafVisits += o.leafVisits;
         triTests += o.triTests;

@@ -1,0 +1,56 @@
+// GrUG traversal as a step machine, in the order of the paper's Fig. 4:
+//   hash init + DDA init -> hash -> table read -> group-record read ->
+//   subtree walk and intersection within the group (while the DDA runs to the
+//   group's exit) -> done-buffer decision -> re-hash of the exit cell -> ...
+// It ends with a hit certainly inside the groups visited so far, or when the ray
+// leaves the grid or passes tmax. Reads go only through the memory port.
+#pragma once
+
+#include "Dda.h"
+#include "KdWalker.h"
+#include "Kernel.h"
+#include "build/GrugBuilder.h"
+
+namespace grug {
+
+struct GrugKernelConfig {
+    GridSpace grid;
+    uint32_t marginUnits = 0;
+    uint64_t tableBase = 0;
+    uint64_t recordBase = 0;
+    KdTreeRefs refs; // the GrUG forest and the shared triangles
+    Aabb sceneBox;
+};
+
+class GrugTraversal final : public Kernel {
+public:
+    explicit GrugTraversal(const GrugKernelConfig& cfg);
+    void start(const Ray& ray, Query q) override;
+    bool done() const override { return m_state == State::Done; }
+    const MemRequest& request() const override;
+    void supply(const uint8_t* data) override;
+    const Hit& hit() const override { return m_best; }
+
+    // The start point in grid units (valid after start() on a ray that enters the grid).
+    const uint32_t* startUnits() const { return m_q; }
+
+private:
+    enum class State : uint8_t { TableRead, RecordRead, Walk, Done };
+    void requestTable(const uint32_t cell[3]);
+    void afterGroup();
+
+    GrugKernelConfig m_cfg;
+    Aabb m_gridBox;
+    double m_marginWorld = 0;
+    RayCtx m_ray;
+    KdWalker m_walker;
+    IntegerDda m_dda;
+    DdaExit m_exit;
+    float m_tExit = 0;
+    uint32_t m_q[3] = {0, 0, 0};
+    MemRequest m_req;
+    State m_state = State::Done;
+    Hit m_best;
+};
+
+} // namespace grug

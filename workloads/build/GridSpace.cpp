@@ -1,0 +1,93 @@
+#include "build/GridSpace.h"
+
+#include <algorithm>
+#include <limits>
+#include <string>
+
+#include "geometry/Error.h"
+
+namespace grug {
+
+GridSpace GridSpace::fit(const Aabb& box, int log2Cells, int bits)
+{
+    if (log2Cells < 0 || log2Cells > kMaxGridLog2)
+        throw InputError("grid log2 cells " + std::to_string(log2Cells) + " is outside 0.." +
+                         std::to_string(kMaxGridLog2) + " (the grid must be a power of two per axis)");
+    if (bits < kMinFixedBits || bits > kMaxFixedBits || bits < log2Cells)
+        throw InputError("fixed-point bits " + std::to_string(bits) + " must be in " + std::to_string(kMinFixedBits) +
+                         ".." + std::to_string(kMaxFixedBits) + " and at least the grid's log2 cells (" +
+                         std::to_string(log2Cells) + ")");
+    GridSpace g;
+    g.log2Cells = log2Cells;
+    g.bits = bits;
+    const AabbD b = box.empty() ? AabbD{glm::dvec3(0), glm::dvec3(0)} : toDouble(box);
+    const glm::dvec3 ext = b.hi - b.lo;
+    double maxExt = std::max(std::max(ext.x, ext.y), ext.z);
+    if (!(maxExt > 0.0)) maxExt = 1.0; // a single point: any size works
+    for (int a = 0; a < 3; ++a) {
+        // A flat axis borrows the largest extent, so cells stay roughly cubic.
+        const double e = ext[a] > 0.0 ? ext[a] : maxExt;
+        int ex = std::ilogb(e);
+        if (std::ldexp(1.0, ex) < e) ++ex;
+        for (;; ++ex) {
+            const double u = std::ldexp(1.0, ex - bits);
+            const double ou = std::floor(b.lo[a] / u); // exact: division by a power of two
+            if (std::abs(ou) > std::ldexp(1.0, 52 - bits))
+                throw InputError("scene is too far from the origin relative to its size for " + std::to_string(bits) +
+                                 "-bit grid coordinates (axis " + std::to_string(a) + ")");
+            if (ou * u + std::ldexp(1.0, ex) >= b.hi[a]) {
+                g.exp[a] = ex;
+                g.originUnits[a] = int64_t(ou);
+                break;
+            }
+        }
+    }
+    return g;
+}
+
+uint32_t GridSpace::quantize(int a, double x) const
+{
+    const double xs = std::floor(std::ldexp(x, bits - exp[a])); // exact scaling, exact floor
+    const double o = double(originUnits[a]);
+    if (!(xs > o)) return 0; // also NaN
+    const double rel = xs - o; // exact: both are integers below 2^53
+    if (rel >= std::ldexp(1.0, bits)) return uint32_t(maxUnit());
+    return uint32_t(rel);
+}
+
+AabbD GridSpace::worldBox() const
+{
+    AabbD b;
+    for (int a = 0; a < 3; ++a) {
+        b.lo[a] = worldOfUnits(a, 0);
+        b.hi[a] = worldOfUnits(a, int64_t(1) << bits);
+    }
+    return b;
+}
+
+Aabb roundOut(const AabbD& b)
+{
+    Aabb f;
+    for (int a = 0; a < 3; ++a) {
+        float lo = float(b.lo[a]), hi = float(b.hi[a]);
+        if (double(lo) > b.lo[a]) lo = std::nextafter(lo, -std::numeric_limits<float>::infinity());
+        if (double(hi) < b.hi[a]) hi = std::nextafter(hi, std::numeric_limits<float>::infinity());
+        f.lo[a] = lo;
+        f.hi[a] = hi;
+    }
+    return f;
+}
+
+Aabb GridSpace::worldBoxFloat() const { return roundOut(worldBox()); }
+
+AabbD GridSpace::cellBox(const uint32_t lo[3], const uint32_t hi[3], int64_t margin) const
+{
+    AabbD b;
+    for (int a = 0; a < 3; ++a) {
+        b.lo[a] = worldOfUnits(a, (int64_t(lo[a]) << cellShift()) - margin);
+        b.hi[a] = worldOfUnits(a, (int64_t(hi[a] + 1) << cellShift()) + margin);
+    }
+    return b;
+}
+
+} // namespace grug
