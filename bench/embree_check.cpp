@@ -9,7 +9,8 @@
 // is "explained" when both triangles are hit within a relative 1e-4 in t. Everything else
 // is "unexplained" and printed with the brute-force answer beside it.
 //
-// Exit codes: 0 when nothing is unexplained, 1 otherwise, 2 on bad input.
+// Exit codes: 0 when nothing is unexplained, 1 otherwise, 2 on bad input, 70 on an
+// internal failure (Embree refused the scene).
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -6,6 +6,12 @@
 //            [--width W --height H] [--camera NAME]
 //   gen_rays --brute-hits HITS.csv --scene FILE --rays RAYS.csv
 //
+// Kinds: camera = a W x H grid of primary rays from the scene's camera (--camera, else
+// the first, else an automatic frame), sized to about n pixels at 4:3 unless --width and
+// --height are given; random = n rays with origins uniform in the scene box and directions
+// uniform on the sphere; mixed (default) = a camera grid of about n/2, then random rays up
+// to n in all. Defaults: n = 20000, seed = 1, tmin = 0, tmax = inf.
+//
 // Output depends only on the arguments: the generator is its own splitmix64, not
 // std:: distributions, and floats are printed with %.9g (exact float round trip).
 #include <cmath>
@@ -170,8 +176,9 @@ int run(const Options& o)
     } else if (o.kind == "random") {
         rays = randomRays(scene, o.n, rng);
     } else {
+        // The random half fills up to n exactly (the camera grid only approximates n/2).
         rays = cameraRays(scene, o, o.n / 2);
-        const std::vector<grug::Ray> more = randomRays(scene, o.n - o.n / 2, rng);
+        const std::vector<grug::Ray> more = randomRays(scene, o.n > rays.size() ? o.n - rays.size() : 0, rng);
         rays.insert(rays.end(), more.begin(), more.end());
     }
     grug::writeFileAtomic(o.out, raysCsv(rays));

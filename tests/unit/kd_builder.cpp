@@ -575,6 +575,10 @@ TEST(KdBuilder, Deterministic)
     std::reverse(rev.begin(), rev.end());
     KdTree c = buildKdTree(s, rev, toDouble(s.bounds()), p);
     ASSERT_EQ(a.nodes.size(), c.nodes.size());
+    for (size_t i = 0; i < a.nodes.size(); ++i) {
+        ASSERT_EQ(a.nodes[i].word0, c.nodes[i].word0) << i;
+        ASSERT_EQ(a.nodes[i].word1, c.nodes[i].word1) << i;
+    }
     EXPECT_EQ(a.leafIndices, c.leafIndices);
 }
 

@@ -32,7 +32,7 @@ GridSpace GridSpace::fit(const Aabb& box, int log2Cells, int bits)
         for (;; ++ex) {
             const double u = std::ldexp(1.0, ex - bits);
             const double ou = std::floor(b.lo[a] / u); // exact: division by a power of two
-            if (std::abs(ou) > std::ldexp(1.0, 52 - bits))
+            if (std::abs(ou) + std::ldexp(1.0, bits) >= std::ldexp(1.0, 53)) // unit coordinates must stay exact in double
                 throw InputError("scene is too far from the origin relative to its size for " + std::to_string(bits) +
                                  "-bit grid coordinates (axis " + std::to_string(a) + ")");
             if (ou * u + std::ldexp(1.0, ex) >= b.hi[a]) {

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <cstdlib>
 #include <limits>
 
 #include "build/Clip.h"
@@ -23,6 +24,11 @@ namespace {
 // Classification margin relative to the largest coordinate of the build: far above the
 // clip tolerance (1e-12) and rounding (1e-16), far below anything geometric.
 constexpr double kMarginRel = 1e-9;
+
+// Nodes up to this size count candidates by brute force instead of sorting.
+constexpr size_t kTinyNode = 64;
+static size_t gTiny = std::getenv("KD_TINY") ? size_t(std::atoi(std::getenv("KD_TINY"))) : 16;
+static size_t gExact = std::getenv("KD_EXACT") ? size_t(std::atoi(std::getenv("KD_EXACT"))) : 256;
 
 struct Ref {
     AabbD b; // clipTriangleBounds(triangle, box of the node that holds the ref)
@@ -130,7 +136,7 @@ private:
     }
 
     // Turns the references [begin, size()) into a leaf and pops them.
-    void emitLeaf(size_t begin)
+    __attribute__((noinline)) void emitLeaf(size_t begin)
     {
         uint32_t idx = newNode();
         size_t n = m_arena.size() - begin;
@@ -178,7 +184,7 @@ private:
     }
 
     // Splits [begin, end) into above refs at [begin, w) and below refs at [w, size()).
-    size_t partition(size_t begin, int a, double s, const AabbD& below, const AabbD& above)
+    __attribute__((noinline)) size_t partition(size_t begin, int a, double s, const AabbD& below, const AabbD& above)
     {
         const size_t end = m_arena.size();
         size_t w = begin;
@@ -240,8 +246,17 @@ private:
         double pR = (ax.cap + ax.side * (ax.hi - s)) * ax.invMeasure;
         double cost = m_p.traversalCost + m_p.intersectCost * (pL * double(nL) + pR * double(nR));
         if (nL == 0 || nR == 0) cost *= 1.0 - m_p.emptyBonus;
-        if (cost < S.best.cost) S.best = {ax.a, s, cost};
-        if (nL < S.n && nR < S.n && cost < S.progress.cost) S.progress = {ax.a, s, cost};
+        if (better(cost, ax.a, s, S.best)) S.best = {ax.a, s, cost};
+        if (nL < S.n && nR < S.n && better(cost, ax.a, s, S.progress)) S.progress = {ax.a, s, cost};
+    }
+
+    // Total order on candidates (cost, axis, position), so the choice does not depend on the
+    // order candidates are visited in (nor on the order of the prims list).
+    static bool better(double cost, int a, double s, const Split& cur)
+    {
+        if (cost != cur.cost) return cost < cur.cost;
+        if (a != cur.axis) return a < cur.axis;
+        return s < cur.pos;
     }
 
     Split findSplit(const AabbD& box, size_t begin)
@@ -251,11 +266,13 @@ private:
         S.n = end - begin;
         if (!(kdBoxMeasure(box) > 0)) return {}; // a point: nothing to split
 
-        if (S.n > kKdExactThreshold) {
+        if (S.n > gExact) {
             AabbD u;
             for (size_t i = begin; i < end; ++i) u.extend(m_arena[i].b);
             for (int a = 0; a < 3; ++a)
                 if (box.hi[a] > box.lo[a]) binnedAxis(S, axisOf(box, a), begin, u.lo[a], u.hi[a]);
+        } else if (S.n <= gTiny) {
+            exactTiny(S, box, begin);
         } else {
             for (int k = 0; k < 6; ++k) m_ev[k].resize(S.n);
             for (size_t i = 0; i < S.n; ++i) {
@@ -275,9 +292,37 @@ private:
         return {};
     }
 
+    // Exact counts for tiny nodes without sorting: the O(n^2) branch-free counting beats
+    // sorting small random arrays, which is dominated by mispredicted branches.
+    __attribute__((noinline)) void exactTiny(Search& S, const AabbD& box, size_t begin)
+    {
+        const size_t n = S.n;
+        const double gap = 2.0 * m_margin;
+        double lo[kTinyNode], hi[kTinyNode];
+        for (int a = 0; a < 3; ++a) {
+            if (!(box.hi[a] > box.lo[a])) continue;
+            const Axis ax = axisOf(box, a);
+            for (size_t i = 0; i < n; ++i) {
+                lo[i] = m_arena[begin + i].b.lo[a];
+                hi[i] = m_arena[begin + i].b.hi[a];
+            }
+            for (int pass = 0; pass < 2; ++pass)
+                for (size_t i = 0; i < n; ++i) {
+                    double s = pass == 0 ? floatAtOrBelow(lo[i] - gap) : floatAtOrAbove(hi[i] + gap);
+                    if (!(ax.lo < s && s < ax.hi)) continue;
+                    size_t nL = 0, nR = 0;
+                    for (size_t j = 0; j < n; ++j) {
+                        nL += lo[j] <= s;
+                        nR += hi[j] >= s;
+                    }
+                    evaluate(S, ax, s, nL, nR);
+                }
+        }
+    }
+
     // Exact sweep over m_ev[2a] (lo values) and m_ev[2a+1] (hi values):
     // N_L(s) = #(lo <= s), N_R(s) = #(hi >= s) at every event candidate.
-    void exactAxis(Search& S, const Axis& ax)
+    __attribute__((noinline)) void exactAxis(Search& S, const Axis& ax)
     {
         const size_t n = S.n;
         std::vector<double>& los = m_ev[2 * ax.a];
@@ -304,7 +349,7 @@ private:
     // Binned SAH over [L, H], the references' union on this axis. Edge 0 lies just below L
     // and edge kKdBins just above H (empty-space cuts); the inner edges are float-rounded
     // uniform positions. Counts are exact with respect to the rounded edges.
-    void binnedAxis(Search& S, const Axis& ax, size_t begin, double L, double H)
+    __attribute__((noinline)) void binnedAxis(Search& S, const Axis& ax, size_t begin, double L, double H)
     {
         const int a = ax.a;
         const double gap = 2.0 * m_margin;

@@ -1,0 +1,37 @@
+# Declares the golden tests once grugsim, gen_rays and embree_check are all known
+# (see CMakeLists.txt here for why this runs late). Safe to include more than once.
+include_guard(GLOBAL)
+
+set(_golden_src ${CMAKE_CURRENT_LIST_DIR})
+set(_golden_bin ${CMAKE_BINARY_DIR}/tests/golden)
+file(MAKE_DIRECTORY ${_golden_bin})
+
+if(NOT TARGET grugsim)
+  message(STATUS "golden tests: no grugsim target; none declared")
+  return()
+endif()
+
+# The whole program on a tiny procedural scene against committed brute-force hits and
+# curated stats. gen_rays, when built, re-derives the golden hits from the oracle too.
+set(_tiny_args --grugsim $<TARGET_FILE:grugsim> --data ${_golden_src}/data --work ${_golden_bin}/work/tiny)
+if(TARGET gen_rays)
+  list(APPEND _tiny_args --gen-rays $<TARGET_FILE:gen_rays>)
+endif()
+add_test(NAME golden_tiny COMMAND bash ${_golden_src}/golden_tiny.sh ${_tiny_args})
+set_tests_properties(golden_tiny PROPERTIES LABELS "golden" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
+
+# kd-tree hits against Embree on the shared scenes. Skipped (77) when the scenes are
+# absent, failed instead under CI=true.
+if(TARGET gen_rays AND TARGET embree_check AND embree_FOUND)
+  foreach(_scene stanford_bunny cornell_box_spheres sponza_dabrovic conference)
+    add_test(NAME golden_embree_${_scene}
+      COMMAND bash ${_golden_src}/embree_crosscheck.sh
+        --grugsim $<TARGET_FILE:grugsim> --gen-rays $<TARGET_FILE:gen_rays>
+        --embree-check $<TARGET_FILE:embree_check> --scenes-dir ${GRUG_SCENES_DIR}
+        --scene ${_scene}.glb --n 20000 --work ${_golden_bin}/work/embree_${_scene})
+    set_tests_properties(golden_embree_${_scene} PROPERTIES
+      LABELS "golden;scenes" SKIP_RETURN_CODE 77 TIMEOUT 900 WORKING_DIRECTORY ${_golden_bin})
+  endforeach()
+else()
+  message(STATUS "golden tests: gen_rays, embree_check or Embree missing; Embree cross-checks not declared")
+endif()
