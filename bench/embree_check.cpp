@@ -6,8 +6,12 @@
 // with it catches bugs that an oracle built from our own intersection test cannot.
 // Because the triangle tests differ, a ray through a shared edge or overlapping faces can
 // legitimately get a different triangle at (nearly) the same distance; such a disagreement
-// is "explained" when both triangles are hit within a relative 1e-4 in t. Everything else
-// is "unexplained" and printed with the brute-force answer beside it.
+// is "explained" when both triangles are hit within a relative 1e-4 in t (a tie). A hit on
+// one side and a miss on the other is explained only as an edge graze: the triangle that
+// one test hit and the other missed passes within 1e-6 (in exact-ish double barycentrics)
+// of the ray, AND our answer equals the brute-force oracle's, so the kd traversal is not
+// at fault, only the two triangle tests' rounding at an unshared (silhouette) edge.
+// Everything else is "unexplained" and printed with the brute-force answer beside it.
 //
 // Exit codes: 0 when nothing is unexplained, 1 otherwise, 2 on bad input, 70 on an
 // internal failure (Embree refused the scene).
@@ -40,6 +44,7 @@ namespace {
 using grug::InputError;
 
 constexpr float kTieRelTol = 1e-4f;
+constexpr double kGrazeTol = 1e-6; // on barycentrics, which are already scale-free
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 struct Options {
@@ -137,6 +142,24 @@ float ourT(const grug::Scene& s, const grug::Ray& r, int32_t prim)
     return kInf;
 }
 
+// The smallest barycentric of the ray's crossing with the triangle's plane, in double
+// (Moller-Trumbore on the float inputs): negative outside, near 0 at an edge. NaN when
+// the ray is parallel to the plane or the triangle is degenerate.
+double edgeMargin(const grug::Scene& s, const grug::Ray& r, int32_t prim)
+{
+    const auto& tri = s.triangles[size_t(prim)];
+    const glm::dvec3 v0(s.positions[tri[0]]), v1(s.positions[tri[1]]), v2(s.positions[tri[2]]);
+    const glm::dvec3 o(r.o), d(r.d);
+    const glm::dvec3 e1 = v1 - v0, e2 = v2 - v0;
+    const glm::dvec3 p = glm::cross(d, e2);
+    const double det = glm::dot(e1, p);
+    if (det == 0.0) return std::nan("");
+    const glm::dvec3 sv = o - v0;
+    const double u = glm::dot(sv, p) / det;
+    const double v = glm::dot(d, glm::cross(sv, e1)) / det;
+    return std::min({u, v, 1.0 - u - v});
+}
+
 std::string fmt(float x)
 {
     char b[32];
@@ -226,6 +249,7 @@ struct Case {
     size_t ray;
     grug::Hit ours, embree, brute;
     float oursTestOnEmbreePrim;
+    double marginOurs, marginEmbree; // edgeMargin of each side's triangle (NaN: none)
 };
 
 int run(const Options& o)
@@ -248,7 +272,7 @@ int run(const Options& o)
     const auto t1 = std::chrono::steady_clock::now();
 
     uint64_t valid = 0, agree = 0, oursOnly = 0, embreeOnly = 0, primDiff = 0, ties = 0, tiesConfirmed = 0,
-             oursHits = 0, embreeHits = 0;
+             grazes = 0, oursHits = 0, embreeHits = 0;
     std::vector<Case> unexplained;
     uint64_t unexplainedCount = 0;
     for (size_t i = 0; i < rays.size(); ++i) {
@@ -273,14 +297,23 @@ int run(const Options& o)
                 ++ties;
                 if (tieInT(h.t, ourOnE)) ++tiesConfirmed;
             }
-        } else if (h.valid()) {
-            ++oursOnly;
         } else {
-            ++embreeOnly;
+            ++(h.valid() ? oursOnly : embreeOnly);
+            const int32_t lone = h.valid() ? h.prim : e.prim;
+            const double m = edgeMargin(scene, r, lone);
+            // The oracle settles whether the traversal or only the triangle test is involved.
+            if (std::abs(m) <= kGrazeTol && grug::sameHit(grug::bruteForce(scene, r, grug::Query::Closest), h)) {
+                explained = true;
+                ++grazes;
+            }
         }
         if (!explained) {
             ++unexplainedCount;
-            if (unexplained.size() < size_t(o.show)) unexplained.push_back({i, h, e, grug::Hit{}, ourOnE});
+            if (unexplained.size() < size_t(o.show)) {
+                const double nan = std::nan("");
+                unexplained.push_back({i, h, e, grug::Hit{}, ourOnE, h.valid() ? edgeMargin(scene, r, h.prim) : nan,
+                                       e.valid() ? edgeMargin(scene, r, e.prim) : nan});
+            }
         }
     }
     const auto t2 = std::chrono::steady_clock::now();
@@ -297,8 +330,9 @@ int run(const Options& o)
                 "%llu)\n",
                 (unsigned long long)agree, (unsigned long long)primDiff, (unsigned long long)(oursOnly + embreeOnly),
                 (unsigned long long)oursOnly, (unsigned long long)embreeOnly);
-    std::printf("  explained ties %llu (confirmed by our own test %llu), unexplained %llu\n", (unsigned long long)ties,
-                (unsigned long long)tiesConfirmed, (unsigned long long)unexplainedCount);
+    std::printf("  explained: ties %llu (confirmed by our own test %llu), edge grazes %llu; unexplained %llu\n",
+                (unsigned long long)ties, (unsigned long long)tiesConfirmed, (unsigned long long)grazes,
+                (unsigned long long)unexplainedCount);
 
     nlohmann::json cases = nlohmann::json::array();
     for (const auto& c : unexplained) {
@@ -309,12 +343,17 @@ int run(const Options& o)
         std::printf("      ours prim %d t %s | embree prim %d t %s (our test on it: t %s) | brute prim %d t %s\n",
                     c.ours.prim, fmt(c.ours.t).c_str(), c.embree.prim, fmt(c.embree.t).c_str(),
                     fmt(c.oursTestOnEmbreePrim).c_str(), c.brute.prim, fmt(c.brute.t).c_str());
+        std::printf("      min barycentric (double): ours' triangle %.3g, embree's triangle %.3g\n", c.marginOurs,
+                    c.marginEmbree);
         auto tj = [](float t) { return std::isfinite(t) ? nlohmann::json(t) : nlohmann::json(nullptr); };
         cases.push_back({{"ray", c.ray},
                          {"ours", {{"prim", c.ours.prim}, {"t", tj(c.ours.t)}}},
                          {"embree", {{"prim", c.embree.prim}, {"t", tj(c.embree.t)}}},
                          {"our_test_on_embree_prim_t", tj(c.oursTestOnEmbreePrim)},
-                         {"brute", {{"prim", c.brute.prim}, {"t", tj(c.brute.t)}}}});
+                         {"brute", {{"prim", c.brute.prim}, {"t", tj(c.brute.t)}}},
+                         {"min_barycentric_ours", std::isnan(c.marginOurs) ? nlohmann::json(nullptr) : nlohmann::json(c.marginOurs)},
+                         {"min_barycentric_embree",
+                          std::isnan(c.marginEmbree) ? nlohmann::json(nullptr) : nlohmann::json(c.marginEmbree)}});
     }
 
     if (!o.report.empty()) {
@@ -331,6 +370,8 @@ int run(const Options& o)
                                   {"embree_only_hits", embreeOnly},
                                   {"explained_ties", ties},
                                   {"ties_confirmed_by_our_test", tiesConfirmed},
+                                  {"explained_edge_grazes", grazes},
+                                  {"graze_barycentric_tolerance", kGrazeTol},
                                   {"unexplained", unexplainedCount},
                                   {"tie_rel_tolerance", kTieRelTol},
                                   {"unexplained_cases", cases}};

@@ -95,6 +95,10 @@ with open(expected_path) as f:
     expected = json.load(f)[mode]
 bad = 0
 for path, tol in curated:
+    if path not in expected:
+        print("  FAIL %-42s not in %s (new curated value? regenerate)" % (path, expected_path))
+        bad += 1
+        continue
     want = expected[path]["value"]
     got = get(path)
     if tol == "exact":
@@ -124,16 +128,19 @@ rays_run() { # rays_run OUTDIR
 
 if [ "$regen" = 1 ]; then
     mkdir -p "$data"
-    # ~200 mixed rays, then a few hand-made edge cases: a finite tmax that cuts the ray
-    # short, a tmin beyond tmax, a zero direction and a NaN origin (the last three are
-    # invalid and must miss).
+    # ~200 mixed rays, then hand-made edge cases. The ray from (0,1.5,0) first hits a
+    # wall at t = 4 exactly: tmax 3.5 cuts it short, tmax 4 keeps it (closed interval).
+    # (0,0,0) lies on the floor (a hit at t = 0). Then a tmin beyond tmax, a zero
+    # direction and a NaN origin, which are invalid and must miss.
     "$genrays" --scene "$SCENE" --out "$work/rays.csv" --n 200 --seed 1 --kind mixed
     {
         cat "$work/rays.csv"
-        echo "0,0,0,1,0.25,0.125,0,0.5"
-        echo "0,0,0,1,0,0,2,1"
-        echo "0,0,0,0,0,0,0,inf"
-        echo "nan,0,0,1,0,0,0,inf"
+        echo "0,1.5,0,1,0.25,0.125,0,3.5"
+        echo "0,1.5,0,1,0.25,0.125,0,4"
+        echo "0,0,0,1,0.25,0.125,0,inf"
+        echo "0,1.5,0,1,0,0,2,1"
+        echo "0,1.5,0,0,0,0,0,inf"
+        echo "nan,1.5,0,1,0,0,0,inf"
     } > "$data/tiny_rays.csv"
     "$genrays" --brute-hits "$data/tiny_hits_kd.csv" --scene "$SCENE" --rays "$data/tiny_rays.csv"
     rays_run "$work/rays"

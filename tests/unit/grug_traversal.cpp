@@ -166,7 +166,9 @@ TEST(GrugForest, EveryGroupListsEveryTriangleTouchingIt)
             const auto& tri = s.triangles[t];
             const AabbD c = clipTriangleBounds(glm::dvec3(s.positions[tri[0]]), glm::dvec3(s.positions[tri[1]]),
                                                glm::dvec3(s.positions[tri[2]]), box);
-            if (!c.empty()) EXPECT_TRUE(listed.count(t)) << "triangle " << t << " missing from its group";
+            if (!c.empty()) {
+                EXPECT_TRUE(listed.count(t)) << "triangle " << t << " missing from its group";
+            }
         }
     }
 }

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <numeric>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -597,9 +598,13 @@ TEST(KdBuilder, DISABLED_Speed)
 {
     size_t n = 1000000;
     if (const char* e = std::getenv("GRUG_KD_SPEED_TRIS")) n = size_t(std::atoll(e));
-    // Triangles of about the mean spacing, like a tessellated scene.
+    // Triangles of about the mean spacing, like a tessellated scene; or GRUG_KD_SPEED_SCENE=grid
+    // for axis-aligned walls (about n triangles).
     float size = 10.0f / std::cbrt(float(n));
-    Scene s = randomSoup(n, 1234, size, 0);
+    const char* kind = std::getenv("GRUG_KD_SPEED_SCENE");
+    Scene s = kind && std::string(kind) == "grid" ? quadGrid(int(std::cbrt(double(n) / 5.0)))
+                                                  : randomSoup(n, 1234, size, 0);
+    n = s.triangles.size();
     KdBuildParams p;
     KdTree t = buildAll(s, p);
     const KdBuildStats& st = t.stats;

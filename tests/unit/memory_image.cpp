@@ -46,9 +46,10 @@ TEST(MemoryImage, RoundTripIsByteExact)
         const Region reg = Region(r);
         ASSERT_EQ(img.size(reg), back.size(reg)) << regionName(reg);
         EXPECT_EQ(img.base(reg), back.base(reg));
-        if (img.size(reg))
+        if (img.size(reg)) {
             EXPECT_EQ(0, std::memcmp(img.at(reg, img.base(reg), uint32_t(img.size(reg))),
                                      back.at(reg, back.base(reg), uint32_t(back.size(reg))), img.size(reg)));
+        }
     }
     EXPECT_EQ(0, std::memcmp(&img.constants, &back.constants, sizeof(ImageConstants)));
     EXPECT_EQ(img.manifest, back.manifest);

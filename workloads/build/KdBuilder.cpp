@@ -297,8 +297,12 @@ private:
     __attribute__((noinline)) void exactTiny(Search& S, const AabbD& box, size_t begin)
     {
         const size_t n = S.n;
+        const size_t np = (n + 3) & ~size_t(3); // padded with values that never count
         const double gap = 2.0 * m_margin;
-        double lo[kTinyNode], hi[kTinyNode];
+        const double inf = std::numeric_limits<double>::infinity();
+        alignas(32) double lo[kTinyNode], hi[kTinyNode];
+        double cand[2 * kTinyNode], cost[2 * kTinyNode];
+        bool prog[2 * kTinyNode];
         for (int a = 0; a < 3; ++a) {
             if (!(box.hi[a] > box.lo[a])) continue;
             const Axis ax = axisOf(box, a);
@@ -306,17 +310,41 @@ private:
                 lo[i] = m_arena[begin + i].b.lo[a];
                 hi[i] = m_arena[begin + i].b.hi[a];
             }
-            for (int pass = 0; pass < 2; ++pass)
-                for (size_t i = 0; i < n; ++i) {
-                    double s = pass == 0 ? floatAtOrBelow(lo[i] - gap) : floatAtOrAbove(hi[i] + gap);
-                    if (!(ax.lo < s && s < ax.hi)) continue;
-                    size_t nL = 0, nR = 0;
-                    for (size_t j = 0; j < n; ++j) {
-                        nL += lo[j] <= s;
-                        nR += hi[j] >= s;
-                    }
-                    evaluate(S, ax, s, nL, nR);
+            for (size_t i = n; i < np; ++i) {
+                lo[i] = inf;
+                hi[i] = -inf;
+            }
+            size_t m = 0;
+            for (size_t i = 0; i < n; ++i) {
+                double s0 = floatAtOrBelow(lo[i] - gap);
+                cand[m] = s0;
+                m += (ax.lo < s0) & (s0 < ax.hi);
+                double s1 = floatAtOrAbove(hi[i] + gap);
+                cand[m] = s1;
+                m += (ax.lo < s1) & (s1 < ax.hi);
+            }
+            // Costs of all candidates first (straight-line code), then one pass picks the best.
+            const double kT = m_p.traversalCost, kI = m_p.intersectCost * ax.invMeasure;
+            const double bonus = 1.0 - m_p.emptyBonus;
+            for (size_t k = 0; k < m; ++k) {
+                const double s = cand[k];
+                uint32_t nL = 0, nR = 0;
+                for (size_t j = 0; j < np; j += 4) {
+                    nL += uint32_t(lo[j] <= s) + uint32_t(lo[j + 1] <= s) + uint32_t(lo[j + 2] <= s) +
+                          uint32_t(lo[j + 3] <= s);
+                    nR += uint32_t(hi[j] >= s) + uint32_t(hi[j + 1] >= s) + uint32_t(hi[j + 2] >= s) +
+                          uint32_t(hi[j + 3] >= s);
                 }
+                double aL = ax.cap + ax.side * (s - ax.lo);
+                double aR = ax.cap + ax.side * (ax.hi - s);
+                double c = kT + kI * (aL * double(nL) + aR * double(nR));
+                cost[k] = (nL == 0 || nR == 0) ? c * bonus : c;
+                prog[k] = nL < n && nR < n;
+            }
+            for (size_t k = 0; k < m; ++k) {
+                if (better(cost[k], a, cand[k], S.best)) S.best = {a, cand[k], cost[k]};
+                if (prog[k] && better(cost[k], a, cand[k], S.progress)) S.progress = {a, cand[k], cost[k]};
+            }
         }
     }
 

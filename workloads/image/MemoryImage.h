@@ -47,6 +47,7 @@ struct ImageConstants {
     int32_t gridBits = 0;
     int32_t gridExp[3] = {0, 0, 0};
     uint32_t marginUnits = 0;
+    uint32_t pad0 = 0; // explicit: padding bytes would make images nondeterministic
     int64_t gridOriginUnits[3] = {0, 0, 0};
     uint32_t grugRecords = 0;
     uint32_t reserved = 0;
@@ -68,6 +69,10 @@ struct ImageConstants {
         return {{sceneLo[0], sceneLo[1], sceneLo[2]}, {sceneHi[0], sceneHi[1], sceneHi[2]}};
     }
 };
+
+// Stored raw, so it must have no implicit padding.
+static_assert(sizeof(ImageConstants) == 6 * 4 + 3 * 4 + 2 * 4 + 3 * 4 + 2 * 4 + 3 * 8 + 2 * 4,
+              "ImageConstants has implicit padding");
 
 class MemoryImage {
 public:
