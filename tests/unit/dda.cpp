@@ -173,3 +173,46 @@ TEST(Dda, FullDiagonalOf512GridTakesAtMost3x512Steps)
     EXPECT_LE(e.steps, 3u * 512u);
     EXPECT_GE(e.steps, 511u);
 }
+
+TEST(Dda, ClosedFormExitEqualsStepping)
+{
+    test::Rng r(21);
+    for (int k : {0, 1, 3, 6, 9}) {
+        const GridSpace g = GridSpace::fit(Aabb{{-2, 0, 1}, {3, 1, 9}}, k, 24);
+        for (int i = 0; i < 3000; ++i) {
+            uint32_t q[3], lo[3], hi[3];
+            float d[3];
+            for (int a = 0; a < 3; ++a) {
+                q[a] = uint32_t(r.next() & g.maxUnit());
+                // Some rays exactly on cell boundaries and some axis-aligned.
+                if (r.below(4) == 0) q[a] &= ~uint32_t(g.unitsPerCell() - 1);
+                d[a] = r.below(5) == 0 ? 0.0f : r.range(-1, 1);
+                if (r.below(8) == 0) d[a] = d[(a + 1) % 3]; // exact diagonals
+            }
+            IntegerDda a, b;
+            a.init(g, q, d);
+            b.init(g, q, d);
+            for (int ax = 0; ax < 3; ++ax) {
+                const uint32_t c = a.cell()[ax];
+                lo[ax] = c - std::min<uint32_t>(c, r.below(4));
+                hi[ax] = std::min(g.cellsPerAxis() - 1, c + r.below(4));
+            }
+            for (int hop = 0; hop < 4; ++hop) {
+                const DdaExit ea = a.runToExit(lo, hi);
+                const DdaExit eb = b.runToExitStepwise(lo, hi);
+                ASSERT_EQ(ea.steps, eb.steps);
+                ASSERT_EQ(ea.leftGrid, eb.leftGrid);
+                if (ea.leftGrid) break;
+                ASSERT_EQ(ea.axis, eb.axis);
+                ASSERT_EQ(ea.plane, eb.plane);
+                for (int ax = 0; ax < 3; ++ax) ASSERT_EQ(ea.cell[ax], eb.cell[ax]);
+                // Next group: a box around the new cell.
+                for (int ax = 0; ax < 3; ++ax) {
+                    const uint32_t c = ea.cell[ax];
+                    lo[ax] = c - std::min<uint32_t>(c, r.below(3));
+                    hi[ax] = std::min(g.cellsPerAxis() - 1, c + r.below(3));
+                }
+            }
+        }
+    }
+}

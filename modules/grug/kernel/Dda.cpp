@@ -61,6 +61,50 @@ int IntegerDda::step()
 DdaExit IntegerDda::runToExit(const uint32_t lo[3], const uint32_t hi[3])
 {
     DdaExit e;
+    if (m_stuck) {
+        e.leftGrid = true;
+        return e;
+    }
+    // Crossings needed to leave the group along each axis, and the parameter of the last one.
+    uint64_t k[3] = {0, 0, 0};
+    int exitAxis = -1;
+    DdaWord exitT = 0;
+    for (int a = 0; a < 3; ++a) {
+        if (m_dir[a] == 0) continue;
+        k[a] = m_dir[a] > 0 ? uint64_t(hi[a]) - m_cell[a] + 1 : uint64_t(m_cell[a]) - lo[a] + 1;
+        const DdaWord t = m_tmax[a] + DdaWord(k[a] - 1) * m_delta[a];
+        if (exitAxis < 0 || t < exitT) { // ties: the lower axis steps first, so it exits first
+            exitAxis = a;
+            exitT = t;
+        }
+    }
+    uint64_t steps = k[exitAxis];
+    for (int b = 0; b < 3; ++b) {
+        if (b == exitAxis || m_dir[b] == 0) continue;
+        // Crossings of b that come before the exit: parameter < exitT, or == exitT when b < exitAxis.
+        uint64_t n = 0;
+        if (m_tmax[b] < exitT || (m_tmax[b] == exitT && b < exitAxis)) {
+            const DdaWord span = exitT - m_tmax[b];
+            n = uint64_t(b < exitAxis ? span / m_delta[b] + 1 : (span - 1) / m_delta[b] + 1);
+        }
+        m_cell[b] = uint32_t(int64_t(m_cell[b]) + m_dir[b] * int64_t(n));
+        m_tmax[b] += DdaWord(n) * m_delta[b];
+        steps += n;
+    }
+    const uint32_t from = uint32_t(int64_t(m_cell[exitAxis]) + m_dir[exitAxis] * int64_t(k[exitAxis] - 1));
+    m_cell[exitAxis] = uint32_t(int64_t(m_cell[exitAxis]) + m_dir[exitAxis] * int64_t(k[exitAxis]));
+    m_tmax[exitAxis] += DdaWord(k[exitAxis]) * m_delta[exitAxis];
+    e.steps = uint32_t(steps);
+    e.axis = exitAxis;
+    e.plane = m_dir[exitAxis] > 0 ? int64_t(from) + 1 : int64_t(from);
+    e.leftGrid = m_cell[exitAxis] >= m_cells;
+    for (int b = 0; b < 3; ++b) e.cell[b] = m_cell[b];
+    return e;
+}
+
+DdaExit IntegerDda::runToExitStepwise(const uint32_t lo[3], const uint32_t hi[3])
+{
+    DdaExit e;
     for (;;) {
         const uint32_t from[3] = {m_cell[0], m_cell[1], m_cell[2]};
         const int a = step();

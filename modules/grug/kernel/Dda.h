@@ -35,8 +35,13 @@ public:
     // exactly on a cell boundary while moving in -axis begins in the lower cell.
     void init(const GridSpace& g, const uint32_t q[3], const float d[3]);
     const uint32_t* cell() const { return m_cell; }
-    // Steps until the current cell leaves [lo, hi] (inclusive cell bounds).
+    // Steps until the current cell leaves [lo, hi] (inclusive cell bounds). Computed in
+    // closed form (the exit axis is the one whose last crossing inside the group comes
+    // first; the other axes' crossings before it are counted by division), with the
+    // same result, steps and final state as stepping one cell at a time.
     DdaExit runToExit(const uint32_t lo[3], const uint32_t hi[3]);
+    // The same walk, one step at a time: the reference for runToExit.
+    DdaExit runToExitStepwise(const uint32_t lo[3], const uint32_t hi[3]);
     // One step; returns the axis stepped, or -1 when the direction is all zero after quantisation.
     int step();
     bool stuck() const { return m_stuck; }
