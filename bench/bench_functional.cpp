@@ -89,7 +89,7 @@ Workload& traceWorkload(const std::string& spec)
         w.image = std::make_unique<grug::MemoryImage>(grug::buildImage(w.scene, grug::ImageBuildParams{}));
         int width, height;
         rayResolution(width, height);
-        w.rays = grug::primaryRays(grug::chooseCamera(w.scene, ""), width, height);
+        w.rays = grug::primaryRays(grug::chooseCamera(w.scene, "", float(width) / float(height)), width, height);
     }
     return w;
 }
@@ -118,7 +118,8 @@ void bmFunctional(benchmark::State& state, const std::string& spec)
     uint64_t nHits = 0, travReads = 0;
     for (auto _ : state) {
         const auto t0 = Clock::now();
-        const grug::SchemeStats st = grug::runFunctional(*w.image, grug::Scheme::Kd, w.rays, grug::Query::Closest, &hits);
+        const grug::SchemeStats st =
+            grug::runFunctional(*w.image, grug::Scheme::Kd, w.rays, grug::Query::Closest, &hits);
         seconds += std::chrono::duration<double>(Clock::now() - t0).count();
         nHits = st.hits;
         travReads = st.traversalReads();
@@ -223,7 +224,8 @@ int main(int argc, char** argv)
         std::string label, spec;
         bool trace; // also benchmark tracing (camera rays) on it
     };
-    std::vector<Entry> entries = {{"room_100k", "proc:room:100000:1", false}, {"room_1M", "proc:room:1000000:1", false}};
+    std::vector<Entry> entries = {{"room_100k", "proc:room:100000:1", false},
+                                  {"room_1M", "proc:room:1000000:1", false}};
     const std::string dir = scenesDir();
     for (const char* stem : {"stanford_bunny", "conference"}) {
         const std::string path = dir + "/" + stem + ".glb";

@@ -11,7 +11,10 @@
 // one test hit and the other missed passes within 1e-6 (in exact-ish double barycentrics)
 // of the ray, AND our answer equals the brute-force oracle's, so the kd traversal is not
 // at fault, only the two triangle tests' rounding at an unshared (silhouette) edge.
-// Everything else is "unexplained" and printed with the brute-force answer beside it.
+// Every disagreement is also checked against the brute-force oracle (our own test over
+// all triangles): a tie or graze excuses the triangle tests, never a traversal that
+// differs from the oracle. Everything else is "unexplained" and printed with the
+// brute-force answer beside it.
 //
 // Exit codes: 0 when nothing is unexplained, 1 otherwise, 2 on bad input, 70 on an
 // internal failure (Embree refused the scene).
@@ -80,7 +83,8 @@ Options parseArgs(int argc, char** argv)
             o.show = int(n);
         } else throw InputError("unknown flag '" + a + "'");
     }
-    if (o.scene.empty() || o.rays.empty() || o.hits.empty()) throw InputError("--scene, --rays and --hits are required");
+    if (o.scene.empty() || o.rays.empty() || o.hits.empty())
+        throw InputError("--scene, --rays and --hits are required");
     return o;
 }
 
@@ -272,7 +276,7 @@ int run(const Options& o)
     const auto t1 = std::chrono::steady_clock::now();
 
     uint64_t valid = 0, agree = 0, oursOnly = 0, embreeOnly = 0, primDiff = 0, ties = 0, tiesConfirmed = 0,
-             grazes = 0, oursHits = 0, embreeHits = 0;
+             grazes = 0, oursNotOracle = 0, oursHits = 0, embreeHits = 0;
     std::vector<Case> unexplained;
     uint64_t unexplainedCount = 0;
     for (size_t i = 0; i < rays.size(); ++i) {
@@ -286,13 +290,19 @@ int run(const Options& o)
             ++agree;
             continue;
         }
+        // Disagreements are rare, so each one also gets the brute-force oracle (a full scan):
+        // a tie or graze only excuses the triangle tests, never a traversal that strays from
+        // our own oracle.
+        const grug::Hit brute = grug::bruteForce(scene, r, grug::Query::Closest);
+        const bool oursIsOracle = grug::sameHit(brute, h);
+        if (!oursIsOracle) ++oursNotOracle;
         bool explained = false;
         const float ourOnE = e.valid() ? ourT(scene, r, e.prim) : kInf;
         if (h.valid() && e.valid()) {
             ++primDiff;
             // Embree's t for its triangle, or our own test's t for that triangle: either
             // within the tolerance of our t means the two triangles tie at this ray.
-            if (tieInT(h.t, e.t) || tieInT(h.t, ourOnE)) {
+            if (oursIsOracle && (tieInT(h.t, e.t) || tieInT(h.t, ourOnE))) {
                 explained = true;
                 ++ties;
                 if (tieInT(h.t, ourOnE)) ++tiesConfirmed;
@@ -300,9 +310,7 @@ int run(const Options& o)
         } else {
             ++(h.valid() ? oursOnly : embreeOnly);
             const int32_t lone = h.valid() ? h.prim : e.prim;
-            const double m = edgeMargin(scene, r, lone);
-            // The oracle settles whether the traversal or only the triangle test is involved.
-            if (std::abs(m) <= kGrazeTol && grug::sameHit(grug::bruteForce(scene, r, grug::Query::Closest), h)) {
+            if (oursIsOracle && std::abs(edgeMargin(scene, r, lone)) <= kGrazeTol) {
                 explained = true;
                 ++grazes;
             }
@@ -311,14 +319,12 @@ int run(const Options& o)
             ++unexplainedCount;
             if (unexplained.size() < size_t(o.show)) {
                 const double nan = std::nan("");
-                unexplained.push_back({i, h, e, grug::Hit{}, ourOnE, h.valid() ? edgeMargin(scene, r, h.prim) : nan,
+                unexplained.push_back({i, h, e, brute, ourOnE, h.valid() ? edgeMargin(scene, r, h.prim) : nan,
                                        e.valid() ? edgeMargin(scene, r, e.prim) : nan});
             }
         }
     }
     const auto t2 = std::chrono::steady_clock::now();
-    // The oracle only for the printed cases: it costs a full scene scan per ray.
-    for (auto& c : unexplained) c.brute = grug::bruteForce(scene, rays[c.ray], grug::Query::Closest);
 
     const double buildS = std::chrono::duration<double>(t1 - t0).count();
     const double traceS = std::chrono::duration<double>(t2 - t1).count();
@@ -333,6 +339,8 @@ int run(const Options& o)
     std::printf("  explained: ties %llu (confirmed by our own test %llu), edge grazes %llu; unexplained %llu\n",
                 (unsigned long long)ties, (unsigned long long)tiesConfirmed, (unsigned long long)grazes,
                 (unsigned long long)unexplainedCount);
+    std::printf("  of the disagreements, ours differs from the brute-force oracle on %llu\n",
+                (unsigned long long)oursNotOracle);
 
     nlohmann::json cases = nlohmann::json::array();
     for (const auto& c : unexplained) {
@@ -345,15 +353,16 @@ int run(const Options& o)
                     fmt(c.oursTestOnEmbreePrim).c_str(), c.brute.prim, fmt(c.brute.t).c_str());
         std::printf("      min barycentric (double): ours' triangle %.3g, embree's triangle %.3g\n", c.marginOurs,
                     c.marginEmbree);
+        // JSON has no inf or NaN: null stands for "no hit" / "no value".
         auto tj = [](float t) { return std::isfinite(t) ? nlohmann::json(t) : nlohmann::json(nullptr); };
+        auto mj = [](double m) { return std::isnan(m) ? nlohmann::json(nullptr) : nlohmann::json(m); };
         cases.push_back({{"ray", c.ray},
                          {"ours", {{"prim", c.ours.prim}, {"t", tj(c.ours.t)}}},
                          {"embree", {{"prim", c.embree.prim}, {"t", tj(c.embree.t)}}},
                          {"our_test_on_embree_prim_t", tj(c.oursTestOnEmbreePrim)},
                          {"brute", {{"prim", c.brute.prim}, {"t", tj(c.brute.t)}}},
-                         {"min_barycentric_ours", std::isnan(c.marginOurs) ? nlohmann::json(nullptr) : nlohmann::json(c.marginOurs)},
-                         {"min_barycentric_embree",
-                          std::isnan(c.marginEmbree) ? nlohmann::json(nullptr) : nlohmann::json(c.marginEmbree)}});
+                         {"min_barycentric_ours", mj(c.marginOurs)},
+                         {"min_barycentric_embree", mj(c.marginEmbree)}});
     }
 
     if (!o.report.empty()) {
@@ -371,6 +380,7 @@ int run(const Options& o)
                                   {"explained_ties", ties},
                                   {"ties_confirmed_by_our_test", tiesConfirmed},
                                   {"explained_edge_grazes", grazes},
+                                  {"disagreements_where_ours_differs_from_oracle", oursNotOracle},
                                   {"graze_barycentric_tolerance", kGrazeTol},
                                   {"unexplained", unexplainedCount},
                                   {"tie_rel_tolerance", kTieRelTol},

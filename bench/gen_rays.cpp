@@ -7,7 +7,7 @@
 //   gen_rays --brute-hits HITS.csv --scene FILE --rays RAYS.csv
 //
 // Kinds: camera = a W x H grid of primary rays from the scene's camera (--camera, else
-// the first, else an automatic frame), sized to about n pixels at 4:3 unless --width and
+// the first, else an automatic frame fitted to the W:H aspect, as grugsim does), sized to about n pixels at 4:3 unless --width and
 // --height are given; random = n rays with origins uniform in the scene box and directions
 // uniform on the sphere; mixed (default) = a camera grid of about n/2, then random rays up
 // to n in all. Defaults: n = 20000, seed = 1, tmin = 0, tmax = inf.
@@ -61,7 +61,8 @@ uint64_t parseUnsigned(const std::string& flag, const std::string& s)
 {
     char* end = nullptr;
     const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
-    if (s.empty() || *end != '\0' || s[0] == '-') throw InputError(flag + ": '" + s + "' is not a non-negative integer");
+    if (s.empty() || *end != '\0' || s[0] == '-')
+        throw InputError(flag + ": '" + s + "' is not a non-negative integer");
     return v;
 }
 
@@ -118,7 +119,7 @@ std::vector<grug::Ray> cameraRays(const grug::Scene& scene, const Options& o, ui
         h = std::max(1, int(std::lround(std::sqrt(double(count) * 3.0 / 4.0))));
         w = std::max(1, int(std::lround(double(count) / double(h))));
     }
-    return grug::primaryRays(grug::chooseCamera(scene, o.camera), w, h);
+    return grug::primaryRays(grug::chooseCamera(scene, o.camera, float(w) / float(h)), w, h);
 }
 
 // Origins uniform in the scene box, directions uniform on the sphere (Archimedes:

@@ -69,6 +69,32 @@ nlohmann::json schemeTimingJson(const SchemeStats& st)
             {"rays_per_wall_second", st.wallSeconds > 0 ? double(st.rays) / st.wallSeconds : 0.0}};
 }
 
+nlohmann::json figure5Json(const MemoryImage& img)
+{
+    const double mb = 1.0 / double(1 << 20);
+    const double kd = double(img.size(Region::KdNodes) + img.size(Region::KdLeafLists)) * mb;
+    const double tree = double(img.size(Region::GrugNodes) + img.size(Region::GrugLeafLists)) * mb;
+    const double boundary = double(img.size(Region::GrugRecords)) * mb;
+    const double table = double(img.size(Region::HashTable)) * mb;
+    return {{"kd_tree_mb", kd},     {"grug_tree_mb", tree},          {"boundary_mb", boundary},
+            {"hash_table_mb", table}, {"grug_total_mb", tree + boundary + table},
+            {"triangles_mb", double(img.size(Region::Triangles)) * mb}};
+}
+
+std::string figure5Table(const std::string& scene, uint64_t triangles, const nlohmann::json& f5)
+{
+    char buf[512];
+    std::ostringstream os;
+    std::snprintf(buf, sizeof buf, "  %-28s %10s %10s %10s %10s %12s %10s\n", "memory (MB, Fig. 5 form)", "polygons",
+                  "kd-tree", "GrUG tree", "boundary", "hash table", "total");
+    os << buf;
+    std::snprintf(buf, sizeof buf, "  %-28s %10llu %10.2f %10.2f %10.2f %12.2f %10.2f\n", scene.substr(0, 28).c_str(),
+                  (unsigned long long)triangles, f5["kd_tree_mb"].get<double>(), f5["grug_tree_mb"].get<double>(),
+                  f5["boundary_mb"].get<double>(), f5["hash_table_mb"].get<double>(), f5["grug_total_mb"].get<double>());
+    os << buf;
+    return os.str();
+}
+
 std::string summaryTable(const nlohmann::json& j, const std::vector<SchemeStats>& schemes)
 {
     std::ostringstream os;
@@ -95,6 +121,8 @@ std::string summaryTable(const nlohmann::json& j, const std::vector<SchemeStats>
     }
     if (schemes.size() > 1)
         os << "  hits agree across schemes: " << (j["hits_agree"].get<bool>() ? "yes" : "NO") << "\n";
+    os << figure5Table(j["scene"]["name"].get<std::string>(), j["scene"]["triangles"].get<uint64_t>(),
+                       j["memory_mb"]);
     return os.str();
 }
 

@@ -20,6 +20,12 @@ Distribution distribution(const std::vector<uint32_t>& v);
 nlohmann::json schemeStatsJson(const SchemeStats& st);
 // Wall-clock figures, which go to timing.json.
 nlohmann::json schemeTimingJson(const SchemeStats& st);
+// Region sizes in the form of the paper's Figure 5 (MB = 2^20 bytes, as the paper's
+// 512 MB table for 512^3 cells implies): kd-tree (nodes + leaf lists), GrUG tree
+// (nodes + leaf lists), boundary (group records), hash table, and the GrUG total.
+nlohmann::json figure5Json(const MemoryImage& img);
+std::string figure5Table(const std::string& scene, uint64_t triangles, const nlohmann::json& f5);
+
 std::string summaryTable(const nlohmann::json& stats, const std::vector<SchemeStats>& schemes);
 
 } // namespace grug

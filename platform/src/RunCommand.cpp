@@ -126,7 +126,7 @@ int runCommand(const RunOptions& opt)
     Camera cam;
     const bool cameraRays = opt.raysFile.empty();
     if (cameraRays) {
-        cam = chooseCamera(scene, opt.camera);
+        cam = chooseCamera(scene, opt.camera, float(opt.width) / float(opt.height));
         rays = primaryRays(cam, opt.width, opt.height);
     } else {
         rays = readRaysCsv(opt.raysFile);
@@ -170,6 +170,7 @@ int runCommand(const RunOptions& opt)
                   {"warnings", scene.warnings}};
     j["image"] = img.image.describe();
     j["image"]["cache_key"] = img.key;
+    j["memory_mb"] = figure5Json(img.image);
     nlohmann::json timing;
     timing["image"] = {{"from_cache", img.fromCache}, {"seconds", img.buildSeconds}};
     j["workload"] = {{"kind", cameraRays ? "camera" : "file"},

@@ -583,6 +583,25 @@ TEST(KdBuilder, Deterministic)
     EXPECT_EQ(a.leafIndices, c.leafIndices);
 }
 
+TEST(KdBuilder, ThreadCountDoesNotChangeTheTree)
+{
+    // Large enough that subtrees are built as parallel tasks and spliced.
+    Scene s = randomSoup(40000, 77, 0.15f, 0);
+    KdBuildParams one;
+    one.threads = 1;
+    KdBuildParams four;
+    four.threads = 4;
+    KdTree a = buildAll(s, one);
+    KdTree b = buildAll(s, four);
+    ASSERT_EQ(a.nodes.size(), b.nodes.size());
+    for (size_t i = 0; i < a.nodes.size(); ++i) {
+        ASSERT_EQ(a.nodes[i].word0, b.nodes[i].word0) << i;
+        ASSERT_EQ(a.nodes[i].word1, b.nodes[i].word1) << i;
+    }
+    EXPECT_EQ(a.leafIndices, b.leafIndices);
+    checkTree(s, allPrims(s), toDouble(s.bounds()), b, four);
+}
+
 TEST(KdBuilder, InvalidPrimsAreRejected)
 {
     Scene s = randomSoup(10, 1);
@@ -606,6 +625,7 @@ TEST(KdBuilder, DISABLED_Speed)
                                                   : randomSoup(n, 1234, size, 0);
     n = s.triangles.size();
     KdBuildParams p;
+    if (const char* e = std::getenv("GRUG_KD_THREADS")) p.threads = std::atoi(e);
     KdTree t = buildAll(s, p);
     const KdBuildStats& st = t.stats;
     std::printf("kd build: %zu tris in %.3f s: %llu nodes, %llu leaves (%llu empty), %llu refs "

@@ -8,13 +8,15 @@
 // Defaults K_T = 15, K_I = 20, emptyBonus = 0.2. When a box has zero surface area (all
 // geometry on a line) its length is used as the measure instead (kdBoxMeasure).
 //
-// Split search (O(N log N) overall):
+// Split search (O(N log N) overall: O(n) per node for binning, and the exact search is only
+// used on nodes of bounded size):
 //   * nodes with more than kKdExactThreshold (256) references: binned SAH, kKdBins (64)
 //     bins per axis over the union of the references' clipped bounds, plus the two planes
-//     just outside that union (they cut off empty space);
-//   * smaller nodes: exact sweep. Per axis the clipped lo and hi values are sorted and every
-//     candidate is evaluated with two monotone pointers. Candidates are "just below" each
-//     reference's lo and "just above" each hi, i.e. W-H's event planes.
+//     just outside that union (they cut off empty space); one pass bins all three axes;
+//   * smaller nodes: exact SAH over every event candidate, "just below" each reference's
+//     clipped lo and "just above" each hi (W-H's event planes). From 33 references the lo
+//     and hi values are sorted per axis and swept with two monotone pointers; up to 32 the
+//     counts are taken by brute force, which is faster than sorting tiny arrays.
 // Every candidate is a float (the traversal decodes splits as float) that lies strictly
 // inside the node's open interval on its axis; candidates that do not are rejected. "Just
 // below x" is the largest float <= x - 2m, where m = 1e-9 * (largest |coordinate| in the
@@ -36,10 +38,14 @@
 // above that size splits anyway at its cheapest candidate that sends fewer than N references
 // to each side (if one exists).
 //
+// Threads: in builds of at least 16384 references, subtrees of at most max(N/64, 4096)
+// references are built as parallel tasks and spliced back in preorder; the nodes and leaf lists are bit-identical
+// to a single-threaded build.
+//
 // Invariant (tested): for every leaf, every triangle whose clipTriangleBounds against the
 // leaf's closed box is non-empty is in the leaf's list; and every listed triangle touches the
 // box (up to the clip tolerance). Leaf lists are in ascending triangle index. The build is
-// single-threaded and deterministic. Leaf depth never exceeds kMaxKdDepth, so the 64-entry
+// deterministic, and independent of the order of the prims list. Leaf depth never exceeds kMaxKdDepth, so the 64-entry
 // traversal stack cannot overflow.
 #pragma once
 
@@ -59,6 +65,7 @@ struct KdBuildParams {
     double emptyBonus = 0.2;     // cost factor (1 - emptyBonus) when one side is empty
     int maxDepth = 0;            // 0: auto = min(round(8 + 1.3 log2 N), kMaxKdDepth)
     uint32_t maxLeafPrims = 0;   // 0: leaves are decided by SAH alone; >0 also forces a split attempt above this
+    int threads = 0;             // subtree build threads; 0: hardware concurrency. The output does not depend on it
 };
 constexpr int kMaxKdDepth = 60; // the traversal stack has 64 entries; this makes overflow impossible
 constexpr uint32_t kKdExactThreshold = 256; // nodes up to this many references use the exact sweep

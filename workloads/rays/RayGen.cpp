@@ -11,7 +11,7 @@
 
 namespace grug {
 
-Camera autoFrame(const Aabb& bounds)
+Camera autoFrame(const Aabb& bounds, float aspect)
 {
     Camera c;
     c.name = "auto";
@@ -19,19 +19,28 @@ Camera autoFrame(const Aabb& bounds)
     const glm::vec3 lo = bounds.empty() ? glm::vec3(-1) : bounds.lo;
     const glm::vec3 hi = bounds.empty() ? glm::vec3(1) : bounds.hi;
     const glm::vec3 centre = 0.5f * (lo + hi);
-    float radius = 0.5f * glm::length(hi - lo);
-    if (!(radius > 0.0f)) radius = 1.0f;
-    // A three-quarter view from the +z side, slightly above.
     const glm::vec3 from = glm::normalize(glm::vec3(0.55f, 0.45f, 1.0f));
-    c.eye = centre + from * (radius / std::sin(0.5f * c.yfov)) * 1.05f;
-    c.forward = glm::normalize(centre - c.eye);
+    c.forward = -from;
     c.up = glm::normalize(glm::vec3(0, 1, 0) - c.forward * glm::dot(c.forward, glm::vec3(0, 1, 0)));
+    const glm::vec3 right = glm::normalize(glm::cross(c.forward, c.up));
+    const float th = std::tan(0.5f * c.yfov);
+    const float tw = th * (aspect > 0.0f ? aspect : 1.0f);
+    float dist = 0.0f;
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 p((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
+        const glm::vec3 v = p - centre;
+        const float z = glm::dot(v, c.forward);
+        dist = std::max(dist, std::abs(glm::dot(v, c.up)) / th - z);
+        dist = std::max(dist, std::abs(glm::dot(v, right)) / tw - z);
+    }
+    if (!(dist > 0.0f)) dist = 1.0f;
+    c.eye = centre - c.forward * (dist * 1.02f);
     return c;
 }
 
-Camera chooseCamera(const Scene& scene, const std::string& name)
+Camera chooseCamera(const Scene& scene, const std::string& name, float aspect)
 {
-    if (name.empty()) return scene.cameras.empty() ? autoFrame(scene.bounds()) : scene.cameras.front();
+    if (name.empty()) return scene.cameras.empty() ? autoFrame(scene.bounds(), aspect) : scene.cameras.front();
     for (const auto& c : scene.cameras)
         if (c.name == name) return c;
     std::string known;

@@ -11,8 +11,10 @@ namespace grug {
 
 // The scene's camera by name (empty: the first one), or an automatic frame of the
 // scene bounds when the scene has none. Throws InputError for an unknown name.
-Camera chooseCamera(const Scene& scene, const std::string& name);
-Camera autoFrame(const Aabb& bounds);
+Camera chooseCamera(const Scene& scene, const std::string& name, float aspect = 1.0f);
+// A three-quarter view from +z, slightly above, just close enough that all eight box
+// corners fit the frame at the given aspect ratio.
+Camera autoFrame(const Aabb& bounds, float aspect);
 
 // One ray per pixel through the pixel centre, row-major, y = 0 is the top row.
 std::vector<Ray> primaryRays(const Camera& cam, int width, int height);
