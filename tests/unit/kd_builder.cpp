@@ -159,7 +159,7 @@ double sceneScale(const Scene& s, const AabbD& root)
 }
 
 // Checks structure, depth bound, float-exact splits, the two leaf containment directions and
-// stats consistency. Returns the number of leaves for further expectations.
+// stats consistency.
 void checkTree(const Scene& s, const std::vector<uint32_t>& prims, const AabbD& root,
                const KdTree& tree, const KdBuildParams& p)
 {
@@ -203,16 +203,31 @@ void checkTree(const Scene& s, const std::vector<uint32_t>& prims, const AabbD& 
             triVerts(s, t, v);
             if (clipTriangleBounds(v[0], v[1], v[2], grow(box, 1e-7 * scale)).empty()) ++spurious;
         }
-        // clip non-empty => in list
-        const AabbD filter = grow(box, 1e-6 * scale);
-        for (uint32_t t : prims) {
-            if (!tb[t].overlaps(filter)) continue;
-            dvec3 v[3];
-            triVerts(s, t, v);
-            if (clipTriangleBounds(v[0], v[1], v[2], box).empty()) continue;
-            if (!std::binary_search(list.begin(), list.end(), t)) ++lost;
-        }
     });
+    // clip non-empty => in list: walk each prim down every node whose box meets its bounds.
+    for (uint32_t t : prims) {
+        dvec3 v[3];
+        triVerts(s, t, v);
+        const AabbD filter = grow(tb[t], 1e-6 * scale);
+        std::vector<std::pair<uint32_t, AabbD>> stack{{0u, tree.box}};
+        while (!stack.empty()) {
+            auto [index, box] = stack.back();
+            stack.pop_back();
+            if (!box.overlaps(filter)) continue;
+            const KdNode& n = tree.nodes[index];
+            if (n.isLeaf()) {
+                if (clipTriangleBounds(v[0], v[1], v[2], box).empty()) continue;
+                std::vector<uint32_t> list = kdLeafPrims(tree, n);
+                if (!std::binary_search(list.begin(), list.end(), t)) ++lost;
+                continue;
+            }
+            AabbD below = box, above = box;
+            below.hi[n.axis()] = double(n.split());
+            above.lo[n.axis()] = double(n.split());
+            stack.push_back({n.aboveChild(), above});
+            stack.push_back({index + 1, below});
+        }
+    }
     EXPECT_EQ(lost, 0u) << "triangles missing from leaves they overlap";
     EXPECT_EQ(spurious, 0u) << "triangles listed in leaves they do not touch";
     EXPECT_EQ(badSplits, 0u) << "splits not strictly inside their node's interval";

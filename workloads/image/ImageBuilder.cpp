@@ -4,10 +4,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <numeric>
 #include <sstream>
 
 #include "geometry/Hash.h"
+
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -164,6 +167,15 @@ CacheResult buildOrLoadImage(const Scene& scene, const ImageBuildParams& p, cons
             fs::create_directories(cacheDir, ec);
             try {
                 r.image.save(file.string());
+                // The manifest beside the image, for people and scripts.
+                const std::string man = r.image.describe().dump(2) + "\n";
+                const fs::path mpath = fs::path(cacheDir) / ("img-" + r.key + ".json");
+                const fs::path tmp = mpath.string() + ".tmp." + std::to_string(::getpid());
+                {
+                    std::ofstream f(tmp, std::ios::trunc);
+                    f << man;
+                }
+                fs::rename(tmp, mpath, ec);
             } catch (const InputError&) {
                 // The cache is an optimisation: failing to write it is not an error.
             }
