@@ -7,10 +7,11 @@
 //   gen_rays --brute-hits HITS.csv --scene FILE --rays RAYS.csv
 //
 // Kinds: camera = a W x H grid of primary rays from the scene's camera (--camera, else
-// the first, else an automatic frame fitted to the W:H aspect, as grugsim does), sized to about n pixels at 4:3 unless --width and
-// --height are given; random = n rays with origins uniform in the scene box and directions
-// uniform on the sphere; mixed (default) = a camera grid of about n/2, then random rays up
-// to n in all. Defaults: n = 20000, seed = 1, tmin = 0, tmax = inf.
+// the first, else an automatic frame fitted to the W:H aspect, as grugsim does), sized
+// to about n pixels at 4:3 unless --width and --height are given; random = n rays with
+// origins uniform in the scene box and directions uniform on the sphere; mixed (default)
+// = a camera grid of about n/2, then random rays up to n in all. Defaults: n = 20000,
+// seed = 1, tmin = 0, tmax = inf.
 //
 // Output depends only on the arguments: the generator is its own splitmix64, not
 // std:: distributions, and floats are printed with %.9g (exact float round trip).

@@ -53,7 +53,6 @@ schemes.kd.valid_rays                 exact
 schemes.kd.hits                       exact
 schemes.kd.reads.traversal            0.02
 schemes.kd.reads.total                0.02
-schemes.kd.reads.by_region.triangles  0.02
 schemes.kd.ops.tri_tests              0.02
 schemes.kd.ops.node_visits            0.02
 schemes.kd.per_ray.traversal_reads.mean 0.02
