@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <numeric>
 #include <random>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -454,6 +455,17 @@ TEST(KdBuilder, AxisAlignedQuadGrid)
     KdTree t = buildAll(s, p);
     checkTree(s, allPrims(s), toDouble(s.bounds()), t, p);
     EXPECT_GT(t.stats.interiorNodes, 50u);
+    // The binned edges fall on lattice planes, so some splits hold triangles lying in them:
+    // the case where a planar triangle must end up in (at least) one child.
+    std::set<float> lattice;
+    for (const vec3& v : s.positions) lattice.insert(v.x);
+    size_t inPlane = 0;
+    forEachKdNode(t, [&](uint32_t i, const AabbD&, int) {
+        if (!t.nodes[i].isLeaf() && lattice.count(t.nodes[i].split())) ++inPlane;
+    });
+    std::printf("quad grid: %zu of %llu splits lie on lattice planes\n", inPlane,
+                (unsigned long long)t.stats.interiorNodes);
+    EXPECT_GT(inPlane, 0u);
 }
 
 TEST(KdBuilder, TenThousandDuplicates)
@@ -623,6 +635,10 @@ TEST(KdBuilder, InvalidPrimsAreRejected)
     KdBuildParams p;
     EXPECT_THROW(buildKdTree(s, {0, 1, 99}, toDouble(s.bounds()), p), std::logic_error);
     EXPECT_THROW(buildKdTree(s, {0, 1, 1}, toDouble(s.bounds()), p), std::logic_error);
+    Scene big = randomSoup(100, 2);
+    EXPECT_THROW(buildKdTree(big, {5, 3, 5}, toDouble(big.bounds()), p), std::logic_error); // sorted check
+    AabbD nanBox{dvec3(0), dvec3(std::nan(""))};
+    EXPECT_THROW(buildKdTree(s, {0}, nanBox, p), std::logic_error);
 }
 
 // Speed check, not run by default:
@@ -634,7 +650,8 @@ TEST(KdBuilder, DISABLED_Speed)
     if (const char* e = std::getenv("GRUG_KD_SPEED_TRIS")) n = size_t(std::atoll(e));
     // Triangles of about the mean spacing, like a tessellated scene; or GRUG_KD_SPEED_SCENE=grid
     // for axis-aligned walls (about n triangles).
-    float size = 10.0f / std::cbrt(float(n));
+    float size = 10.0f / std::cbrt(float(n)); // GRUG_KD_SPEED_SIZE scales it
+    if (const char* e = std::getenv("GRUG_KD_SPEED_SIZE")) size *= float(std::atof(e));
     const char* kind = std::getenv("GRUG_KD_SPEED_SCENE");
     Scene s = kind && std::string(kind) == "grid" ? quadGrid(int(std::cbrt(double(n) / 5.0)))
                                                   : randomSoup(n, 1234, size, 0);

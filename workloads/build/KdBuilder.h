@@ -39,14 +39,14 @@
 // to each side (if one exists).
 //
 // Threads: in builds of at least 16384 references, subtrees of at most max(N/64, 4096)
-// references are built as parallel tasks and spliced back in preorder; the nodes and leaf lists are bit-identical
-// to a single-threaded build.
+// references are built as parallel tasks (KdBuildParams::threads) and spliced back in
+// preorder; the nodes and leaf lists are bit-identical to a single-threaded build.
 //
 // Invariant (tested): for every leaf, every triangle whose clipTriangleBounds against the
 // leaf's closed box is non-empty is in the leaf's list; and every listed triangle touches the
 // box (up to the clip tolerance). Leaf lists are in ascending triangle index. The build is
-// deterministic, and independent of the order of the prims list. Leaf depth never exceeds kMaxKdDepth, so the 64-entry
-// traversal stack cannot overflow.
+// deterministic and independent of the order of the prims list. Leaf depth never exceeds
+// kMaxKdDepth, so the 64-entry traversal stack cannot overflow.
 #pragma once
 
 #include <cstdint>
@@ -74,8 +74,8 @@ constexpr int kKdHistogramBuckets = 17;     // 0..15 prims, then 16 and more
 
 struct KdBuildStats {
     uint64_t nodes = 0, interiorNodes = 0, leaves = 0, emptyLeaves = 0, leafRefs = 0;
-    int maxDepth = 0;
-    double avgLeafDepth = 0;
+    int maxDepth = 0;         // deepest leaf (root = depth 0)
+    double avgLeafDepth = 0;  // over all leaves, empty ones included
     double sahCost = 0; // SAH cost of the finished tree, normalised by root area
     std::vector<uint64_t> leafHistogram; // index i = leaves with exactly i prims for i < 16; last bucket = 16 and more
     double buildSeconds = 0;

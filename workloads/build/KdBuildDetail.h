@@ -1,0 +1,43 @@
+// Internals shared by the kd builder's translation units; not an API.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "build/KdBuilder.h"
+
+namespace grug::kddetail {
+
+struct Ref {
+    AabbD b; // clipTriangleBounds(triangle, box of the node that holds the ref)
+    uint32_t tri;
+};
+
+// What every (sub)build of one tree shares. Read-only while tasks run.
+struct Shared {
+    const Scene& scene;
+    const KdBuildParams& p;
+    int maxDepth = 0;
+    double margin = 0;
+};
+
+struct Fragment {
+    std::vector<KdNode> nodes;
+    std::vector<uint32_t> leafIndices;
+};
+
+// A subtree deferred to a parallel task; `node` is its placeholder in the top fragment.
+struct Task {
+    uint32_t node = 0;
+    AabbD box;
+    int depth = 0;
+    std::vector<Ref> refs;
+};
+
+// Builds the subtree of `refs` (all of them; the vector is consumed) inside `box` at
+// `depth` into `out`, in the layout's preorder. deferAt > 0: subtrees with at most that
+// many references are not built but recorded in `tasks`, with a placeholder node.
+void buildSubtree(const Shared& sh, Fragment& out, std::vector<Ref>& refs, const AabbD& box,
+                  int depth, size_t deferAt = 0, std::vector<Task>* tasks = nullptr);
+
+} // namespace grug::kddetail
