@@ -8,11 +8,18 @@ if(GRUG_PLATFORM_SOURCES)
   target_include_directories(grug_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(grug_platform
     PUBLIC grug::workloads grug::core_kernel grug::grug_kernel nlohmann_json::nlohmann_json
-    PRIVATE OpenEXR::OpenEXR PNG::PNG CLI11::CLI11 grug_warnings)
+    PRIVATE OpenEXR::OpenEXR PNG::PNG CLI11::CLI11 tomlplusplus::tomlplusplus grug_warnings)
   target_compile_definitions(grug_platform PRIVATE GRUGSIM_VERSION="${PROJECT_VERSION}")
 endif()
+# The timed modes (SystemC): elaboration of the machine and the run.
+file(GLOB GRUG_TIMED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/timed/*.cpp)
+add_library(grug_platform_timed STATIC ${GRUG_TIMED_SOURCES})
+add_library(grug::platform_timed ALIAS grug_platform_timed)
+target_include_directories(grug_platform_timed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/timed)
+target_link_libraries(grug_platform_timed PUBLIC grug_platform grug::modules PRIVATE grug_warnings)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
   add_executable(grugsim src/main.cpp)
-  target_link_libraries(grugsim PRIVATE grug_platform CLI11::CLI11 grug_warnings)
+  target_link_libraries(grugsim PRIVATE grug_platform grug_platform_timed CLI11::CLI11 grug_warnings)
   target_compile_definitions(grugsim PRIVATE GRUGSIM_VERSION="${PROJECT_VERSION}")
 endif()

@@ -1,0 +1,306 @@
+// The schema: every config key, its default, range and one-line meaning, and the
+// cross-checks between keys. The DRAM table and its presets are in ParamsDram.cpp.
+// Keep configs/README.md in step (the unit_config test checks every key is there).
+#include "Params.h"
+
+#include "Config.h"
+
+namespace grug {
+
+namespace {
+
+constexpr int64_t kMaxCycles = 1000000;
+constexpr int64_t kMaxCount = int64_t(1) << 40;
+
+template <class E>
+E choice(Config& c, const std::string& key, const std::string& def, const std::vector<std::string>& names,
+         const char* doc)
+{
+    return E(c.getChoice(key, def, names, doc));
+}
+
+int cycles(Config& c, const std::string& key, int def, const char* doc)
+{
+    return int(c.getInt(key, def, 0, kMaxCycles, doc));
+}
+
+int log2Exact(uint64_t pow2)
+{
+    int k = 0;
+    while ((uint64_t(1) << k) < pow2) ++k;
+    return k;
+}
+
+} // namespace
+
+const char* modeName(RunParams::Mode m)
+{
+    switch (m) {
+    case RunParams::Mode::Functional: return "functional";
+    case RunParams::Mode::Lt: return "lt";
+    case RunParams::Mode::At: return "at";
+    }
+    return "?";
+}
+
+const char* schemeName(RunParams::Scheme s)
+{
+    switch (s) {
+    case RunParams::Scheme::Kd: return "kd";
+    case RunParams::Scheme::Grug: return "grug";
+    case RunParams::Scheme::Both: return "both";
+    }
+    return "?";
+}
+
+const char* queryName(RunParams::Query q) { return q == RunParams::Query::Closest ? "closest" : "any"; }
+
+RunParams RunParams::fromConfig(Config& c)
+{
+    RunParams p;
+    p.mode = choice<Mode>(c, "run.mode", "functional", {"functional", "lt", "at"},
+                          "Simulation mode: functional (no timing), lt (loosely timed, quantum), at (approximately timed).");
+    p.scheme = choice<Scheme>(c, "run.scheme", "both", {"kd", "grug", "both"},
+                              "Acceleration scheme(s) to run: the stack kd-tree baseline, GrUG, or both on the same rays.");
+    p.query = choice<Query>(c, "run.query", "closest", {"closest", "any"},
+                            "Ray query: closest hit, or any hit (occlusion, ends at the first hit found).");
+    p.seed = uint64_t(c.getInt("run.seed", 1, 0, INT64_MAX, "Seed of every random choice in the run (ray sampling, effects)."));
+    return p;
+}
+
+WorkloadParams WorkloadParams::fromConfig(Config& c)
+{
+    WorkloadParams p;
+    p.scene = c.getString("workload.scene", "", "Scene: a .glb/.gltf file, a proc: spec, or \"\" for the embedded default scene.");
+    p.preset = c.getEnum("workload.preset", "", {"", "paper-1080p"},
+                         "Workload preset: paper-1080p sets width = 1920 and height = 1080 (the paper's frames).");
+    if (p.preset == "paper-1080p") c.applyPreset("workload.preset", {{"workload.width", "1920"}, {"workload.height", "1080"}});
+    p.width = int(c.getInt("workload.width", 256, 1, 16384, "Frame width in pixels (one primary ray per pixel)."));
+    p.height = int(c.getInt("workload.height", 256, 1, 16384, "Frame height in pixels."));
+    p.camera = c.getString("workload.camera", "", "Camera name in the scene; \"\" = the first camera, or auto-framed when there is none.");
+    p.raysFile = c.getString("workload.rays_file", "", "RAYS.csv file to trace instead of camera rays; \"\" = camera rays.");
+    return p;
+}
+
+KdBuildParams KdBuildCfg::buildParams() const
+{
+    KdBuildParams b;
+    b.traversalCost = traversalCost;
+    b.intersectCost = intersectCost;
+    b.emptyBonus = emptyBonus;
+    b.maxDepth = maxDepth;
+    b.maxLeafPrims = maxLeafPrims;
+    return b;
+}
+
+KdBuildCfg KdBuildCfg::fromConfig(Config& c)
+{
+    KdBuildCfg p;
+    p.traversalCost = c.getDouble("build.kd.traversal_cost", 15, 0.001, 1e6, "SAH cost of one traversal step, K_T (Wald & Havran 2006).");
+    p.intersectCost = c.getDouble("build.kd.intersect_cost", 20, 0.001, 1e6, "SAH cost of one triangle test, K_I.");
+    p.emptyBonus = c.getDouble("build.kd.empty_bonus", 0.2, 0, 1, "SAH discount for splits with one empty side: cost factor 1 - empty_bonus.");
+    p.maxDepth = int(c.getInt("build.kd.max_depth", 0, 0, kMaxKdDepth,
+                              "Maximum tree depth; 0 = auto, min(round(8 + 1.3 log2 N), 60)."));
+    p.maxLeafPrims = uint32_t(c.getInt("build.kd.max_leaf_prims", 0, 0, 1 << 30,
+                                       "Force a split attempt above this many triangles per leaf; 0 = SAH alone decides."));
+    return p;
+}
+
+GrugBuildParams GrugBuildCfg::buildParams(const KdBuildCfg& subtree) const
+{
+    GrugBuildParams b;
+    b.log2Cells = log2Cells;
+    b.fixedBits = fixedBits;
+    b.threshold = threshold;
+    b.thresholdValue = thresholdValue;
+    b.marginUnits = marginUnits;
+    b.subtree = subtree.buildParams();
+    b.maxTableBytes = maxTableMib << 20;
+    return b;
+}
+
+GrugBuildCfg GrugBuildCfg::fromConfig(Config& c)
+{
+    GrugBuildCfg p;
+    p.gridCells = uint32_t(c.getPow2("build.grug.grid_cells", 64, 1, uint64_t(1) << kMaxGridLog2,
+                                     "Grid cells per axis (the hash table has grid_cells^3 entries); the paper uses 512."));
+    p.log2Cells = log2Exact(p.gridCells);
+    p.fixedBits = int(c.getInt("build.grug.fixed_bits", 24, kMinFixedBits, kMaxFixedBits,
+                               "Fixed-point bits N per axis of the integer grid space and the DDA; at least log2(grid_cells)."));
+    if (p.fixedBits < p.log2Cells) {
+        if (c.later("build.grug.fixed_bits", "build.grug.grid_cells") == "build.grug.grid_cells")
+            c.fail("build.grug.grid_cells", "log2 of it (" + std::to_string(p.log2Cells) +
+                                                ") exceeds build.grug.fixed_bits = " + std::to_string(p.fixedBits) +
+                                                " (" + c.origin("build.grug.fixed_bits") + ")");
+        c.fail("build.grug.fixed_bits", "must be at least log2(build.grug.grid_cells) = " + std::to_string(p.log2Cells) +
+                                            " (build.grug.grid_cells = " + std::to_string(p.gridCells) + ", " +
+                                            c.origin("build.grug.grid_cells") + ")");
+    }
+    p.threshold = choice<Threshold>(c, "build.grug.threshold", "sah", {"sah", "prims", "cells", "depth"},
+                                    "Where grid-aligned splitting stops (see workloads/build/GrugBuilder.h).");
+    p.thresholdValue = uint32_t(c.getInt("build.grug.threshold_value", 8, 0, 1 << 30,
+                                         "Parameter of the threshold: triangles (sah, prims), cells (cells) or depth (depth)."));
+    p.marginUnits = uint32_t(c.getInt("build.grug.margin_units", 0, 0, 1 << 20,
+                                      "Group triangle-list margin in integer grid units; 0 = default (8)."));
+    p.maxTableMib = uint64_t(c.getInt("build.grug.max_table_mib", 2048, 1, 1 << 20,
+                                      "Refuse to build a hash table larger than this many MiB (4 bytes per cell)."));
+    return p;
+}
+
+CoreParams CoreParams::fromConfig(Config& c)
+{
+    CoreParams p;
+    p.count = int(c.getInt("core.count", 4, 1, 1024, "Number of ray-traversal cores; each has its own GrUG unit."));
+    p.clockMhz = c.getDouble("core.clock_mhz", 1000, 1, 100000, "Core (and GrUG unit) clock in MHz.");
+    p.raysInFlight = int(c.getInt("core.rays_in_flight", 8, 1, 4096, "Rays each core keeps in flight to hide memory latency."));
+    p.cyclesNode = cycles(c, "core.cycles_node", 2, "Cycles to decode one interior kd node and pick children.");
+    p.cyclesLeaf = cycles(c, "core.cycles_leaf", 1, "Cycles to start a leaf (read its triangle list header).");
+    p.cyclesTriangle = cycles(c, "core.cycles_triangle", 12, "Cycles of one watertight ray/triangle test.");
+    p.cyclesPush = cycles(c, "core.cycles_push", 1, "Cycles of one traversal-stack push.");
+    p.cyclesPop = cycles(c, "core.cycles_pop", 1, "Cycles of one traversal-stack pop.");
+    p.cyclesRaySetup = cycles(c, "core.cycles_ray_setup", 4, "Cycles to set up a ray (reciprocal direction, clip to the scene box).");
+    return p;
+}
+
+GrugUnitParams GrugUnitParams::fromConfig(Config& c)
+{
+    GrugUnitParams p;
+    p.hashInitCycles = cycles(c, "grug_unit.hash_init_cycles", 2, "Cycles to quantise a ray origin and form its first cell hash.");
+    p.hashCycles = cycles(c, "grug_unit.hash_cycles", 1, "Cycles to issue one hash-table lookup.");
+    p.ddaInitCycles = cycles(c, "grug_unit.dda_init_cycles", 4, "Cycles to set up the integer DDA for a ray.");
+    p.ddaStepsPerCycle = int(c.getInt("grug_unit.dda_steps_per_cycle", 1, 1, 8, "DDA cell steps the unit performs per cycle."));
+    p.doneBufferCapacity = int(c.getInt("grug_unit.done_buffer_capacity", 16, 1, 4096,
+                                        "Entries of the buffer of groups already visited by a ray."));
+    p.doneCycles = cycles(c, "grug_unit.done_cycles", 1, "Cycles to check and update the done buffer.");
+    p.rehashCycles = cycles(c, "grug_unit.rehash_cycles", 1, "Cycles to re-hash at a group exit point.");
+    return p;
+}
+
+TableMemoryParams TableMemoryParams::fromConfig(Config& c)
+{
+    TableMemoryParams p;
+    p.organisation = choice<Organisation>(c, "table_memory.organisation", "sram", {"sram", "dram"},
+                                          "Where the GrUG hash table lives: on-chip banked SRAM, or in DRAM.");
+    p.banks = uint32_t(c.getPow2("table_memory.banks", 8, 1, 256, "SRAM banks (table entries interleaved across banks)."));
+    p.ports = int(c.getInt("table_memory.ports", 2, 1, 64, "Read ports per SRAM bank."));
+    p.latencyCycles = cycles(c, "table_memory.latency_cycles", 2, "SRAM access latency in core cycles.");
+    p.cacheKib = int(c.getInt("table_memory.cache_kib", 0, 0, 1 << 20,
+                              "organisation = dram: KiB of table cache in front of DRAM; 0 = no table cache."));
+    p.cacheLineBytes = uint32_t(c.getPow2("table_memory.cache_line_bytes", 64, 4, 4096, "Line size of the table cache in bytes."));
+    if (p.cacheKib > 0 && p.organisation == Organisation::Sram)
+        c.fail("table_memory.cache_kib", "a table cache needs table_memory.organisation = \"dram\"");
+    if (p.cacheKib > 0 && uint64_t(p.cacheKib) * 1024 < p.cacheLineBytes)
+        c.fail("table_memory.cache_kib", "smaller than one table_memory.cache_line_bytes line");
+    return p;
+}
+
+InterconnectParams InterconnectParams::fromConfig(Config& c)
+{
+    InterconnectParams p;
+    p.bytesPerCycle = int(c.getInt("interconnect.bytes_per_cycle", 64, 1, 65536, "Interconnect bandwidth in bytes per core cycle."));
+    p.latencyCycles = cycles(c, "interconnect.latency_cycles", 4, "Interconnect traversal latency in core cycles.");
+    p.arbitration = choice<Arbitration>(c, "interconnect.arbitration", "round_robin", {"round_robin", "fixed_priority"},
+                                        "Arbitration between cores: round robin, or fixed priority (lower core index first).");
+    return p;
+}
+
+CacheParams CacheParams::fromConfig(Config& c, const std::string& level)
+{
+    const bool l1 = level == "l1";
+    const std::string t = "cache." + level + ".";
+    CacheParams p;
+    p.enabled = c.getBool(t + "enabled", false, l1 ? "Private L1 data cache per core." : "Shared L2 cache in front of DRAM.");
+    p.sizeKib = int(c.getInt(t + "size_kib", l1 ? 16 : 512, 1, 1 << 20, "Capacity in KiB."));
+    p.lineBytes = uint32_t(c.getPow2(t + "line_bytes", 64, 16, 4096, "Line size in bytes."));
+    p.ways = int(c.getInt(t + "ways", l1 ? 4 : 16, 1, 64, "Associativity (ways per set)."));
+    p.hitCycles = cycles(c, t + "hit_cycles", l1 ? 2 : 12, "Hit latency in core cycles.");
+    const uint64_t bytes = uint64_t(p.sizeKib) * 1024, setBytes = uint64_t(p.lineBytes) * uint64_t(p.ways);
+    const uint64_t sets = bytes / setBytes;
+    if (bytes % setBytes != 0 || sets == 0 || (sets & (sets - 1)) != 0)
+        c.fail(t + "size_kib", "must be line_bytes * ways * (a power of two) bytes (line_bytes = " +
+                                   std::to_string(p.lineBytes) + ", ways = " + std::to_string(p.ways) + ")");
+    return p;
+}
+
+LtParams LtParams::fromConfig(Config& c)
+{
+    LtParams p;
+    p.quantumNs = c.getDouble("lt.quantum_ns", 100, 0.001, 1e6, "Loosely-timed global quantum in ns (how far a core may run ahead).");
+    p.contention = c.getBool("lt.contention", true, "Model contention in lt mode (shared-resource occupancy); false = latencies only.");
+    return p;
+}
+
+TraceParams TraceParams::fromConfig(Config& c)
+{
+    TraceParams p;
+    p.vcd = c.getString("trace.vcd", "", "VCD waveform output file; \"\" = off.");
+    p.chrome = c.getString("trace.chrome", "", "Chrome/Perfetto trace-event JSON output file; \"\" = off.");
+    p.rayBegin = uint64_t(c.getInt("trace.ray_begin", 0, 0, kMaxCount, "First ray index traced."));
+    p.rayEnd = uint64_t(c.getInt("trace.ray_end", 0, 0, kMaxCount, "Ray index after the last one traced; 0 = ray_begin + 1000."));
+    p.timeBeginNs = c.getDouble("trace.time_begin_ns", 0, 0, 1e15, "Simulated time (ns) at which tracing starts.");
+    p.timeEndNs = c.getDouble("trace.time_end_ns", 0, 0, 1e15, "Simulated time (ns) at which tracing stops; 0 = unbounded.");
+    if (p.rayEnd != 0 && p.rayEnd <= p.rayBegin) {
+        if (c.later("trace.ray_end", "trace.ray_begin") == "trace.ray_begin")
+            c.fail("trace.ray_begin", "must be less than trace.ray_end = " + std::to_string(p.rayEnd));
+        c.fail("trace.ray_end", "must be 0 or greater than trace.ray_begin = " + std::to_string(p.rayBegin));
+    }
+    if (p.timeEndNs != 0 && p.timeEndNs <= p.timeBeginNs) {
+        if (c.later("trace.time_end_ns", "trace.time_begin_ns") == "trace.time_begin_ns")
+            c.fail("trace.time_begin_ns", "must be less than trace.time_end_ns");
+        c.fail("trace.time_end_ns", "must be 0 or greater than trace.time_begin_ns");
+    }
+    return p;
+}
+
+StatsParams StatsParams::fromConfig(Config& c)
+{
+    StatsParams p;
+    p.windowNs = c.getDouble("stats.window_ns", 1000, 0.001, 1e12, "Length in ns of the windows of time-series statistics.");
+    return p;
+}
+
+EffectsParams EffectsParams::fromConfig(Config& c)
+{
+    const std::vector<std::string> modes = {"auto", "off", "on"};
+    EffectsParams p;
+    p.shadows = choice<Mode>(c, "effects.shadows", "auto", modes, "Shadow rays to the lights; auto = when the scene has lights.");
+    p.reflections = choice<Mode>(c, "effects.reflections", "auto", modes, "Reflection rays; auto = when the scene has metallic materials.");
+    p.refractions = choice<Mode>(c, "effects.refractions", "auto", modes, "Refraction rays; auto = when the scene has transmissive materials.");
+    p.ao = choice<Mode>(c, "effects.ao", "off", modes, "Ambient-occlusion rays; auto = on for every scene.");
+    p.aoRays = int(c.getInt("effects.ao_rays", 4, 1, 1024, "Ambient-occlusion rays per primary hit."));
+    p.metallicThreshold = c.getDouble("effects.metallic_threshold", 0.5, 0, 1,
+                                      "A material at least this metallic spawns reflection rays.");
+    p.maxDepth = int(c.getInt("effects.max_depth", 2, 0, 16, "Maximum bounces of reflection/refraction rays."));
+    p.areaLightSamples = int(c.getInt("effects.area_light_samples", 1, 1, 1024, "Shadow rays per area light per hit."));
+    return p;
+}
+
+Params Params::fromConfig(Config& c)
+{
+    Params p;
+    p.run = RunParams::fromConfig(c);
+    p.workload = WorkloadParams::fromConfig(c);
+    p.kd = KdBuildCfg::fromConfig(c);
+    p.grugBuild = GrugBuildCfg::fromConfig(c);
+    p.core = CoreParams::fromConfig(c);
+    p.grugUnit = GrugUnitParams::fromConfig(c);
+    p.table = TableMemoryParams::fromConfig(c);
+    p.noc = InterconnectParams::fromConfig(c);
+    p.l1 = CacheParams::fromConfig(c, "l1");
+    p.l2 = CacheParams::fromConfig(c, "l2");
+    p.dram = DramParams::fromConfig(c);
+    p.lt = LtParams::fromConfig(c);
+    p.trace = TraceParams::fromConfig(c);
+    p.stats = StatsParams::fromConfig(c);
+    p.effects = EffectsParams::fromConfig(c);
+    return p;
+}
+
+std::string Params::documentation()
+{
+    Config c;
+    fromConfig(c);
+    return c.documentation();
+}
+
+} // namespace grug

@@ -1,0 +1,194 @@
+// The experiment schema: one typed struct per config table, each filled by
+// fromConfig(), which applies defaults, checks ranges and cross-checks keys.
+// Modules receive `const Params&` (or their own part of it) in their
+// constructors; nothing below the platform reads a Config. Every key, its type,
+// default and range is documented in configs/README.md (a test checks that).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "build/GrugBuilder.h"
+#include "build/KdBuilder.h"
+
+namespace grug {
+
+class Config;
+
+struct RunParams {
+    enum class Mode { Functional, Lt, At };
+    enum class Scheme { Kd, Grug, Both };
+    enum class Query { Closest, Any };
+    Mode mode = Mode::Functional;
+    Scheme scheme = Scheme::Both;
+    Query query = Query::Closest;
+    uint64_t seed = 1;
+
+    static RunParams fromConfig(Config& c);
+};
+const char* modeName(RunParams::Mode m);
+const char* schemeName(RunParams::Scheme s); // "kd", "grug", "both"
+const char* queryName(RunParams::Query q);
+
+struct WorkloadParams {
+    std::string scene;    // file, proc: spec, or "" for the embedded default
+    int width = 256, height = 256;
+    std::string camera;   // "" = first camera, or auto-framed
+    std::string raysFile; // RAYS.csv instead of camera rays
+    std::string preset;   // "" or "paper-1080p"
+
+    static WorkloadParams fromConfig(Config& c);
+};
+
+struct KdBuildCfg {
+    double traversalCost = 15.0, intersectCost = 20.0, emptyBonus = 0.2;
+    int maxDepth = 0;          // 0: auto
+    uint32_t maxLeafPrims = 0; // 0: SAH alone
+
+    KdBuildParams buildParams() const;
+    static KdBuildCfg fromConfig(Config& c);
+};
+
+struct GrugBuildCfg {
+    uint32_t gridCells = 64; // per axis, power of two
+    int log2Cells = 6;       // derived from gridCells
+    int fixedBits = 24;
+    Threshold threshold = Threshold::Sah;
+    uint32_t thresholdValue = 8;
+    uint32_t marginUnits = 0; // 0: kDefaultMarginUnits
+    uint64_t maxTableMib = 2048;
+
+    // The forest's free subtrees use the kd build's cost model.
+    GrugBuildParams buildParams(const KdBuildCfg& subtree) const;
+    static GrugBuildCfg fromConfig(Config& c);
+};
+
+struct CoreParams {
+    int count = 4;
+    double clockMhz = 1000;
+    int raysInFlight = 8;
+    int cyclesNode = 2, cyclesLeaf = 1, cyclesTriangle = 12, cyclesPush = 1, cyclesPop = 1, cyclesRaySetup = 4;
+
+    static CoreParams fromConfig(Config& c);
+};
+
+struct GrugUnitParams {
+    int hashInitCycles = 2, hashCycles = 1, ddaInitCycles = 4, ddaStepsPerCycle = 1;
+    int doneBufferCapacity = 16, doneCycles = 1, rehashCycles = 1;
+
+    static GrugUnitParams fromConfig(Config& c);
+};
+
+struct TableMemoryParams {
+    enum class Organisation { Sram, Dram };
+    Organisation organisation = Organisation::Sram;
+    uint32_t banks = 8;
+    int ports = 2;
+    int latencyCycles = 2;
+    int cacheKib = 0; // organisation = dram: 0 = no table cache
+    uint32_t cacheLineBytes = 64;
+
+    static TableMemoryParams fromConfig(Config& c);
+};
+
+struct InterconnectParams {
+    enum class Arbitration { RoundRobin, FixedPriority };
+    int bytesPerCycle = 64;
+    int latencyCycles = 4;
+    Arbitration arbitration = Arbitration::RoundRobin;
+
+    static InterconnectParams fromConfig(Config& c);
+};
+
+struct CacheParams {
+    bool enabled = false;
+    int sizeKib = 16;
+    uint32_t lineBytes = 64;
+    int ways = 4;
+    int hitCycles = 2;
+
+    uint32_t sets() const { return uint32_t(uint64_t(sizeKib) * 1024 / (uint64_t(lineBytes) * uint64_t(ways))); }
+    // level: "l1" or "l2" (table cache.<level>; the defaults differ per level).
+    static CacheParams fromConfig(Config& c, const std::string& level);
+};
+
+struct DramParams {
+    enum class Model { Banked, Fixed };
+    enum class Scheduler { Frfcfs, Fcfs };
+    enum class PagePolicy { Open, Closed };
+    Model model = Model::Banked;
+    std::string preset; // "", gddr3, gddr6, ddr4: sets the defaults of the keys below
+    uint32_t channels = 4, banks = 8, rowBytes = 2048, burstBytes = 32;
+    double clockMhz = 1000;
+    // Timings in DRAM command-clock cycles.
+    int tRcd = 12, tCl = 12, tRp = 12, tRas = 28, tBurst = 4;
+    Scheduler scheduler = Scheduler::Frfcfs;
+    PagePolicy pagePolicy = PagePolicy::Open;
+    bool refresh = false;
+    int tRefi = 7800, tRfc = 160;
+    int queueDepth = 32;
+    double fixedLatencyNs = 100, fixedGbps = 64; // model = fixed
+
+    double clockPeriodNs() const { return 1000.0 / clockMhz; }
+    // Peak data bandwidth of all channels, GB/s (1e9 bytes per second).
+    double peakGbps() const { return double(channels) * burstBytes / tBurst * clockMhz * 1e-3; }
+    static DramParams fromConfig(Config& c);
+};
+
+struct LtParams {
+    double quantumNs = 100;
+    bool contention = true;
+
+    static LtParams fromConfig(Config& c);
+};
+
+struct TraceParams {
+    std::string vcd, chrome; // output paths; "" = off
+    uint64_t rayBegin = 0, rayEnd = 0; // rays [rayBegin, rayEnd); rayEnd 0 = rayBegin + 1000
+    double timeBeginNs = 0, timeEndNs = 0; // timeEndNs 0 = unbounded
+
+    uint64_t effectiveRayEnd() const { return rayEnd != 0 ? rayEnd : rayBegin + 1000; }
+    static TraceParams fromConfig(Config& c);
+};
+
+struct StatsParams {
+    double windowNs = 1000;
+
+    static StatsParams fromConfig(Config& c);
+};
+
+struct EffectsParams {
+    enum class Mode { Auto, Off, On }; // auto: on when the scene has the feature
+    Mode shadows = Mode::Auto, reflections = Mode::Auto, refractions = Mode::Auto, ao = Mode::Off;
+    int aoRays = 4;
+    double metallicThreshold = 0.5;
+    int maxDepth = 2;
+    int areaLightSamples = 1;
+
+    static EffectsParams fromConfig(Config& c);
+};
+
+struct Params {
+    RunParams run;
+    WorkloadParams workload;
+    KdBuildCfg kd;
+    GrugBuildCfg grugBuild;
+    CoreParams core;
+    GrugUnitParams grugUnit;
+    TableMemoryParams table;
+    InterconnectParams noc;
+    CacheParams l1, l2;
+    DramParams dram;
+    LtParams lt;
+    TraceParams trace;
+    StatsParams stats;
+    EffectsParams effects;
+
+    // Reads every table. The caller then calls c.checkAllRead() (after any other
+    // reader of the same Config) to reject unknown keys.
+    static Params fromConfig(Config& c);
+    // Markdown reference of every key with its default (the tables in configs/README.md).
+    static std::string documentation();
+};
+
+} // namespace grug

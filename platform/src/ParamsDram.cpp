@@ -1,0 +1,103 @@
+// The [dram] table and its device presets. A preset fills the organisation and
+// timing keys as if they were written where `dram.preset` is (see Config.h for
+// the layering); configs/README.md says where each number comes from.
+#include "Params.h"
+
+#include "Config.h"
+
+namespace grug {
+
+namespace {
+
+using Preset = std::vector<std::pair<std::string, std::string>>;
+
+// Datasheet-class values, approximate: enough to put each generation's latency
+// and bandwidth in the right place, not to model a particular part.
+const Preset& presetValues(const std::string& name)
+{
+    // GTX 280 class: 8 x 64-bit GDDR3 channels at 1107 MHz (2214 MT/s) = 141.7 GB/s.
+    // A 32 B burst (BL4 on two x32 devices) takes 2 command clocks.
+    static const Preset gddr3 = {
+        {"dram.clock_mhz", "1100"}, {"dram.channels", "8"}, {"dram.banks", "8"},     {"dram.row_bytes", "2048"},
+        {"dram.burst_bytes", "32"}, {"dram.t_rcd", "12"},   {"dram.t_cl", "12"},     {"dram.t_rp", "12"},
+        {"dram.t_ras", "28"},       {"dram.t_burst", "2"},  {"dram.t_refi", "8580"}, {"dram.t_rfc", "99"},
+    };
+    // GDDR6 at 14 Gb/s per pin, 1750 MHz CK: 16 x16 channels (eight x32 devices, a
+    // 256-bit bus, RTX 2080 class) = 448 GB/s. BL16 on a x16 channel = 32 B in 2 CK.
+    // (12-channel 384-bit parts exist, but channels are a power of two here.)
+    static const Preset gddr6 = {
+        {"dram.clock_mhz", "1750"}, {"dram.channels", "16"}, {"dram.banks", "16"},    {"dram.row_bytes", "2048"},
+        {"dram.burst_bytes", "32"}, {"dram.t_rcd", "24"},    {"dram.t_cl", "24"},     {"dram.t_rp", "24"},
+        {"dram.t_ras", "54"},       {"dram.t_burst", "2"},   {"dram.t_refi", "3325"}, {"dram.t_rfc", "210"},
+    };
+    // DDR4-3200AA (22-22-22), 1600 MHz CK, two 64-bit channels of x8 devices
+    // (8 KiB rows, 16 banks in 4 groups): BL8 = 64 B in 4 CK, 51.2 GB/s.
+    static const Preset ddr4 = {
+        {"dram.clock_mhz", "1600"}, {"dram.channels", "2"}, {"dram.banks", "16"},     {"dram.row_bytes", "8192"},
+        {"dram.burst_bytes", "64"}, {"dram.t_rcd", "22"},   {"dram.t_cl", "22"},      {"dram.t_rp", "22"},
+        {"dram.t_ras", "52"},       {"dram.t_burst", "4"},  {"dram.t_refi", "12480"}, {"dram.t_rfc", "560"},
+    };
+    static const Preset none;
+    if (name == "gddr3") return gddr3;
+    if (name == "gddr6") return gddr6;
+    if (name == "ddr4") return ddr4;
+    return none;
+}
+
+int clocks(Config& c, const std::string& key, int def, int64_t min, const char* doc)
+{
+    return int(c.getInt(key, def, min, 1000000, doc));
+}
+
+} // namespace
+
+DramParams DramParams::fromConfig(Config& c)
+{
+    DramParams p;
+    p.model = Model(c.getChoice("dram.model", "banked", {"banked", "fixed"},
+                                "DRAM model: banked (channels, banks, row buffers, timing) or fixed (latency + bandwidth)."));
+    p.preset = c.getEnum("dram.preset", "", {"", "gddr3", "gddr6", "ddr4"},
+                         "Device preset: sets the defaults of clock_mhz, channels, banks, row_bytes, burst_bytes and "
+                         "the t_* keys; keys written beside it or later override it.");
+    c.applyPreset("dram.preset", presetValues(p.preset));
+    p.channels = uint32_t(c.getPow2("dram.channels", 4, 1, 64, "Independent channels (addresses interleaved across them)."));
+    p.banks = uint32_t(c.getPow2("dram.banks", 8, 1, 256, "Banks per channel, each with one row buffer."));
+    p.rowBytes = uint32_t(c.getPow2("dram.row_bytes", 2048, 64, 1 << 20, "Row (page) size in bytes per channel."));
+    p.burstBytes = uint32_t(c.getPow2("dram.burst_bytes", 32, 4, 4096, "Bytes moved by one burst: the access granularity."));
+    p.clockMhz = c.getDouble("dram.clock_mhz", 1000, 1, 100000, "DRAM command clock in MHz; every t_* key counts these cycles.");
+    p.tRcd = clocks(c, "dram.t_rcd", 12, 0, "ACT to READ delay (tRCD), DRAM cycles.");
+    p.tCl = clocks(c, "dram.t_cl", 12, 0, "READ to first data (CAS latency, tCL), DRAM cycles.");
+    p.tRp = clocks(c, "dram.t_rp", 12, 0, "PRECHARGE to ACT delay (tRP), DRAM cycles.");
+    p.tRas = clocks(c, "dram.t_ras", 28, 0, "ACT to PRECHARGE minimum (tRAS), DRAM cycles.");
+    p.tBurst = clocks(c, "dram.t_burst", 4, 1, "Data-bus cycles of one burst_bytes burst, DRAM cycles.");
+    p.scheduler = Scheduler(c.getChoice("dram.scheduler", "frfcfs", {"frfcfs", "fcfs"},
+                                        "Request scheduler: first-ready FCFS (row hits first) or plain FCFS."));
+    p.pagePolicy = PagePolicy(c.getChoice("dram.page_policy", "open", {"open", "closed"},
+                                          "Row buffer policy: keep rows open, or precharge after every access."));
+    p.refresh = c.getBool("dram.refresh", false, "Model refresh (all-bank REF every t_refi, blocking for t_rfc).");
+    p.tRefi = clocks(c, "dram.t_refi", 7800, 1, "Refresh interval (tREFI), DRAM cycles.");
+    p.tRfc = clocks(c, "dram.t_rfc", 160, 1, "Refresh cycle time (tRFC), DRAM cycles.");
+    p.queueDepth = int(c.getInt("dram.queue_depth", 32, 1, 65536, "Request queue entries per channel."));
+    p.fixedLatencyNs = c.getDouble("dram.fixed_latency_ns", 100, 0, 1e6, "model = fixed: latency of every access in ns.");
+    p.fixedGbps = c.getDouble("dram.fixed_gbps", 64, 0.001, 1e6, "model = fixed: total bandwidth in GB/s (1e9 bytes/s).");
+
+    // Each contradiction names the key written last (Config::later), with the other's value.
+    if (p.burstBytes > p.rowBytes) {
+        if (c.later("dram.burst_bytes", "dram.row_bytes") == "dram.row_bytes")
+            c.fail("dram.row_bytes", "must be at least dram.burst_bytes = " + std::to_string(p.burstBytes));
+        c.fail("dram.burst_bytes", "must not exceed dram.row_bytes = " + std::to_string(p.rowBytes));
+    }
+    if (p.tRas < p.tRcd) {
+        if (c.later("dram.t_ras", "dram.t_rcd") == "dram.t_rcd")
+            c.fail("dram.t_rcd", "must not exceed dram.t_ras = " + std::to_string(p.tRas));
+        c.fail("dram.t_ras", "must be at least dram.t_rcd = " + std::to_string(p.tRcd));
+    }
+    if (p.refresh && p.tRfc >= p.tRefi) {
+        if (c.later("dram.t_rfc", "dram.t_refi") == "dram.t_refi")
+            c.fail("dram.t_refi", "must be greater than dram.t_rfc = " + std::to_string(p.tRfc) + " when refresh is on");
+        c.fail("dram.t_rfc", "must be less than dram.t_refi = " + std::to_string(p.tRefi) + " when refresh is on");
+    }
+    return p;
+}
+
+} // namespace grug
