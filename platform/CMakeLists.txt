@@ -11,12 +11,13 @@ if(GRUG_PLATFORM_SOURCES)
     PRIVATE OpenEXR::OpenEXR PNG::PNG CLI11::CLI11 tomlplusplus::tomlplusplus grug_warnings)
   target_compile_definitions(grug_platform PRIVATE GRUGSIM_VERSION="${PROJECT_VERSION}")
 endif()
-# The timed modes (SystemC): elaboration of the machine and the run.
-file(GLOB GRUG_TIMED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/timed/*.cpp)
+# Simulation (SystemC): elaboration of the machine, the timed run, the run command.
+file(GLOB GRUG_TIMED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/*.cpp)
 add_library(grug_platform_timed STATIC ${GRUG_TIMED_SOURCES})
 add_library(grug::platform_timed ALIAS grug_platform_timed)
-target_include_directories(grug_platform_timed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/timed)
+target_include_directories(grug_platform_timed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/sim)
 target_link_libraries(grug_platform_timed PUBLIC grug_platform grug::modules PRIVATE grug_warnings)
+target_compile_definitions(grug_platform_timed PRIVATE GRUGSIM_VERSION="${PROJECT_VERSION}")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
   add_executable(grugsim src/main.cpp)

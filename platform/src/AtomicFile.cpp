@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "geometry/Error.h"
@@ -54,8 +55,33 @@ std::string tempPathFor(const std::string& finalPath)
     return finalPath + ".tmp." + std::to_string(static_cast<long>(::getpid()));
 }
 
+// Devices, pipes and their symlinks (/dev/stdout) are written in place: renaming over
+// them would replace the device with a file, and atomicity means nothing there.
+static bool isSpecialTarget(const std::string& path)
+{
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode);
+}
+
 void writeFileAtomic(const std::string& path, const std::string& bytes)
 {
+    if (isSpecialTarget(path)) {
+        const int sfd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+        if (sfd < 0) fail(path, "cannot open", errno);
+        size_t off = 0;
+        while (off < bytes.size()) {
+            const ssize_t n = ::write(sfd, bytes.data() + off, bytes.size() - off);
+            if (n < 0) {
+                if (errno == EINTR) continue;
+                const int err = errno;
+                ::close(sfd);
+                fail(path, "write failed", err);
+            }
+            off += size_t(n);
+        }
+        ::close(sfd);
+        return;
+    }
     const std::string tmp = tempPathFor(path);
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd < 0) fail(path, "cannot create temp file " + tmp, errno);

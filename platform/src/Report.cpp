@@ -95,13 +95,42 @@ std::string figure5Table(const std::string& scene, uint64_t triangles, const nlo
     return os.str();
 }
 
+std::string timedSummary(const nlohmann::json& j)
+{
+    std::ostringstream os;
+    char buf[512];
+    os << "  timed (" << j["workload"]["mode"].get<std::string>() << "):\n";
+    std::snprintf(buf, sizeof buf, "  %-6s %12s %9s %10s %14s %8s %9s %9s %9s %8s %8s\n", "scheme", "cycles",
+                  "cyc/ray", "Mrays/s", "DRAM GB/s", "row hit", "noc wait", "dram lat", "table", "DDA hid", "DDA exp");
+    os << buf;
+    for (const auto& [name, sch] : j["schemes"].items()) {
+        if (!sch.contains("timed")) continue;
+        const auto& t = sch["timed"];
+        const auto& d = t["dram"];
+        const double tableWait = t.contains("table_memory") ? t["table_memory"]["wait"]["mean_ns"].get<double>() : 0.0;
+        const double hid = t.contains("overlap") ? t["overlap"]["hidden_fraction"].get<double>() : 0.0;
+        const double exp = t.contains("overlap") ? t["overlap"]["exposed_fraction"].get<double>() : 0.0;
+        char bw[64];
+        std::snprintf(bw, sizeof bw, "%.1f (%.0f%%)", d["bandwidth_gbps"].get<double>(),
+                      d["percent_of_peak"].get<double>());
+        std::snprintf(buf, sizeof buf, "  %-6s %12llu %9.0f %10.2f %14s %8.2f %7.1fns %7.1fns %7.1fns %8.2f %8.2f\n",
+                      name.c_str(), (unsigned long long)t["total_cycles"].get<uint64_t>(),
+                      t["cycles_per_ray_mean"].get<double>(), t["rays_per_second_modelled"].get<double>() * 1e-6, bw,
+                      d["controller"]["row_hit_rate"].get<double>(),
+                      t["interconnect"]["request_wait"]["mean_ns"].get<double>(),
+                      d["latency"]["mean_ns"].get<double>(), tableWait, hid, exp);
+        os << buf;
+    }
+    return os.str();
+}
+
 std::string summaryTable(const nlohmann::json& j, const std::vector<SchemeStats>& schemes)
 {
     std::ostringstream os;
     char buf[256];
     os << "grugsim run: " << j["scene"]["source"].get<std::string>() << "  ("
        << j["scene"]["triangles"].get<uint64_t>() << " triangles, " << j["workload"]["rays"].get<uint64_t>()
-       << " rays, mode functional)\n";
+       << " rays, mode " << j["workload"]["mode"].get<std::string>() << ")\n";
     os << "  image " << j["image"]["content_hash"].get<std::string>() << ", "
        << j["image"]["total_bytes"].get<uint64_t>() << " bytes\n";
     std::snprintf(buf, sizeof buf, "  %-6s %9s %12s %11s %9s %7s %7s %7s %7s %8s\n", "scheme", "hits",

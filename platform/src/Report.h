@@ -26,6 +26,9 @@ nlohmann::json schemeTimingJson(const SchemeStats& st);
 nlohmann::json figure5Json(const MemoryImage& img);
 std::string figure5Table(const std::string& scene, uint64_t triangles, const nlohmann::json& f5);
 
+// The timed figures of every scheme in stats.json["schemes"][*]["timed"].
+std::string timedSummary(const nlohmann::json& stats);
+
 std::string summaryTable(const nlohmann::json& stats, const std::vector<SchemeStats>& schemes);
 
 } // namespace grug

@@ -1,13 +1,34 @@
 // The grugsim command line. User mistakes (InputError) exit with code 2 and a
 // plain message; broken model invariants exit with code 70 and say it is a bug.
+#include <cstdlib>
 #include <iostream>
+
+#include <systemc>
 
 #include <CLI/CLI.hpp>
 
 #include "RunCommand.h"
 #include "geometry/Error.h"
 
-int main(int argc, char** argv)
+namespace {
+
+// Keep SystemC's banner out of the summary: it is printed when the kernel starts.
+const int kQuietBanner = ::setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
+
+// A convenience flag is shorthand for one config key.
+void keyFlag(CLI::App* app, grug::RunOptions& run, const std::string& flag, const std::string& key,
+             const std::string& help)
+{
+    app->add_option_function<std::string>(
+        flag, [&run, key](const std::string& v) { run.flagOverrides.push_back({key, v}); },
+        help + " (config key " + key + ")");
+}
+
+} // namespace
+
+// SystemC's library provides main() and calls sc_main(); the kernel is only
+// elaborated when a timed mode runs.
+int sc_main(int argc, char** argv)
 {
     CLI::App app{"grugsim: a transaction-level model of the Group Uniform Grid (GrUG) ray-traversal "
                  "accelerator against a stack kd-tree baseline"};
@@ -15,26 +36,29 @@ int main(int argc, char** argv)
     app.set_version_flag("--version", GRUGSIM_VERSION);
 
     grug::RunOptions run;
-    CLI::App* runCmd = app.add_subcommand("run", "Simulate one workload and report reads, hits and images");
-    runCmd->add_option("--scene", run.scene,
-                       "Scene: a .gltf/.glb file, or proc:<room|terrain|forest|default>[:<triangles>[:<seed>]]; "
-                       "default: the embedded procedural scene");
-    runCmd->add_option("--camera", run.camera, "Camera name in the scene (default: the first, else auto-framed)");
-    runCmd->add_option("--width", run.width, "Image width in pixels (camera rays)");
-    runCmd->add_option("--height", run.height, "Image height in pixels (camera rays)");
-    runCmd->add_option("--rays", run.raysFile, "Read rays from RAYS.csv (header ox,oy,oz,dx,dy,dz,tmin,tmax)");
+    CLI::App* runCmd = app.add_subcommand("run", "Simulate one workload and report reads, hits, timing and images");
+    runCmd->add_option("--config,-c", run.configFile, "Experiment config (TOML); see configs/README.md");
+    runCmd->add_option("--set", run.sets, "Override any config key: --set core.count=8 (repeatable)");
+    keyFlag(runCmd, run, "--scene", "workload.scene",
+            "Scene: a .gltf/.glb file, or proc:<room|terrain|forest|default>[:<triangles>[:<seed>]]; "
+            "default: the embedded procedural scene");
+    keyFlag(runCmd, run, "--camera", "workload.camera", "Camera name in the scene");
+    keyFlag(runCmd, run, "--width", "workload.width", "Image width in pixels");
+    keyFlag(runCmd, run, "--height", "workload.height", "Image height in pixels");
+    keyFlag(runCmd, run, "--rays", "workload.rays_file", "Read rays from RAYS.csv (ox,oy,oz,dx,dy,dz,tmin,tmax)");
+    keyFlag(runCmd, run, "--scheme", "run.scheme", "Traversal scheme: kd, grug or both");
+    keyFlag(runCmd, run, "--mode", "run.mode", "Fidelity: functional, lt or at");
+    keyFlag(runCmd, run, "--query", "run.query", "closest or any");
+    keyFlag(runCmd, run, "--grid", "build.grug.grid_cells", "GrUG grid cells per axis, a power of two");
+    keyFlag(runCmd, run, "--fixed-bits", "build.grug.fixed_bits", "GrUG fixed-point bits per axis (N)");
+    keyFlag(runCmd, run, "--threshold", "build.grug.threshold", "GrUG threshold criterion");
+    keyFlag(runCmd, run, "--threshold-value", "build.grug.threshold_value", "Parameter of the threshold criterion");
+    keyFlag(runCmd, run, "--cores", "core.count", "Number of cores");
     runCmd->add_option("--hits", run.hitsFile, "Write hits to HITS.csv (header ray,prim,t; miss: -1,inf)");
-    runCmd->add_option("--scheme", run.scheme, "Traversal scheme: kd, grug or both");
-    runCmd->add_option("--query", run.query, "closest or any");
-    runCmd->add_option("--out", run.outDir, "Output folder for stats.json, frame.exr and PNG previews");
+    runCmd->add_option("--out", run.outDir,
+                       "Output folder: stats.json, timing.json, config.resolved.toml, frame.exr, PNG previews");
     runCmd->add_option("--cache-dir", run.cacheDir,
                        "Memory-image cache folder (default $GRUG_CACHE_DIR or ~/.cache/grugsim; 'none' disables)");
-    runCmd->add_option("--grid", run.gridCells, "GrUG grid cells per axis, a power of two (paper: 512)");
-    runCmd->add_option("--fixed-bits", run.fixedBits, "GrUG fixed-point bits per axis (N)");
-    runCmd->add_option("--threshold", run.threshold, "GrUG threshold criterion: sah, prims, cells or depth");
-    runCmd->add_option("--threshold-value", run.thresholdValue,
-                       "Parameter of the threshold criterion (triangles, cells or depth)");
-    runCmd->add_option("--margin-units", run.marginUnits, "GrUG group margin in grid units (0: default)");
     runCmd->add_flag("--quiet,-q", run.quiet, "No summary table");
 
     try {

@@ -104,6 +104,16 @@ public:
         return d.bytes.data() + (addr - d.base);
     }
 
+    // The bytes at an address in whichever region holds it (for memory models that
+    // serve addresses, not regions). Reading outside every region is a model bug.
+    const uint8_t* atAddress(uint64_t addr, uint32_t n) const
+    {
+        for (const RegionData& d : m_regions)
+            if (addr >= d.base && addr + n <= d.base + d.bytes.size()) return d.bytes.data() + (addr - d.base);
+        GRUG_CHECK(false, "read of " << n << " bytes at 0x" << std::hex << addr << " outside every region");
+        return nullptr;
+    }
+
     ImageConstants constants;
     nlohmann::json manifest = nlohmann::json::object();
 

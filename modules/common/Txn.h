@@ -1,0 +1,84 @@
+// What travels on the model's TLM sockets: a generic payload carrying a TxnInfo
+// extension (who asked, for which ray slot, which region), taken from a per-
+// initiator pool so that many requests can be in flight without allocation.
+//
+// AT protocol used everywhere (a legal TLM-2.0 base-protocol shortcut): the
+// initiator sends BEGIN_REQ; the target accepts it into its queue and returns
+// TLM_UPDATED with END_REQ (so requests never block each other on a socket); when
+// the data is ready the target sends BEGIN_RESP on the backward path and the
+// initiator answers TLM_COMPLETED.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include <systemc>
+#include <tlm>
+
+#include "image/Layout.h"
+
+namespace grug {
+
+struct TxnInfo : tlm::tlm_extension<TxnInfo> {
+    uint32_t requester = 0; // initiator port index at the interconnect / table memory
+    uint32_t slot = 0;      // ray slot of the core
+    Region region = Region::KdNodes;
+    uint64_t issuePs = 0;   // when the initiator sent it
+    uint64_t arrivePs = 0;  // when the current target accepted it
+    uint32_t poolIndex = 0; // owner's pool entry
+
+    tlm::tlm_extension_base* clone() const override { return new TxnInfo(*this); }
+    void copy_from(const tlm::tlm_extension_base& e) override { *this = static_cast<const TxnInfo&>(e); }
+};
+
+inline TxnInfo& info(tlm::tlm_generic_payload& p)
+{
+    TxnInfo* i = nullptr;
+    p.get_extension(i);
+    return *i;
+}
+
+inline uint64_t nowPs() { return uint64_t(sc_core::sc_time_stamp().value()); }
+inline sc_core::sc_time ps(uint64_t v) { return sc_core::sc_time(double(v), sc_core::SC_PS); }
+
+// Payloads with a data buffer and a TxnInfo, reused; owned by one initiator.
+class TxnPool {
+public:
+    tlm::tlm_generic_payload* get(uint64_t addr, uint32_t bytes)
+    {
+        Entry* e;
+        if (m_free.empty()) {
+            m_all.push_back(std::make_unique<Entry>());
+            e = m_all.back().get();
+            auto* ext = new TxnInfo;
+            ext->poolIndex = uint32_t(m_all.size() - 1);
+            e->p.set_extension(ext);
+        } else {
+            e = m_free.back();
+            m_free.pop_back();
+        }
+        if (e->data.size() < bytes) e->data.resize(bytes);
+        e->p.set_command(tlm::TLM_READ_COMMAND);
+        e->p.set_address(addr);
+        e->p.set_data_ptr(e->data.data());
+        e->p.set_data_length(bytes);
+        e->p.set_streaming_width(bytes);
+        e->p.set_byte_enable_ptr(nullptr);
+        e->p.set_dmi_allowed(false);
+        e->p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+        return &e->p;
+    }
+    void put(tlm::tlm_generic_payload* p) { m_free.push_back(m_all[info(*p).poolIndex].get()); }
+
+private:
+    struct Entry {
+        tlm::tlm_generic_payload p;
+        std::vector<uint8_t> data;
+    };
+    std::vector<std::unique_ptr<Entry>> m_all;
+    std::vector<Entry*> m_free;
+};
+
+} // namespace grug

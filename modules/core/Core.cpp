@@ -1,0 +1,92 @@
+#include "Core.h"
+
+#include <tlm_utils/tlm_quantumkeeper.h>
+
+namespace grug {
+
+using namespace sc_core;
+
+Core::Core(const sc_module_name& name, TimedMode mode, uint64_t quantumPs, const CoreTiming& timing,
+           const CoreEngine::KernelFactory& make, RaySource& rays, std::vector<RayResult>& results)
+    : sc_module(name), iSocket("iSocket"), m_mode(mode), m_quantumPs(quantumPs),
+      m_engine(timing, make, rays, results)
+{
+    iSocket.register_nb_transport_bw(this, &Core::nbBw);
+    if (timing.grug) m_unit = std::make_unique<GrugUnit>("grug", [this](tlm::tlm_generic_payload& p) { onResponse(p); });
+    m_engine.begin(); // slots take their first rays in core order: deterministic
+    if (mode == TimedMode::At) {
+        SC_METHOD(issueMethod);
+        sensitive << m_issueEvent;
+    } else {
+        SC_THREAD(ltThread);
+    }
+}
+
+Core::~Core() = default;
+
+void Core::issueMethod()
+{
+    const uint64_t now = nowPs();
+    CoreEngine::Issue is;
+    while (m_engine.peek(is) && is.timePs <= now) {
+        tlm::tlm_generic_payload* p = m_pool.get(is.req.addr, is.req.bytes);
+        TxnInfo& t = info(*p);
+        t.slot = is.slot;
+        t.region = is.req.region;
+        t.issuePs = now;
+        m_engine.issued(is.slot);
+        slotsWaiting = ++m_waiting;
+        if (is.table) {
+            m_unit->lookupAt(*p);
+        } else {
+            tlm::tlm_phase ph = tlm::BEGIN_REQ;
+            sc_time d = SC_ZERO_TIME;
+            iSocket->nb_transport_fw(*p, ph, d);
+        }
+    }
+    if (m_engine.peek(is)) m_issueEvent.notify(ps(is.timePs - now));
+}
+
+tlm::tlm_sync_enum Core::nbBw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_time&)
+{
+    if (ph != tlm::BEGIN_RESP) return tlm::TLM_ACCEPTED;
+    onResponse(p);
+    return tlm::TLM_COMPLETED;
+}
+
+void Core::onResponse(tlm::tlm_generic_payload& p)
+{
+    const TxnInfo& t = info(p);
+    slotsWaiting = --m_waiting;
+    m_engine.respond(t.slot, nowPs(), p.get_data_ptr());
+    m_pool.put(&p);
+    m_issueEvent.notify(SC_ZERO_TIME);
+}
+
+void Core::ltThread()
+{
+    tlm_utils::tlm_quantumkeeper qk;
+    qk.set_global_quantum(ps(m_quantumPs));
+    qk.reset();
+    CoreEngine::Issue is;
+    while (m_engine.peek(is)) {
+        // The core's local time is the issue time; it may run ahead of the kernel by a quantum.
+        const uint64_t now = nowPs();
+        const uint64_t issue = std::max(is.timePs, now);
+        tlm::tlm_generic_payload* p = m_pool.get(is.req.addr, is.req.bytes);
+        TxnInfo& t = info(*p);
+        t.slot = is.slot;
+        t.region = is.req.region;
+        t.issuePs = issue;
+        m_engine.issued(is.slot);
+        sc_time d = ps(issue - now);
+        if (is.table) m_unit->lookupLt(*p, d);
+        else iSocket->b_transport(*p, d);
+        m_engine.respond(is.slot, now + uint64_t(d.value()), p->get_data_ptr());
+        m_pool.put(p);
+        qk.set(ps(issue - now));
+        if (qk.need_sync()) qk.sync();
+    }
+}
+
+} // namespace grug

@@ -1,0 +1,50 @@
+// A processor core (SystemC): ray slots driven by CoreEngine, which holds every
+// timing rule. The module only moves requests and responses:
+//   at: nb_transport, an SC_METHOD issues each request when the engine says it is
+//       ready and responses feed the engine as they arrive (no thread per ray);
+//   lt: one SC_THREAD per core with b_transport and temporal decoupling: the core
+//       runs ahead of simulated time by up to one quantum before it synchronises.
+#pragma once
+
+#include <memory>
+
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include "CoreEngine.h"
+#include "GrugUnit.h"
+#include "Txn.h"
+
+namespace grug {
+
+enum class TimedMode : uint8_t { Lt, At };
+
+class Core : public sc_core::sc_module {
+public:
+    tlm_utils::simple_initiator_socket<Core> iSocket; // to the interconnect
+    int slotsWaiting = 0; // traced by reference (sc_trace) for VCD
+
+    SC_HAS_PROCESS(Core);
+    Core(const sc_core::sc_module_name& name, TimedMode mode, uint64_t quantumPs, const CoreTiming& timing,
+         const CoreEngine::KernelFactory& make, RaySource& rays, std::vector<RayResult>& results);
+    ~Core() override;
+
+    // The core's GrUG unit, created when the timing says the scheme is GrUG.
+    GrugUnit* unit() { return m_unit.get(); }
+    const CoreEngine& engine() const { return m_engine; }
+
+private:
+    void issueMethod();
+    void ltThread();
+    tlm::tlm_sync_enum nbBw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
+    void onResponse(tlm::tlm_generic_payload& p);
+
+    TimedMode m_mode;
+    uint64_t m_quantumPs;
+    CoreEngine m_engine;
+    std::unique_ptr<GrugUnit> m_unit;
+    TxnPool m_pool;
+    sc_core::sc_event m_issueEvent;
+    int m_waiting = 0;
+};
+
+} // namespace grug

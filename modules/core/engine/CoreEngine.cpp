@@ -1,0 +1,160 @@
+#include "CoreEngine.h"
+
+#include <algorithm>
+
+#include "geometry/Error.h"
+
+namespace grug {
+
+CoreEngine::CoreEngine(const CoreTiming& t, const KernelFactory& make, RaySource& rays,
+                       std::vector<RayResult>& results)
+    : m_t(t), m_make(make), m_rays(rays), m_results(results)
+{
+    uint32_t n = std::max<uint32_t>(1, t.raysInFlight);
+    if (t.grug) n = std::min(n, std::max<uint32_t>(1, t.doneBufferCapacity));
+    m_slots.resize(n);
+    for (auto& s : m_slots) s.kernel = m_make();
+}
+
+uint64_t CoreEngine::alu(uint64_t readyPs, uint64_t cycles)
+{
+    if (cycles == 0) return readyPs;
+    const uint64_t start = std::max(readyPs, m_aluFreePs);
+    const uint64_t busy = cycles * m_t.corePeriodPs;
+    m_aluFreePs = start + busy;
+    m_stats.aluBusyPs += busy;
+    return m_aluFreePs;
+}
+
+void CoreEngine::begin()
+{
+    for (auto& s : m_slots) startRay(s, 0);
+}
+
+void CoreEngine::startRay(Slot& s, uint64_t nowPs)
+{
+    uint32_t index;
+    if (!m_rays.next(index)) {
+        if (s.busy) --m_active;
+        s.busy = false;
+        return;
+    }
+    if (!s.busy) ++m_active;
+    s.busy = true;
+    s.waiting = false;
+    s.ray = index;
+    s.reads = 0;
+    s.traversalReads = 0;
+    s.inGroup = false;
+    s.rayStartPs = nowPs;
+    const OpCounts prior = s.kernel->ops();
+    s.kernel->start(m_rays.ray(index), m_rays.query());
+    const OpCounts& now = s.kernel->ops();
+    m_stats.ops.hashLookups += now.hashLookups - prior.hashLookups;
+    s.before = now;
+    uint64_t ready = alu(nowPs, m_t.cyclesRaySetup);
+    if (m_t.grug) ready += uint64_t(m_t.hashInitCycles + m_t.hashCycles) * m_t.corePeriodPs;
+    s.readyPs = ready;
+    if (s.kernel->done()) finishRay(s, ready);
+}
+
+void CoreEngine::finishRay(Slot& s, uint64_t nowPs)
+{
+    RayResult& r = m_results[s.ray];
+    r.hit = s.kernel->hit();
+    r.startPs = s.rayStartPs;
+    r.endPs = nowPs;
+    r.reads = s.reads;
+    r.traversalReads = s.traversalReads;
+    ++m_stats.rays;
+    m_stats.lastFinishPs = std::max(m_stats.lastFinishPs, nowPs);
+    startRay(s, nowPs);
+}
+
+bool CoreEngine::peek(Issue& out) const
+{
+    bool found = false;
+    for (uint32_t i = 0; i < m_slots.size(); ++i) {
+        const Slot& s = m_slots[i];
+        if (!s.busy || s.waiting) continue;
+        if (!found || s.readyPs < out.timePs) {
+            out.slot = i;
+            out.timePs = s.readyPs;
+            found = true;
+        }
+    }
+    if (found) {
+        out.req = m_slots[out.slot].kernel->request();
+        out.table = out.req.region == Region::HashTable;
+    }
+    return found;
+}
+
+void CoreEngine::issued(uint32_t slot)
+{
+    Slot& s = m_slots[slot];
+    GRUG_CHECK(s.busy && !s.waiting, "issue from an idle slot");
+    s.waiting = true;
+    s.issuePs = s.readyPs;
+}
+
+void CoreEngine::respond(uint32_t slot, uint64_t timePs, const uint8_t* data)
+{
+    Slot& s = m_slots[slot];
+    GRUG_CHECK(s.waiting, "response for a slot with nothing in flight");
+    s.waiting = false;
+    const MemRequest req = s.kernel->request();
+    ++m_stats.requests;
+    m_stats.memWaitPs += timePs - s.issuePs;
+    ++m_stats.reads[int(req.region)];
+    m_stats.bytes[int(req.region)] += req.bytes;
+    ++s.reads;
+    if (isTraversalRegion(req.region)) ++s.traversalReads;
+
+    s.kernel->supply(data);
+    const OpCounts& now = s.kernel->ops();
+    OpCounts d;
+    d.nodeVisits = now.nodeVisits - s.before.nodeVisits;
+    d.leafVisits = now.leafVisits - s.before.leafVisits;
+    d.triTests = now.triTests - s.before.triTests;
+    d.pushes = now.pushes - s.before.pushes;
+    d.pops = now.pops - s.before.pops;
+    d.hashLookups = now.hashLookups - s.before.hashLookups;
+    d.groupsVisited = now.groupsVisited - s.before.groupsVisited;
+    d.ddaSteps = now.ddaSteps - s.before.ddaSteps;
+    s.before = now;
+    m_stats.ops += d;
+
+    const uint64_t period = m_t.corePeriodPs;
+    if (m_t.grug && d.groupsVisited > 0) {
+        // The record arrived: the DDA starts on the unit's DDA, the walk on the core.
+        const uint64_t steps = (d.ddaSteps + m_t.ddaStepsPerCycle - 1) / m_t.ddaStepsPerCycle;
+        s.ddaStartPs = std::max(timePs, m_ddaFreePs);
+        s.ddaEndPs = s.ddaStartPs + (m_t.ddaInitCycles + steps) * period;
+        m_ddaFreePs = s.ddaEndPs;
+        m_stats.ddaBusyPs += s.ddaEndPs - s.ddaStartPs;
+        s.walkStartPs = timePs;
+        s.inGroup = true;
+        ++m_stats.groups;
+    }
+    const uint64_t cycles = d.nodeVisits * m_t.cyclesNode + d.leafVisits * m_t.cyclesLeaf +
+                            d.triTests * m_t.cyclesTriangle + d.pushes * m_t.cyclesPush + d.pops * m_t.cyclesPop;
+    const uint64_t end = alu(timePs, cycles);
+
+    const bool done = s.kernel->done();
+    if (m_t.grug && s.inGroup && (d.hashLookups > 0 || done)) {
+        // The done buffer has both results once the walk and the DDA are finished.
+        const uint64_t lo = std::max(s.ddaStartPs, s.walkStartPs), hi = std::min(s.ddaEndPs, end);
+        if (hi > lo) m_stats.ddaHiddenPs += hi - lo;
+        if (s.ddaEndPs > end) m_stats.ddaExposedPs += s.ddaEndPs - std::max(end, s.ddaStartPs);
+        const uint64_t decision = std::max(end, s.ddaEndPs) + m_t.doneCycles * period;
+        s.inGroup = false;
+        if (done) return finishRay(s, decision);
+        s.readyPs = decision + m_t.rehashCycles * period;
+        return;
+    }
+    if (done) return finishRay(s, end);
+    s.readyPs = end;
+}
+
+} // namespace grug

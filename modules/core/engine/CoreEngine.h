@@ -1,0 +1,138 @@
+// The timing of one core and its GrUG unit, as data (no SystemC): which ray slot
+// issues which memory request when, given when earlier responses arrived. The
+// SystemC core models (AT and LT) only move requests and responses; every timing
+// rule of the core and of the GrUG unit's hash, DDA and done buffer lives here, so
+// both modes apply the same rules and differ only in how memory answers.
+//
+// Rules (all times in picoseconds):
+//  * A core has `raysInFlight` slots, each running one ray's kernel (step machine),
+//    and one ALU shared by its slots. The compute a kernel does between two reads
+//    (its OpCounts delta) costs cycles on the ALU: node, leaf, triangle, push, pop.
+//  * A new ray costs cyclesRaySetup on the ALU; a GrUG ray also passes hash init and
+//    the hash function (GrUG-unit latency) before its first table read.
+//  * When a GrUG group record arrives, the DDA starts on the unit's DDA (one per
+//    unit, so groups of different rays queue for it) and runs ddaInit + steps /
+//    stepsPerCycle cycles, concurrently with the subtree walk on the core.
+//  * The done buffer decides when both the walk (core) and the DDA are finished:
+//    +doneCycles; a ray that continues is re-hashed (+rehashCycles) and issues its
+//    next table read. The done buffer holds one entry per ray in the GrUG pipeline,
+//    from its first hash to its retirement, so a core runs at most
+//    min(raysInFlight, doneBufferCapacity) GrUG rays at once.
+//  * Overlap: per group, the DDA's busy interval against the walk's interval:
+//    hidden = their intersection, exposed = DDA time after the walk ended.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <array>
+#include <vector>
+
+#include "Kernel.h"
+
+namespace grug {
+
+struct CoreTiming {
+    uint64_t corePeriodPs = 1000;
+    uint32_t raysInFlight = 8;
+    uint32_t cyclesNode = 2, cyclesLeaf = 1, cyclesTriangle = 12, cyclesPush = 1, cyclesPop = 1;
+    uint32_t cyclesRaySetup = 4;
+    // GrUG unit (same clock as the core).
+    bool grug = false;
+    uint32_t hashInitCycles = 2, hashCycles = 1, ddaInitCycles = 4, ddaStepsPerCycle = 1;
+    uint32_t doneBufferCapacity = 16, doneCycles = 1, rehashCycles = 1;
+};
+
+// Rays handed out to cores in request order: the shared work queue.
+class RaySource {
+public:
+    RaySource(const std::vector<Ray>& rays, Query q) : m_rays(rays), m_query(q) {}
+    bool next(uint32_t& index)
+    {
+        if (m_next >= m_rays.size()) return false;
+        index = uint32_t(m_next++);
+        return true;
+    }
+    const Ray& ray(uint32_t i) const { return m_rays[i]; }
+    Query query() const { return m_query; }
+    size_t size() const { return m_rays.size(); }
+    size_t issued() const { return m_next; }
+
+private:
+    const std::vector<Ray>& m_rays;
+    Query m_query;
+    size_t m_next = 0;
+};
+
+struct RayResult {
+    Hit hit;
+    uint64_t startPs = 0, endPs = 0;
+    uint32_t reads = 0;
+    uint32_t traversalReads = 0; // excluding triangle reads, as the paper counts
+};
+
+struct EngineStats {
+    uint64_t rays = 0;
+    uint64_t aluBusyPs = 0;
+    uint64_t ddaBusyPs = 0, ddaHiddenPs = 0, ddaExposedPs = 0;
+    uint64_t groups = 0;
+    uint64_t memWaitPs = 0; // issue -> response, summed over requests
+    uint64_t requests = 0;
+    std::array<uint64_t, kRegionCount> reads{};
+    std::array<uint64_t, kRegionCount> bytes{};
+    OpCounts ops;
+    uint64_t lastFinishPs = 0;
+};
+
+class CoreEngine {
+public:
+    using KernelFactory = std::function<std::unique_ptr<Kernel>()>;
+
+    CoreEngine(const CoreTiming& t, const KernelFactory& make, RaySource& rays, std::vector<RayResult>& results);
+
+    struct Issue {
+        uint32_t slot = 0;
+        uint64_t timePs = 0;
+        MemRequest req;
+        bool table = false; // goes to the table memory through the GrUG unit
+    };
+    // Starts the slots at time 0.
+    void begin();
+    // The earliest request ready to issue, if any (it stays pending until issued()).
+    bool peek(Issue& out) const;
+    void issued(uint32_t slot);
+    // A response for `slot` arrived at timePs with the requested bytes.
+    void respond(uint32_t slot, uint64_t timePs, const uint8_t* data);
+    bool finished() const { return m_active == 0; }
+    const EngineStats& stats() const { return m_stats; }
+
+private:
+    struct Slot {
+        std::unique_ptr<Kernel> kernel;
+        uint32_t ray = 0;
+        bool busy = false;     // has a ray
+        bool waiting = false;  // a request is in flight
+        uint64_t readyPs = 0;  // when its next request may issue
+        uint64_t issuePs = 0;
+        OpCounts before;
+        uint64_t rayStartPs = 0;
+        uint32_t reads = 0, traversalReads = 0;
+        // Current GrUG group.
+        uint64_t ddaEndPs = 0, walkStartPs = 0, ddaStartPs = 0;
+        bool inGroup = false;
+    };
+    void startRay(Slot& s, uint64_t nowPs);
+    void finishRay(Slot& s, uint64_t nowPs);
+    uint64_t alu(uint64_t readyPs, uint64_t cycles);
+
+    CoreTiming m_t;
+    KernelFactory m_make;
+    RaySource& m_rays;
+    std::vector<RayResult>& m_results;
+    std::vector<Slot> m_slots;
+    uint64_t m_aluFreePs = 0, m_ddaFreePs = 0;
+    uint32_t m_active = 0;
+    EngineStats m_stats;
+};
+
+} // namespace grug

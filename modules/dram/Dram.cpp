@@ -1,0 +1,146 @@
+#include "Dram.h"
+
+#include <cstring>
+
+namespace grug {
+
+using namespace sc_core;
+
+Dram::Dram(const sc_module_name& name, const DramConfig& cfg, bool ltContention, const MemoryImage& img,
+           uint64_t windowPs)
+    : sc_module(name), tSocket("tSocket"), m_cfg(cfg), m_img(img), m_model(cfg), m_reservation(cfg, ltContention),
+      m_occ(windowPs), m_windowPs(windowPs)
+{
+    tSocket.register_nb_transport_fw(this, &Dram::nbFw);
+    tSocket.register_b_transport(this, &Dram::bTransport);
+    SC_METHOD(controllerMethod);
+    sensitive << m_wake;
+    dont_initialize();
+}
+
+void Dram::serve(tlm::tlm_generic_payload& p)
+{
+    std::memcpy(p.get_data_ptr(), m_img.atAddress(p.get_address(), p.get_data_length()), p.get_data_length());
+    p.set_response_status(tlm::TLM_OK_RESPONSE);
+}
+
+void Dram::account(const tlm::tlm_generic_payload& p, uint64_t finishPs)
+{
+    const TxnInfo& t = info(const_cast<tlm::tlm_generic_payload&>(p));
+    m_regionBytes[int(t.region)] += p.get_data_length();
+    if (m_windowPs) {
+        const size_t w = size_t(finishPs / m_windowPs);
+        if (m_windowBytes.size() <= w) m_windowBytes.resize(w + 1, 0);
+        m_windowBytes[w] += p.get_data_length();
+    }
+    m_latency.add(finishPs - t.arrivePs, m_cfg.clockPs());
+}
+
+tlm::tlm_sync_enum Dram::nbFw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_time& d)
+{
+    if (ph != tlm::BEGIN_REQ) return tlm::TLM_COMPLETED;
+    info(p).arrivePs = nowPs() + uint64_t(d.value());
+    m_backlog.push_back(&p);
+    m_occ.change(nowPs(), +1);
+    queueDepth = int(m_occ.level());
+    m_wake.notify(d);
+    ph = tlm::END_REQ;
+    return tlm::TLM_UPDATED;
+}
+
+void Dram::controllerMethod()
+{
+    const uint64_t now = nowPs();
+    while (!m_backlog.empty() && info(*m_backlog.front()).arrivePs <= now &&
+           m_model.canAccept(m_backlog.front()->get_address())) {
+        tlm::tlm_generic_payload* p = m_backlog.front();
+        m_backlog.pop_front();
+        const uint64_t id = m_nextId++;
+        m_inFlight[id] = p;
+        const TxnInfo& t = info(*p);
+        m_model.enqueue(DramRequest{id, p->get_address(), p->get_data_length(), now, t.requester});
+    }
+    std::vector<DramCompletion> done;
+    m_model.advanceTo(now, done);
+    for (const DramCompletion& c : done) {
+        tlm::tlm_generic_payload* p = m_inFlight.at(c.id);
+        m_inFlight.erase(c.id);
+        serve(*p);
+        account(*p, now);
+        m_occ.change(now, -1);
+        queueDepth = int(m_occ.level());
+        tlm::tlm_phase ph = tlm::BEGIN_RESP;
+        sc_time zero = SC_ZERO_TIME;
+        tSocket->nb_transport_bw(*p, ph, zero);
+    }
+    uint64_t next = m_model.nextEventPs();
+    if (!m_backlog.empty()) next = std::min(next, std::max(now + 1, info(*m_backlog.front()).arrivePs));
+    if (next != UINT64_MAX) m_wake.notify(ps(next > now ? next - now : 1));
+}
+
+void Dram::bTransport(tlm::tlm_generic_payload& p, sc_time& d)
+{
+    const uint64_t arrive = nowPs() + uint64_t(d.value());
+    info(p).arrivePs = arrive;
+    const uint64_t finish = m_reservation.reserve(p.get_address(), p.get_data_length(), arrive);
+    serve(p);
+    account(p, finish);
+    d = ps(finish - nowPs());
+}
+
+nlohmann::json Dram::stats(uint64_t endPs) const
+{
+    const double seconds = double(endPs) * 1e-12;
+    uint64_t bytes = 0;
+    nlohmann::json regions = nlohmann::json::object();
+    for (int i = 0; i < kRegionCount; ++i) {
+        bytes += m_regionBytes[size_t(i)];
+        if (m_regionBytes[size_t(i)])
+            regions[regionName(Region(i))] = {{"bytes", m_regionBytes[size_t(i)]},
+                                              {"gbps", seconds > 0 ? double(m_regionBytes[size_t(i)]) / seconds * 1e-9 : 0.0}};
+    }
+    const double peak = m_model.peakBytesPerSecond();
+    const double gbps = seconds > 0 ? double(bytes) / seconds * 1e-9 : 0.0;
+    std::vector<double> series;
+    for (uint64_t b : m_windowBytes) series.push_back(double(b) / (double(m_windowPs) * 1e-12) * 1e-9);
+    nlohmann::json j = {{"bytes", bytes},
+                        {"bandwidth_gbps", gbps},
+                        {"peak_gbps", peak * 1e-9},
+                        {"percent_of_peak", peak > 0 ? 100.0 * gbps * 1e9 / peak : 0.0},
+                        {"by_region", regions},
+                        {"latency", m_latency.json()},
+                        {"queue_mean", m_occ.mean(endPs)},
+                        {"queue_max", m_occ.max()},
+                        {"bandwidth_series_gbps", series},
+                        {"queue_series", m_occ.windows()}};
+    // Controller figures: the queued model in AT, the reservation model in LT.
+    const bool at = m_model.stats().reads > 0;
+    nlohmann::json channels = nlohmann::json::array();
+    const double chPeak = m_cfg.channelPeakBytesPerSecond();
+    for (uint32_t c = 0; c < m_model.channelCount(); ++c) {
+        const DramStats st = at ? m_model.channel(c).stats() : m_reservation.stats(c);
+        const double g = seconds > 0 ? double(st.bytes) / seconds * 1e-9 : 0.0;
+        channels.push_back({{"bytes", st.bytes},
+                            {"bandwidth_gbps", g},
+                            {"percent_of_peak", chPeak > 0 ? 100.0 * g * 1e9 / chPeak : 0.0}});
+    }
+    const DramStats st = at ? m_model.stats() : m_reservation.stats();
+    const uint64_t bursts = st.rowHits + st.rowMisses + st.rowEmpties;
+    j["channels"] = channels;
+    j["controller"] = {{"model", at ? "queued" : "reservation"},
+                       {"bursts", st.bursts},
+                       {"row_hits", st.rowHits},
+                       {"row_misses", st.rowMisses},
+                       {"row_empties", st.rowEmpties},
+                       {"row_hit_rate", bursts ? double(st.rowHits) / double(bursts) : 0.0},
+                       {"bank_conflicts", st.bankConflicts},
+                       {"mean_queue_delay_ns", st.reads ? double(st.totalQueueDelayPs) / double(st.reads) * 1e-3 : 0.0},
+                       {"max_queue_delay_ns", double(st.maxQueueDelayPs) * 1e-3},
+                       {"mean_latency_ns", st.reads ? double(st.totalLatencyPs) / double(st.reads) * 1e-3 : 0.0},
+                       {"data_bus_utilisation",
+                        endPs && !channels.empty() ? double(st.dataBusBusyPs) / double(endPs) / double(channels.size()) : 0.0},
+                       {"refreshes", st.refreshes}};
+    return j;
+}
+
+} // namespace grug

@@ -1,0 +1,52 @@
+// DRAM (SystemC): holds the memory image and serves its bytes. Timing comes from
+// the SystemC-free models in dram/kernel: in AT the controller model (queues,
+// banks, row buffers, FR-FCFS/FCFS) is advanced to each next event it reports;
+// in LT the reservation model answers each b_transport at once.
+#pragma once
+
+#include <memory>
+#include <unordered_map>
+
+#include <tlm_utils/simple_target_socket.h>
+
+#include "DramModel.h"
+#include "DramReservation.h"
+#include "Txn.h"
+#include "WaitStats.h"
+#include "image/MemoryImage.h"
+
+namespace grug {
+
+class Dram : public sc_core::sc_module {
+public:
+    tlm_utils::simple_target_socket<Dram> tSocket;
+    int queueDepth = 0; // traced by reference (sc_trace) for VCD
+
+    SC_HAS_PROCESS(Dram);
+    Dram(const sc_core::sc_module_name& name, const DramConfig& cfg, bool ltContention, const MemoryImage& img,
+         uint64_t windowPs);
+    nlohmann::json stats(uint64_t endPs) const;
+
+private:
+    tlm::tlm_sync_enum nbFw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
+    void bTransport(tlm::tlm_generic_payload& p, sc_core::sc_time& d);
+    void controllerMethod();
+    void serve(tlm::tlm_generic_payload& p);
+    void account(const tlm::tlm_generic_payload& p, uint64_t finishPs);
+
+    DramConfig m_cfg;
+    const MemoryImage& m_img;
+    DramModel m_model;
+    DramReservation m_reservation;
+    std::deque<tlm::tlm_generic_payload*> m_backlog; // waiting for controller queue space
+    std::unordered_map<uint64_t, tlm::tlm_generic_payload*> m_inFlight;
+    uint64_t m_nextId = 1;
+    sc_core::sc_event m_wake;
+    Occupancy m_occ;
+    uint64_t m_windowPs;
+    std::vector<uint64_t> m_windowBytes;
+    std::array<uint64_t, kRegionCount> m_regionBytes{};
+    WaitStats m_latency;
+};
+
+} // namespace grug

@@ -1,0 +1,149 @@
+// DRAM presets and validation.
+#include "DramConfig.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "geometry/Error.h"
+
+namespace grug {
+
+namespace {
+
+bool isPowerOfTwo(uint64_t v) { return v != 0 && (v & (v - 1)) == 0; }
+
+[[noreturn]] void bad(const std::string& key, const std::string& why)
+{
+    throw InputError("dram." + key + ": " + why);
+}
+
+void requirePowerOfTwo(const std::string& key, uint64_t v)
+{
+    if (!isPowerOfTwo(v)) {
+        std::ostringstream os;
+        os << "must be a power of two greater than zero (got " << v << ")";
+        bad(key, os.str());
+    }
+}
+
+void requirePositive(const std::string& key, uint64_t v)
+{
+    if (v == 0) bad(key, "must be at least 1");
+}
+
+// The fixed model's defaults stand in for the banked device: an unloaded access
+// (ACT + RD) and the whole device's peak bandwidth.
+void deriveFixedDefaults(DramConfig& c)
+{
+    c.fixedLatencyPs = uint64_t(c.tRcd + c.tCl) * c.clockPs();
+    c.fixedBytesPerSecond = uint64_t(std::llround(c.peakBytesPerSecond()));
+}
+
+} // namespace
+
+uint64_t dramPeriodPsFromMHz(double mhz)
+{
+    if (!(mhz > 0.0) || !std::isfinite(mhz)) bad("clock_mhz", "must be a positive frequency");
+    const double ps = 1.0e6 / mhz;
+    if (ps < 1.0) bad("clock_mhz", "period below 1 ps");
+    return uint64_t(std::llround(ps));
+}
+
+DramConfig DramConfig::preset(const std::string& name)
+{
+    DramConfig c;
+    c.model = DramModelKind::Banked;
+    c.scheduler = DramScheduler::FrFcfs;
+    c.pagePolicy = DramPagePolicy::Open;
+    c.refresh = true;
+    c.queueDepth = 32;
+    if (name == "gddr3") {
+        // 1100 MHz command clock, x32 channel, BL8 DDR: 32 B in 4 clocks (8.8 GB/s each).
+        c.channels = 8;
+        c.banks = 8;
+        c.rowBytes = 2048;
+        c.burstBytes = 32;
+        c.clockMHz = 1100.0;
+        c.tRcd = 12, c.tCl = 12, c.tRp = 12, c.tRas = 28, c.tBurst = 4;
+        c.tRefi = 8580; // 7.8 us
+        c.tRfc = 99;    // 90 ns
+    } else if (name == "gddr6") {
+        // 1750 MHz CK, 14 Gb/s per pin; a x16 channel moves a 32 B BL16 burst in 2 clocks
+        // (28 GB/s). A 384-bit board has 12 x32 devices; 16 channels keeps the count a power
+        // of two for the channel interleave (448 GB/s instead of 672 GB/s over 24 channels).
+        c.channels = 16;
+        c.banks = 16;
+        c.rowBytes = 2048;
+        c.burstBytes = 32;
+        c.clockMHz = 1750.0;
+        c.tRcd = 24, c.tCl = 24, c.tRp = 24, c.tRas = 54, c.tBurst = 2;
+        c.tRefi = 3325; // 1.9 us
+        c.tRfc = 210;   // 120 ns
+    } else if (name == "ddr4") {
+        // DDR4-3200 22-22-22, x64 channel of x8 chips (8 KiB row), BL8: 64 B in 4 clocks.
+        // Bank groups are not modelled (tCCD_L = tCCD_S = tBurst).
+        c.channels = 2;
+        c.banks = 16;
+        c.rowBytes = 8192;
+        c.burstBytes = 64;
+        c.clockMHz = 1600.0;
+        c.tRcd = 22, c.tCl = 22, c.tRp = 22, c.tRas = 52, c.tBurst = 4;
+        c.tRefi = 12480; // 7.8 us
+        c.tRfc = 560;    // 350 ns (8 Gb)
+    } else {
+        throw InputError("dram.preset: unknown preset '" + name + "' (expected gddr3, gddr6 or ddr4)");
+    }
+    deriveFixedDefaults(c);
+    return c;
+}
+
+void DramConfig::validate() const
+{
+    requirePowerOfTwo("channels", channels);
+    requirePowerOfTwo("banks", banks);
+    requirePowerOfTwo("burst_bytes", burstBytes);
+    requirePowerOfTwo("row_bytes", rowBytes);
+    if (rowBytes < burstBytes) bad("row_bytes", "must be at least burst_bytes");
+    (void)dramPeriodPsFromMHz(clockMHz);
+    requirePositive("t_rcd", tRcd);
+    requirePositive("t_cl", tCl);
+    requirePositive("t_rp", tRp);
+    requirePositive("t_burst", tBurst);
+    if (tRas < tRcd) bad("t_ras", "must be at least t_rcd");
+    requirePositive("queue_depth", queueDepth);
+    if (refresh) {
+        requirePositive("t_rfc", tRfc);
+        if (tRefi <= tRfc + tRp) bad("t_refi", "must exceed t_rfc + t_rp");
+    }
+    if (model == DramModelKind::Fixed) requirePositive("fixed_bytes_per_second", fixedBytesPerSecond);
+}
+
+uint64_t DramConfig::clockPs() const { return dramPeriodPsFromMHz(clockMHz); }
+
+DramTimingPs DramConfig::timing() const
+{
+    const uint64_t ck = clockPs();
+    DramTimingPs t;
+    t.tCk = ck;
+    t.tRcd = tRcd * ck;
+    t.tCl = tCl * ck;
+    t.tRp = tRp * ck;
+    t.tRas = tRas * ck;
+    t.tBurst = tBurst * ck;
+    t.tRefi = tRefi * ck;
+    t.tRfc = tRfc * ck;
+    return t;
+}
+
+double DramConfig::channelPeakBytesPerSecond() const
+{
+    return double(burstBytes) * 1.0e12 / double(uint64_t(tBurst) * clockPs());
+}
+
+double DramConfig::peakBytesPerSecond() const
+{
+    if (model == DramModelKind::Fixed) return double(fixedBytesPerSecond);
+    return double(channels) * channelPeakBytesPerSecond();
+}
+
+} // namespace grug

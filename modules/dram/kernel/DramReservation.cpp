@@ -1,0 +1,124 @@
+// Booking DRAM resources in call order; see DramReservation.h.
+#include "DramReservation.h"
+
+#include <algorithm>
+
+#include "FixedDram.h"
+#include "geometry/Error.h"
+
+namespace grug {
+
+DramReservation::DramReservation(const DramConfig& cfg, bool contention)
+    : m_cfg(cfg.validated()), m_t(cfg.timing()), m_contention(contention), m_decoder(cfg), m_fresh(cfg, false)
+{
+    const uint32_t n = m_cfg.model == DramModelKind::Fixed ? 1 : m_cfg.channels;
+    for (uint32_t c = 0; c < n; ++c) {
+        m_channels.push_back({TimingChecker(m_cfg, false), m_cfg.refresh ? m_t.tRefi : kNeverPs});
+    }
+    m_stats.resize(n);
+    if (!m_contention) m_idle.assign(n, m_fresh);
+}
+
+DramStats DramReservation::stats() const
+{
+    DramStats s;
+    for (const DramStats& c : m_stats) s += c;
+    return s;
+}
+
+uint64_t DramReservation::reserveFixed(uint32_t bytes, uint64_t nowPs)
+{
+    // The same arithmetic as FixedDram, on a busy-until pipe.
+    const uint64_t ser = fixedSerialisationPs(m_cfg.fixedBytesPerSecond, bytes);
+    const uint64_t start = m_contention ? std::max(nowPs, m_pipeFreePs) : nowPs;
+    if (m_contention) m_pipeFreePs = start + ser;
+    const uint64_t finish = start + ser + m_cfg.fixedLatencyPs;
+    DramStats& st = m_stats[0];
+    ++st.reads;
+    st.bytes += bytes;
+    st.bursts += (bytes + m_cfg.burstBytes - 1) / m_cfg.burstBytes;
+    st.dataBusBusyPs += ser;
+    st.addLatency(finish - nowPs);
+    return finish;
+}
+
+// Refreshes due by t, as the banked channel runs them: PREA once the open banks
+// allow, REF tRP later, then tRFC without ACT. Only bookings made so far count.
+void DramReservation::catchUpRefresh(uint32_t channel, uint64_t t)
+{
+    ChannelState& ch = m_channels[channel];
+    while (ch.nextRefreshPs <= t) {
+        uint64_t at = ch.nextRefreshPs;
+        if (ch.checker.anyOpen()) {
+            at = ch.checker.earliest(DramCommand::PreAll, 0, at);
+            ch.checker.insert(DramCommand::PreAll, 0, at);
+        }
+        at = ch.checker.earliest(DramCommand::Ref, 0, at);
+        ch.checker.insert(DramCommand::Ref, 0, at);
+        ++m_stats[channel].refreshes;
+        ch.nextRefreshPs += m_t.tRefi;
+    }
+}
+
+uint64_t DramReservation::reserveBurst(TimingChecker& ck, DramStats& st, const DramAddress& a, bool autoPre, uint64_t t)
+{
+    const BankState& bank = ck.bank(a.bank);
+    if (bank.hits(a.row)) {
+        ++st.rowHits;
+    } else {
+        if (bank.isOpen()) {
+            ++st.rowMisses;
+            const uint64_t pre = ck.earliest(DramCommand::Pre, a.bank, t);
+            if (pre > t) ++st.bankConflicts;
+            ck.insert(DramCommand::Pre, a.bank, pre);
+        } else {
+            ++st.rowEmpties;
+            if (bank.nextAct() > t) ++st.bankConflicts;
+        }
+        ck.insert(DramCommand::Act, a.bank, ck.earliest(DramCommand::Act, a.bank, t), a.row);
+    }
+    const uint64_t rd = ck.earliest(DramCommand::Rd, a.bank, t);
+    ck.insert(DramCommand::Rd, a.bank, rd, a.row, autoPre);
+    ++st.bursts;
+    st.bytes += m_cfg.burstBytes;
+    st.dataBusBusyPs += m_t.tBurst;
+    return rd + m_t.tCl + m_t.tBurst;
+}
+
+uint64_t DramReservation::reserve(uint64_t addr, uint32_t bytes, uint64_t nowPs)
+{
+    GRUG_CHECK(bytes > 0, "empty DRAM reservation at " << addr);
+    if (m_cfg.model == DramModelKind::Fixed) return reserveFixed(bytes, nowPs);
+
+    const uint64_t t = m_channels[0].checker.alignUp(nowPs);
+    const uint64_t base = m_decoder.burstBase(addr);
+    const uint64_t n = m_decoder.burstCount(addr, bytes);
+    std::vector<DramAddress> bursts;
+    for (uint64_t i = 0; i < n; ++i) bursts.push_back(m_decoder.decode(base + i * m_decoder.burstBytes()));
+
+    uint64_t finish = 0;
+    std::vector<bool> touched(m_cfg.channels, false);
+    for (size_t i = 0; i < bursts.size(); ++i) {
+        const DramAddress& a = bursts[i];
+        if (!touched[a.channel]) {
+            // Without contention each request books a private, idle copy of its channels.
+            if (m_contention) catchUpRefresh(a.channel, t);
+            else m_idle[a.channel] = m_fresh;
+            touched[a.channel] = true;
+        }
+        // Closed page: one access per row of the request, as in DramChannel.
+        bool autoPre = m_cfg.pagePolicy == DramPagePolicy::Closed;
+        for (size_t j = i + 1; j < bursts.size() && autoPre; ++j)
+            if (bursts[j].channel == a.channel && bursts[j].bank == a.bank && bursts[j].row == a.row) autoPre = false;
+        TimingChecker& ck = m_contention ? m_channels[a.channel].checker : m_idle[a.channel];
+        finish = std::max(finish, reserveBurst(ck, m_stats[a.channel], a, autoPre, t));
+    }
+    for (uint32_t c = 0; c < m_cfg.channels; ++c) {
+        if (!touched[c]) continue;
+        ++m_stats[c].reads;
+        m_stats[c].addLatency(finish - nowPs);
+    }
+    return finish;
+}
+
+} // namespace grug

@@ -1,0 +1,70 @@
+// Channel-level constraints on top of the banks' own; see TimingChecker.h.
+#include "TimingChecker.h"
+
+#include <algorithm>
+
+#include "geometry/Error.h"
+
+namespace grug {
+
+TimingChecker::TimingChecker(const DramConfig& cfg, bool commandBus)
+    : m_t(cfg.timing()), m_commandBus(commandBus), m_banks(cfg.banks)
+{
+}
+
+bool TimingChecker::anyOpen() const
+{
+    return std::any_of(m_banks.begin(), m_banks.end(), [](const BankState& b) { return b.isOpen(); });
+}
+
+uint64_t TimingChecker::earliest(DramCommand cmd, uint32_t bank, uint64_t notBefore) const
+{
+    uint64_t t = notBefore;
+    if (m_commandBus) t = std::max(t, m_cmdBusFree);
+    switch (cmd) {
+    case DramCommand::Act:
+        return std::max({t, m_banks[bank].nextAct(), m_refreshUntil});
+    case DramCommand::Rd:
+        return std::max({t, m_banks[bank].nextRd(), m_rdBusFree});
+    case DramCommand::Pre:
+        return std::max(t, m_banks[bank].nextPre());
+    case DramCommand::PreAll:
+        for (const BankState& b : m_banks)
+            if (b.isOpen()) t = std::max(t, b.nextPre());
+        return t;
+    case DramCommand::Ref:
+        for (const BankState& b : m_banks) t = std::max(t, b.nextAct());
+        return std::max(t, m_refreshUntil);
+    }
+    GRUG_CHECK(false, "unknown DRAM command");
+    return t;
+}
+
+void TimingChecker::insert(DramCommand cmd, uint32_t bank, uint64_t t, uint64_t row, bool autoPrecharge)
+{
+    GRUG_CHECK(t % m_t.tCk == 0, "DRAM command off the clock grid at " << t);
+    GRUG_CHECK(t >= earliest(cmd, bank, 0), "DRAM command at " << t << " violates timing");
+    if (m_commandBus) m_cmdBusFree = t + m_t.tCk;
+    switch (cmd) {
+    case DramCommand::Act:
+        m_banks[bank].activate(t, row, m_t);
+        break;
+    case DramCommand::Rd:
+        m_banks[bank].read(t, autoPrecharge, m_t);
+        m_rdBusFree = t + m_t.tBurst;
+        break;
+    case DramCommand::Pre:
+        m_banks[bank].precharge(t, m_t);
+        break;
+    case DramCommand::PreAll:
+        for (BankState& b : m_banks)
+            if (b.isOpen()) b.precharge(t, m_t);
+        break;
+    case DramCommand::Ref:
+        GRUG_CHECK(!anyOpen(), "REF with an open bank");
+        m_refreshUntil = t + m_t.tRfc;
+        break;
+    }
+}
+
+} // namespace grug

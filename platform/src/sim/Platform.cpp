@@ -1,0 +1,117 @@
+#include "Platform.h"
+
+#include <algorithm>
+
+namespace grug {
+
+using namespace sc_core;
+
+SchemeMachine::SchemeMachine(const sc_module_name& name, Scheme scheme, const TimedSpec& spec,
+                             const MemoryImage& img, const std::vector<Ray>& rays, Query q)
+    : sc_module(name), m_scheme(scheme), m_spec(spec), m_source(rays, q), m_results(rays.size())
+{
+    const bool grug = scheme == Scheme::Grug;
+    const bool tableInDram = grug && spec.table.inDram;
+    const uint32_t requesters = spec.cores + (tableInDram ? 1 : 0);
+    InterconnectConfig noc = spec.noc;
+    noc.ltContention = spec.ltContention;
+    m_noc = std::make_unique<Interconnect>("interconnect", noc, requesters);
+    m_dram = std::make_unique<Dram>("dram", spec.dram, spec.ltContention, img, spec.windowPs);
+    m_noc->iSocket.bind(m_dram->tSocket);
+    if (grug) m_table = std::make_unique<TableMemory>("table", spec.table, img, spec.cores);
+    if (tableInDram) m_table->iSocket->bind(m_noc->tSocket);
+
+    CoreTiming timing = spec.timing;
+    timing.grug = grug;
+    auto factory = [&img, scheme]() { return makeKernel(scheme, img); };
+    for (uint32_t i = 0; i < spec.cores; ++i) {
+        const std::string n = "core" + std::to_string(i);
+        m_cores.push_back(std::make_unique<Core>(n.c_str(), spec.mode, spec.quantumPs, timing, factory, m_source,
+                                                 m_results));
+        m_cores.back()->iSocket.bind(m_noc->tSocket);
+        if (grug) m_cores.back()->unit()->tableSocket.bind(m_table->tSocket);
+    }
+}
+
+uint64_t SchemeMachine::endPs() const
+{
+    uint64_t end = 0;
+    for (const auto& c : m_cores) end = std::max(end, c->engine().stats().lastFinishPs);
+    return end;
+}
+
+SchemeStats SchemeMachine::functionalStats() const
+{
+    SchemeStats st;
+    st.scheme = m_scheme;
+    st.rays = m_results.size();
+    st.traversalReadsPerRay.resize(m_results.size());
+    st.readsPerRay.resize(m_results.size());
+    for (const auto& c : m_cores) {
+        const EngineStats& e = c->engine().stats();
+        for (int r = 0; r < kRegionCount; ++r) {
+            st.reads[size_t(r)] += e.reads[size_t(r)];
+            st.bytes[size_t(r)] += e.bytes[size_t(r)];
+        }
+        st.ops += e.ops;
+    }
+    for (size_t i = 0; i < m_results.size(); ++i) {
+        if (m_results[i].hit.valid()) ++st.hits;
+        st.readsPerRay[i] = m_results[i].reads;
+        st.traversalReadsPerRay[i] = m_results[i].traversalReads;
+    }
+    return st;
+}
+
+nlohmann::json SchemeMachine::report() const
+{
+    const uint64_t end = endPs();
+    const double clockHz = 1e12 / double(m_spec.timing.corePeriodPs);
+    const double seconds = double(end) * 1e-12;
+    nlohmann::json cores = nlohmann::json::array();
+    uint64_t dda = 0, hidden = 0, exposed = 0, alu = 0, memWait = 0, reqs = 0, groups = 0;
+    for (const auto& c : m_cores) {
+        const EngineStats& e = c->engine().stats();
+        cores.push_back({{"rays", e.rays},
+                         {"alu_busy_fraction", end ? double(e.aluBusyPs) / double(end) : 0.0},
+                         {"requests", e.requests},
+                         {"mean_memory_latency_ns", e.requests ? double(e.memWaitPs) / double(e.requests) * 1e-3 : 0.0}});
+        dda += e.ddaBusyPs;
+        hidden += e.ddaHiddenPs;
+        exposed += e.ddaExposedPs;
+        alu += e.aluBusyPs;
+        memWait += e.memWaitPs;
+        reqs += e.requests;
+        groups += e.groups;
+    }
+    std::vector<uint32_t> cyclesPerRay(m_results.size());
+    double cycleSum = 0;
+    for (size_t i = 0; i < m_results.size(); ++i) {
+        const uint64_t c = (m_results[i].endPs - m_results[i].startPs) / m_spec.timing.corePeriodPs;
+        cyclesPerRay[i] = uint32_t(std::min<uint64_t>(c, UINT32_MAX));
+        cycleSum += double(c);
+    }
+    nlohmann::json j;
+    j["simulated_ns"] = double(end) * 1e-3;
+    j["total_cycles"] = end / m_spec.timing.corePeriodPs;
+    j["rays_per_second_modelled"] = seconds > 0 ? double(m_results.size()) / seconds : 0.0;
+    j["cycles_per_ray_mean"] = m_results.empty() ? 0.0 : cycleSum / double(m_results.size());
+    j["core_clock_mhz"] = clockHz * 1e-6;
+    j["mean_memory_latency_ns"] = reqs ? double(memWait) / double(reqs) * 1e-3 : 0.0;
+    j["alu_busy_fraction"] = end ? double(alu) / double(end) / double(m_cores.size()) : 0.0;
+    j["cores"] = cores;
+    if (m_scheme == Scheme::Grug) {
+        j["overlap"] = {{"dda_busy_ns", double(dda) * 1e-3},
+                        {"dda_hidden_ns", double(hidden) * 1e-3},
+                        {"dda_exposed_ns", double(exposed) * 1e-3},
+                        {"hidden_fraction", dda ? double(hidden) / double(dda) : 0.0},
+                        {"exposed_fraction", dda ? double(exposed) / double(dda) : 0.0},
+                        {"groups", groups}};
+        j["table_memory"] = m_table->stats(end);
+    }
+    j["interconnect"] = m_noc->stats(end);
+    j["dram"] = m_dram->stats(end);
+    return j;
+}
+
+} // namespace grug

@@ -1,0 +1,56 @@
+// Elaboration: one machine per scheme, built from a TimedSpec. The machines of
+// different schemes share nothing and run side by side in one SystemC kernel.
+//   cores[i].iSocket        -> interconnect.tSocket[i]
+//   cores[i].grug.tableSocket -> table.tSocket[i]            (GrUG only)
+//   table.iSocket           -> interconnect.tSocket[cores]   (GrUG, table in DRAM)
+//   interconnect.iSocket    -> dram.tSocket
+// Modules a run does not need (the table memory and GrUG units for kd) are not
+// instantiated.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "Core.h"
+#include "Dram.h"
+#include "FunctionalRun.h"
+#include "Interconnect.h"
+#include "TableMemory.h"
+
+namespace grug {
+
+struct TimedSpec {
+    TimedMode mode = TimedMode::At;
+    uint64_t quantumPs = 100000;
+    bool ltContention = true;
+    uint32_t cores = 4;
+    CoreTiming timing;
+    InterconnectConfig noc;
+    TableMemoryConfig table;
+    DramConfig dram;
+    uint64_t windowPs = 1000000;
+};
+
+class SchemeMachine : public sc_core::sc_module {
+public:
+    SchemeMachine(const sc_core::sc_module_name& name, Scheme scheme, const TimedSpec& spec, const MemoryImage& img,
+                  const std::vector<Ray>& rays, Query q);
+    Scheme scheme() const { return m_scheme; }
+    const std::vector<RayResult>& results() const { return m_results; }
+    // Functional figures (reads by region, ops, hits) summed over the cores.
+    SchemeStats functionalStats() const;
+    nlohmann::json report() const;
+    uint64_t endPs() const;
+
+private:
+    Scheme m_scheme;
+    TimedSpec m_spec;
+    RaySource m_source;
+    std::vector<RayResult> m_results;
+    std::vector<std::unique_ptr<Core>> m_cores;
+    std::unique_ptr<Interconnect> m_noc;
+    std::unique_ptr<TableMemory> m_table;
+    std::unique_ptr<Dram> m_dram;
+};
+
+} // namespace grug

@@ -1,0 +1,284 @@
+#include "RunCommand.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "AtomicFile.h"
+#include "FunctionalRun.h"
+#include "ImageOutput.h"
+#include "Report.h"
+#include "Config.h"
+#include "Intersect.h"
+#include "Params.h"
+#include "SceneSource.h"
+#include "TimedRun.h"
+#include "geometry/Error.h"
+#include "geometry/Hash.h"
+#include "image/ImageBuilder.h"
+#include "rays/RayGen.h"
+
+namespace fs = std::filesystem;
+
+namespace grug {
+
+namespace {
+
+constexpr int kStatsSchemaVersion = 1;
+
+ImageBuildParams buildParamsFrom(const Params& p, bool kd, bool grug)
+{
+    ImageBuildParams bp;
+    bp.kd = p.kd.buildParams();
+    bp.grug = p.grugBuild.buildParams(p.kd);
+    bp.buildKd = kd;
+    bp.buildGrug = grug;
+    return bp;
+}
+
+DramConfig dramConfigFrom(const DramParams& d)
+{
+    DramConfig c;
+    c.model = d.model == DramParams::Model::Fixed ? DramModelKind::Fixed : DramModelKind::Banked;
+    c.channels = d.channels;
+    c.banks = d.banks;
+    c.rowBytes = d.rowBytes;
+    c.burstBytes = d.burstBytes;
+    c.clockMHz = d.clockMhz;
+    c.tRcd = uint32_t(d.tRcd);
+    c.tCl = uint32_t(d.tCl);
+    c.tRp = uint32_t(d.tRp);
+    c.tRas = uint32_t(d.tRas);
+    c.tBurst = uint32_t(d.tBurst);
+    c.scheduler = d.scheduler == DramParams::Scheduler::Fcfs ? DramScheduler::Fcfs : DramScheduler::FrFcfs;
+    c.pagePolicy = d.pagePolicy == DramParams::PagePolicy::Closed ? DramPagePolicy::Closed : DramPagePolicy::Open;
+    c.refresh = d.refresh;
+    c.tRefi = uint32_t(d.tRefi);
+    c.tRfc = uint32_t(d.tRfc);
+    c.queueDepth = uint32_t(d.queueDepth);
+    c.fixedLatencyPs = uint64_t(d.fixedLatencyNs * 1000.0 + 0.5);
+    c.fixedBytesPerSecond = uint64_t(d.fixedGbps * 1e9);
+    c.validate();
+    return c;
+}
+
+TimedSpec timedSpecFrom(const Params& p)
+{
+    TimedSpec t;
+    t.mode = p.run.mode == RunParams::Mode::Lt ? TimedMode::Lt : TimedMode::At;
+    t.quantumPs = uint64_t(p.lt.quantumNs * 1000.0 + 0.5);
+    t.ltContention = p.lt.contention;
+    t.cores = uint32_t(p.core.count);
+    const uint64_t period = uint64_t(1e6 / p.core.clockMhz + 0.5);
+    t.windowPs = uint64_t(p.stats.windowNs * 1000.0 + 0.5);
+    CoreTiming& c = t.timing;
+    c.corePeriodPs = period;
+    c.raysInFlight = uint32_t(p.core.raysInFlight);
+    c.cyclesNode = uint32_t(p.core.cyclesNode);
+    c.cyclesLeaf = uint32_t(p.core.cyclesLeaf);
+    c.cyclesTriangle = uint32_t(p.core.cyclesTriangle);
+    c.cyclesPush = uint32_t(p.core.cyclesPush);
+    c.cyclesPop = uint32_t(p.core.cyclesPop);
+    c.cyclesRaySetup = uint32_t(p.core.cyclesRaySetup);
+    c.hashInitCycles = uint32_t(p.grugUnit.hashInitCycles);
+    c.hashCycles = uint32_t(p.grugUnit.hashCycles);
+    c.ddaInitCycles = uint32_t(p.grugUnit.ddaInitCycles);
+    c.ddaStepsPerCycle = uint32_t(p.grugUnit.ddaStepsPerCycle);
+    c.doneBufferCapacity = uint32_t(p.grugUnit.doneBufferCapacity);
+    c.doneCycles = uint32_t(p.grugUnit.doneCycles);
+    c.rehashCycles = uint32_t(p.grugUnit.rehashCycles);
+    t.noc.periodPs = period;
+    t.noc.bytesPerCycle = uint32_t(p.noc.bytesPerCycle);
+    t.noc.latencyCycles = uint32_t(p.noc.latencyCycles);
+    t.noc.roundRobin = p.noc.arbitration == InterconnectParams::Arbitration::RoundRobin;
+    t.noc.windowPs = t.windowPs;
+    t.table.inDram = p.table.organisation == TableMemoryParams::Organisation::Dram;
+    t.table.periodPs = period;
+    t.table.banks = p.table.banks;
+    t.table.ports = uint32_t(p.table.ports);
+    t.table.latencyCycles = uint32_t(p.table.latencyCycles);
+    t.table.windowPs = t.windowPs;
+    t.dram = dramConfigFrom(p.dram);
+    return t;
+}
+
+FrameLayers shade(const Scene& scene, const std::vector<Ray>& rays, const std::vector<Hit>& hits, int w, int h)
+{
+    FrameLayers f;
+    f.resize(w, h);
+    for (size_t i = 0; i < hits.size(); ++i) {
+        const Hit& hit = hits[i];
+        if (!hit.valid()) {
+            for (int k = 0; k < 3; ++k) f.color[3 * i + size_t(k)] = 0.05f;
+            continue;
+        }
+        const auto& tri = scene.triangles[size_t(hit.prim)];
+        const glm::vec3 a = scene.positions[tri[0]], b = scene.positions[tri[1]], c = scene.positions[tri[2]];
+        glm::vec3 n = glm::cross(b - a, c - a);
+        const float len = glm::length(n);
+        n = len > 0.0f ? n / len : glm::vec3(0, 1, 0);
+        const Material& m = scene.materials[scene.triMaterial[size_t(hit.prim)]];
+        const float cosine = std::abs(glm::dot(n, glm::normalize(rays[i].d)));
+        const glm::vec3 col = m.baseColor * (0.15f + 0.85f * cosine) + m.emissive * m.emissiveStrength;
+        for (int k = 0; k < 3; ++k) {
+            f.color[3 * i + size_t(k)] = col[k];
+            f.normal[3 * i + size_t(k)] = n[k];
+        }
+        f.depth[i] = hit.t;
+        f.primId[i] = uint32_t(hit.prim);
+    }
+    return f;
+}
+
+} // namespace
+
+int runCommand(const RunOptions& opt)
+{
+    Config cfg;
+    if (!opt.configFile.empty()) cfg.load(opt.configFile);
+    for (const auto& [key, value] : opt.flagOverrides) cfg.set(key, value);
+    for (const auto& s : opt.sets) cfg.setAssignment(s);
+    const Params p = Params::fromConfig(cfg);
+    cfg.checkAllRead();
+
+    std::vector<Scheme> schemes;
+    if (p.run.scheme != RunParams::Scheme::Grug) schemes.push_back(Scheme::Kd);
+    if (p.run.scheme != RunParams::Scheme::Kd) schemes.push_back(Scheme::Grug);
+    const Query query = p.run.query == RunParams::Query::Any ? Query::Any : Query::Closest;
+    const bool timed = p.run.mode != RunParams::Mode::Functional;
+    const ImageBuildParams bp = buildParamsFrom(p, p.run.scheme != RunParams::Scheme::Grug,
+                                                p.run.scheme != RunParams::Scheme::Kd);
+    TimedSpec spec;
+    if (timed) spec = timedSpecFrom(p);
+
+    const std::string sceneName = p.workload.scene.empty() ? "proc:default" : p.workload.scene;
+    const Scene scene = loadSceneSpec(p.workload.scene, p.workload.camera);
+    scene.validate(sceneName);
+
+    std::vector<Ray> rays;
+    Camera cam;
+    const bool cameraRays = p.workload.raysFile.empty();
+    const int width = p.workload.width, height = p.workload.height;
+    if (cameraRays) {
+        cam = chooseCamera(scene, p.workload.camera, float(width) / float(height));
+        rays = primaryRays(cam, width, height);
+    } else {
+        rays = readRaysCsv(p.workload.raysFile);
+    }
+
+    if (!opt.outDir.empty()) {
+        std::error_code ec;
+        fs::create_directories(opt.outDir, ec);
+        if (ec) throw InputError("--out " + opt.outDir + ": cannot create folder: " + ec.message());
+    }
+
+    const std::string cacheDir = opt.cacheDir == "none" ? "" : (opt.cacheDir.empty() ? defaultCacheDir() : opt.cacheDir);
+    const CacheResult img = buildOrLoadImage(scene, bp, cacheDir);
+
+    std::vector<SchemeStats> stats;
+    std::vector<std::vector<Hit>> hits(schemes.size());
+    std::vector<std::vector<uint32_t>> cycles(schemes.size());
+    std::vector<nlohmann::json> timedReports(schemes.size());
+    double timedWall = 0;
+    if (timed) {
+        auto results = runTimed(img.image, schemes, rays, query, spec, &timedWall);
+        for (size_t s = 0; s < schemes.size(); ++s) {
+            stats.push_back(results[s].functional);
+            stats.back().wallSeconds = timedWall;
+            hits[s] = std::move(results[s].hits);
+            cycles[s] = std::move(results[s].cyclesPerRay);
+            timedReports[s] = std::move(results[s].report);
+        }
+        for (auto& st : stats) {
+            st.validRays = 0;
+            for (const Ray& r : rays) st.validRays += rayIsValid(r);
+        }
+    } else {
+        for (size_t s = 0; s < schemes.size(); ++s)
+            stats.push_back(runFunctional(img.image, schemes[s], rays, query, &hits[s]));
+    }
+
+    // Every scheme must agree with the first, hit for hit (any-hit: hit or miss).
+    uint64_t mismatches = 0;
+    for (size_t s = 1; s < schemes.size(); ++s)
+        for (size_t i = 0; i < rays.size(); ++i) {
+            const bool same = query == Query::Closest ? sameHit(hits[0][i], hits[s][i])
+                                                      : hits[0][i].valid() == hits[s][i].valid();
+            if (!same) ++mismatches;
+        }
+
+    if (!opt.hitsFile.empty()) writeFileAtomic(opt.hitsFile, hitsCsv(hits[0]));
+
+    nlohmann::json j;
+    j["schema_version"] = kStatsSchemaVersion;
+    j["grugsim_version"] = GRUGSIM_VERSION;
+    j["config"] = cfg.resolvedJson();
+    const Aabb sb = scene.bounds();
+    j["scene"] = {{"source", sceneName},
+                  {"name", scene.name},
+                  {"content_hash", hex64(scene.contentHash())},
+                  {"triangles", scene.triangles.size()},
+                  {"bounds", {{sb.lo.x, sb.lo.y, sb.lo.z}, {sb.hi.x, sb.hi.y, sb.hi.z}}},
+                  {"warnings", scene.warnings}};
+    j["image"] = img.image.describe();
+    j["image"]["cache_key"] = img.key;
+    j["memory_mb"] = figure5Json(img.image);
+    nlohmann::json timing;
+    timing["image"] = {{"from_cache", img.fromCache}, {"seconds", img.buildSeconds}};
+    j["workload"] = {{"kind", cameraRays ? "camera" : "file"},
+                     {"camera", cameraRays ? cam.name : ""},
+                     {"rays", rays.size()},
+                     {"query", queryName(p.run.query)},
+                     {"mode", modeName(p.run.mode)}};
+    for (size_t s = 0; s < stats.size(); ++s) {
+        const auto& st = stats[s];
+        j["schemes"][schemeName(st.scheme)] = schemeStatsJson(st);
+        if (timed) j["schemes"][schemeName(st.scheme)]["timed"] = timedReports[s];
+        timing["schemes"][schemeName(st.scheme)] = schemeTimingJson(st);
+    }
+    if (timed) timing["simulation_wall_seconds"] = timedWall;
+    j["hits_agree"] = mismatches == 0;
+    j["hit_mismatches"] = mismatches;
+
+    if (!opt.outDir.empty()) {
+        writeFileAtomic((fs::path(opt.outDir) / "config.resolved.toml").string(), cfg.resolvedToml());
+        writeFileAtomic((fs::path(opt.outDir) / "stats.json").string(), j.dump(2) + "\n");
+        writeFileAtomic((fs::path(opt.outDir) / "timing.json").string(), timing.dump(2) + "\n");
+        if (cameraRays) {
+            FrameLayers f = shade(scene, rays, hits[0], width, height);
+            for (size_t s = 0; s < stats.size(); ++s) {
+                const auto& st = stats[s];
+                const auto& per = st.traversalReadsPerRay;
+                f.scalars.push_back({std::string("reads_") + schemeName(st.scheme),
+                                     std::vector<float>(per.begin(), per.end())});
+                if (timed)
+                    f.scalars.push_back({std::string("cycles_") + schemeName(st.scheme),
+                                         std::vector<float>(cycles[s].begin(), cycles[s].end())});
+            }
+            writeExr((fs::path(opt.outDir) / "frame.exr").string(), f);
+            writePngColor((fs::path(opt.outDir) / "color.png").string(), f);
+            writePngFalseColor((fs::path(opt.outDir) / "reads.png").string(), width, height, f.scalars.front().second);
+            if (timed)
+                writePngFalseColor((fs::path(opt.outDir) / "cycles.png").string(), width, height, f.scalars[1].second);
+        }
+    }
+
+    if (!opt.quiet) {
+        std::cout << summaryTable(j, stats);
+        if (timed) std::cout << timedSummary(j);
+        std::cout << "  image " << (img.fromCache ? "loaded from cache" : "built") << " in " << img.buildSeconds
+                  << " s" << (opt.outDir.empty() ? "" : "; results in " + opt.outDir) << "\n";
+    }
+    if (mismatches) {
+        std::cerr << "grugsim: " << mismatches << " rays got different hits from different schemes (model bug)\n";
+        return 3;
+    }
+    return 0;
+}
+
+} // namespace grug

@@ -1,0 +1,27 @@
+// `grugsim run`: one workload, one or more schemes, in one fidelity mode.
+// Every experiment setting is a config key: --config FILE, then the convenience
+// flags (each is shorthand for one key), then --set key=value, in that order.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace grug {
+
+struct RunOptions {
+    std::string configFile;
+    // Convenience flags as (config key, value) overrides, in command-line order.
+    std::vector<std::pair<std::string, std::string>> flagOverrides;
+    std::vector<std::string> sets; // --set key=value
+    // Outputs (not part of the experiment).
+    std::string hitsFile;
+    std::string outDir;
+    std::string cacheDir; // "" = default, "none" = off
+    bool quiet = false;
+};
+
+// Returns the process exit code. InputError propagates to main (exit 2).
+int runCommand(const RunOptions& opt);
+
+} // namespace grug

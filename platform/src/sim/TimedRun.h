@@ -1,0 +1,23 @@
+// Runs the timed modes: elaborates one machine per scheme, runs the SystemC
+// kernel to completion, and gathers hits, functional counts and timing reports.
+// SystemC allows one elaboration per process: call this at most once.
+#pragma once
+
+#include <vector>
+
+#include "Platform.h"
+
+namespace grug {
+
+struct TimedSchemeResult {
+    SchemeStats functional;              // same figures the functional mode reports
+    std::vector<Hit> hits;
+    std::vector<uint32_t> cyclesPerRay;  // for the EXR layer
+    nlohmann::json report;               // bandwidth, contention, overlap, ...
+};
+
+std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vector<Scheme>& schemes,
+                                        const std::vector<Ray>& rays, Query q, const TimedSpec& spec,
+                                        double* wallSeconds = nullptr);
+
+} // namespace grug

@@ -1,0 +1,545 @@
+// The DRAM timing model against closed-form expectations, in the way Ramulator 2
+// checks its models: unloaded latencies, row hit/miss/empty costs, bank
+// serialisation and overlap, peak bandwidth, scheduler order, page policy, the
+// fixed and loosely-timed models, determinism, the address map and the config.
+#include <algorithm>
+#include <random>
+#include <tuple>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "AddressDecoder.h"
+#include "DramChannel.h"
+#include "DramConfig.h"
+#include "DramModel.h"
+#include "DramReservation.h"
+#include "geometry/Error.h"
+
+using namespace grug;
+
+namespace {
+
+// gddr3 timings on one channel, no refresh: the analytical tests' device.
+DramConfig oneChannel()
+{
+    DramConfig c = DramConfig::preset("gddr3");
+    c.channels = 1;
+    c.refresh = false;
+    return c;
+}
+
+uint64_t ck(const DramConfig& c) { return c.clockPs(); }
+
+// Clocks -> ps for the config under test.
+uint64_t clocks(const DramConfig& c, uint64_t n) { return n * ck(c); }
+
+uint64_t idleClocks(const DramConfig& c) { return c.tRcd + c.tCl + c.tBurst; }
+
+uint64_t at(const DramModel& m, uint32_t bank, uint64_t row, uint32_t column = 0, uint32_t channel = 0)
+{
+    DramAddress a;
+    a.channel = channel;
+    a.bank = bank;
+    a.row = row;
+    a.column = column;
+    return m.decoder().encode(a);
+}
+
+DramRequest req(uint64_t id, uint64_t addr, uint64_t arrival, uint32_t bytes = 32)
+{
+    DramRequest r;
+    r.id = id;
+    r.addr = addr;
+    r.bytes = bytes;
+    r.arrivalPs = arrival;
+    r.source = uint32_t(id % 7);
+    return r;
+}
+
+// Feeds requests as a master with back-pressure would: a request enters at its
+// arrival or, if its channel's queue is full, when room appears. step > 0 adds
+// extra advance points (for slicing-invariance). Returns completions by id.
+std::vector<DramCompletion> drive(DramModel& m, std::vector<DramRequest> reqs, uint64_t step = 0)
+{
+    std::stable_sort(reqs.begin(), reqs.end(),
+                     [](const DramRequest& a, const DramRequest& b) { return a.arrivalPs < b.arrivalPs; });
+    std::vector<DramCompletion> done;
+    size_t i = 0;
+    uint64_t now = 0;
+    for (;;) {
+        while (i < reqs.size() && reqs[i].arrivalPs <= now && m.canAccept(reqs[i].addr, reqs[i].bytes)) {
+            DramRequest r = reqs[i++];
+            r.arrivalPs = std::max(r.arrivalPs, now);
+            m.enqueue(r);
+        }
+        uint64_t next = m.nextEventPs();
+        if (i < reqs.size() && reqs[i].arrivalPs > now) next = std::min(next, reqs[i].arrivalPs);
+        if (step > 0 && next != kNeverPs) next = std::min(next, now + step);
+        if (next == kNeverPs) break;
+        now = std::max(now, next);
+        m.advanceTo(now, done);
+    }
+    EXPECT_EQ(i, reqs.size());
+    EXPECT_EQ(done.size(), reqs.size());
+    std::sort(done.begin(), done.end(), [](const DramCompletion& a, const DramCompletion& b) { return a.id < b.id; });
+    return done;
+}
+
+uint64_t lastFinish(const std::vector<DramCompletion>& done)
+{
+    uint64_t t = 0;
+    for (const DramCompletion& d : done) t = std::max(t, d.finishPs);
+    return t;
+}
+
+} // namespace
+
+TEST(DramModel, IdleReadCostsActivateReadBurst)
+{
+    const DramConfig c = oneChannel();
+    for (uint64_t arrival : {uint64_t(0), clocks(c, 1000)}) {
+        DramModel m(c);
+        const auto done = drive(m, {req(1, at(m, 3, 17), arrival)});
+        EXPECT_EQ(done[0].finishPs, arrival + clocks(c, idleClocks(c)));
+        EXPECT_EQ(m.stats().rowEmpties, 1u);
+    }
+    // Off the clock grid the first command waits for the next edge.
+    DramModel m(c);
+    const auto done = drive(m, {req(1, 0, 1)});
+    EXPECT_EQ(done[0].finishPs, clocks(c, 1 + idleClocks(c)));
+}
+
+TEST(DramModel, RowHitCostsCasAndBurst)
+{
+    const DramConfig c = oneChannel();
+    const uint64_t first = clocks(c, idleClocks(c));
+    {
+        DramModel m(c); // spaced: the hit finds the row open and the buses idle
+        const auto done = drive(m, {req(1, at(m, 2, 5, 0), 0), req(2, at(m, 2, 5, 9), first)});
+        EXPECT_EQ(done[1].finishPs - done[1].arrivalPs, clocks(c, c.tCl + c.tBurst));
+        EXPECT_EQ(m.stats().rowHits, 1u);
+    }
+    {
+        DramModel m(c); // back to back: one burst later on the data bus
+        const auto done = drive(m, {req(1, at(m, 2, 5, 0), 0), req(2, at(m, 2, 5, 9), 0)});
+        EXPECT_EQ(done[1].finishPs, first + clocks(c, c.tBurst));
+    }
+}
+
+TEST(DramModel, RowMissCostsPrechargeActivateRead)
+{
+    const DramConfig c = oneChannel();
+    ASSERT_GE(c.tRas, c.tRcd + c.tBurst);
+    {
+        DramModel m(c); // spaced beyond tRAS: PRE issues on arrival
+        const uint64_t later = clocks(c, 100);
+        const auto done = drive(m, {req(1, at(m, 4, 1), 0), req(2, at(m, 4, 2), later)});
+        EXPECT_EQ(done[1].finishPs - later, clocks(c, c.tRp + c.tRcd + c.tCl + c.tBurst));
+        EXPECT_EQ(m.stats().rowMisses, 1u);
+        EXPECT_EQ(m.stats().bankConflicts, 0u);
+    }
+    {
+        DramModel m(c); // immediately: PRE waits for tRAS after the first ACT
+        const auto done = drive(m, {req(1, at(m, 4, 1), 0), req(2, at(m, 4, 2), 0)});
+        EXPECT_EQ(done[1].finishPs, clocks(c, c.tRas + c.tRp + c.tRcd + c.tCl + c.tBurst));
+        EXPECT_EQ(m.stats().bankConflicts, 1u);
+    }
+}
+
+TEST(DramModel, OneBankDifferentRowsSerialise)
+{
+    DramConfig shortRas = oneChannel(); // tRAS shorter than ACT -> RD -> end of burst: RD -> PRE decides
+    shortRas.tRas = shortRas.tRcd;
+    for (const DramConfig& c : {oneChannel(), shortRas}) {
+        const uint64_t n = 16;
+        DramModel m(c);
+        std::vector<DramRequest> reqs;
+        for (uint64_t i = 0; i < n; ++i) reqs.push_back(req(i, at(m, 0, i), 0));
+        const auto done = drive(m, reqs);
+        // Each row costs a full row cycle: ACT, then PRE after tRAS and after RD + tBurst, then tRP.
+        const uint64_t cycle = std::max<uint64_t>(c.tRas, c.tRcd + c.tBurst) + c.tRp;
+        EXPECT_EQ(lastFinish(done), clocks(c, (n - 1) * cycle + idleClocks(c)));
+        EXPECT_GE(lastFinish(done), clocks(c, n * (c.tRp + c.tRcd)));
+        for (uint64_t i = 1; i < n; ++i) EXPECT_EQ(done[i].finishPs - done[i - 1].finishPs, clocks(c, cycle));
+        EXPECT_EQ(m.stats().rowMisses, n - 1);
+        EXPECT_EQ(m.stats().bankConflicts, n - 1);
+    }
+}
+
+TEST(DramModel, CommandBusIssuesOneCommandPerClock)
+{
+    DramConfig c = oneChannel(); // one-clock bursts: ACT + RD per burst makes the command bus the limit
+    c.banks = 16;
+    c.tRcd = 2;
+    c.tRas = 2;
+    c.tBurst = 1;
+    DramModel m(c);
+    std::vector<DramRequest> reqs;
+    const uint64_t n = c.banks;
+    for (uint32_t b = 0; b < n; ++b) reqs.push_back(req(b, at(m, b, 0), 0));
+    const auto done = drive(m, reqs);
+    EXPECT_EQ(lastFinish(done), clocks(c, 2 * n - 1 + c.tCl + c.tBurst));
+}
+
+TEST(DramModel, DifferentBanksOverlap)
+{
+    const DramConfig c = oneChannel();
+    ASSERT_LE(c.banks, c.tRcd); // every ACT issues before the first RD needs the command bus
+    DramModel m(c);
+    std::vector<DramRequest> reqs;
+    for (uint32_t b = 0; b < c.banks; ++b) reqs.push_back(req(b, at(m, b, 7 * b + 1), 0));
+    const auto done = drive(m, reqs);
+    EXPECT_EQ(lastFinish(done), clocks(c, c.tRcd + c.tCl + uint64_t(c.banks) * c.tBurst));
+    EXPECT_LT(lastFinish(done) * 3, clocks(c, c.banks * idleClocks(c)));
+    EXPECT_EQ(m.stats().bankConflicts, 0u);
+}
+
+TEST(DramModel, SaturatedChannelApproachesButNeverExceedsPeak)
+{
+    const DramConfig c = oneChannel();
+    DramModel m(c);
+    std::vector<DramRequest> reqs;
+    const uint64_t n = 4096;
+    for (uint64_t i = 0; i < n; ++i) reqs.push_back(req(i, i * c.burstBytes, 0));
+    const auto done = drive(m, reqs);
+    const DramStats s = m.stats();
+    const double seconds = double(lastFinish(done)) * 1e-12;
+    const double bw = double(s.bytes) / seconds;
+    EXPECT_EQ(s.bytes, n * c.burstBytes);
+    EXPECT_LE(bw, m.peakBytesPerSecond());
+    EXPECT_GT(bw, 0.9 * m.peakBytesPerSecond());
+    EXPECT_LE(s.dataBusBusyPs, lastFinish(done));
+    EXPECT_GT(s.rowHits, s.rowMisses + s.rowEmpties);
+
+    // Random traffic on a many-channel device stays under peak too.
+    const DramConfig g = DramConfig::preset("gddr6");
+    DramModel mg(g);
+    std::mt19937_64 rng(7);
+    std::vector<DramRequest> rnd;
+    for (uint64_t i = 0; i < 4000; ++i) rnd.push_back(req(i, (rng() % (1u << 28)) & ~uint64_t(31), 0, 64));
+    const auto dg = drive(mg, rnd);
+    EXPECT_LE(double(mg.stats().bytes) / (double(lastFinish(dg)) * 1e-12), mg.peakBytesPerSecond());
+}
+
+namespace {
+
+// A(row 0) opens bank 0; later B (row 1, older) and C (row 0, younger) arrive together.
+std::vector<DramCompletion> hitBehindMiss(DramScheduler sched, DramConfig& c, uint64_t& t)
+{
+    c = oneChannel();
+    c.scheduler = sched;
+    DramModel m(c);
+    t = clocks(c, 200);
+    return drive(m, {req(1, at(m, 0, 0, 0), 0), req(2, at(m, 0, 1, 0), t), req(3, at(m, 0, 0, 1), t)});
+}
+
+} // namespace
+
+TEST(DramModel, FrFcfsServesYoungerRowHitFirst)
+{
+    DramConfig c;
+    uint64_t t = 0;
+    const auto done = hitBehindMiss(DramScheduler::FrFcfs, c, t);
+    EXPECT_EQ(done[2].finishPs, t + clocks(c, c.tCl + c.tBurst));
+    EXPECT_EQ(done[1].finishPs, t + clocks(c, c.tBurst + c.tRp + c.tRcd + c.tCl + c.tBurst));
+    EXPECT_LT(done[2].finishPs, done[1].finishPs);
+}
+
+TEST(DramModel, FcfsKeepsArrivalOrder)
+{
+    DramConfig c;
+    uint64_t t = 0;
+    const auto done = hitBehindMiss(DramScheduler::Fcfs, c, t);
+    EXPECT_EQ(done[1].finishPs, t + clocks(c, c.tRp + c.tRcd + c.tCl + c.tBurst));
+    EXPECT_GT(done[2].finishPs, done[1].finishPs);
+}
+
+namespace {
+
+// With bank 0 open on row 0, B (an ACT to idle bank 1, older) and C (a row hit, younger)
+// arrive together: both commands are ready at the same edge.
+std::vector<DramCompletion> readBesideActivate(DramScheduler sched, DramConfig& c, uint64_t& t)
+{
+    c = oneChannel();
+    c.scheduler = sched;
+    DramModel m(c);
+    t = clocks(c, 200);
+    return drive(m, {req(1, at(m, 0, 0, 0), 0), req(2, at(m, 1, 0, 0), t), req(3, at(m, 0, 0, 1), t)});
+}
+
+} // namespace
+
+TEST(DramModel, FrFcfsGrantsTheReadFirst)
+{
+    DramConfig c;
+    uint64_t t = 0;
+    const auto done = readBesideActivate(DramScheduler::FrFcfs, c, t);
+    EXPECT_EQ(done[2].finishPs, t + clocks(c, c.tCl + c.tBurst));
+    EXPECT_EQ(done[1].finishPs, t + clocks(c, 1 + idleClocks(c)));
+}
+
+TEST(DramModel, FcfsGrantsTheOldestCommandFirst)
+{
+    DramConfig c;
+    uint64_t t = 0;
+    const auto done = readBesideActivate(DramScheduler::Fcfs, c, t);
+    EXPECT_EQ(done[1].finishPs, t + clocks(c, idleClocks(c)));
+    EXPECT_EQ(done[2].finishPs, t + clocks(c, 1 + c.tCl + c.tBurst));
+}
+
+TEST(DramModel, ClosedPageMakesEveryAccessARowEmpty)
+{
+    DramConfig c = oneChannel();
+    c.pagePolicy = DramPagePolicy::Closed;
+    const uint64_t gap = clocks(c, c.tRas + c.tRp + idleClocks(c));
+    DramModel m(c);
+    std::vector<DramRequest> reqs;
+    for (uint64_t i = 0; i < 10; ++i) reqs.push_back(req(i, at(m, 1, 3, uint32_t(i)), i * gap)); // same row
+    for (const DramCompletion& d : drive(m, reqs)) EXPECT_EQ(d.finishPs - d.arrivalPs, clocks(c, idleClocks(c)));
+    EXPECT_EQ(m.stats().rowHits, 0u);
+    EXPECT_EQ(m.stats().rowMisses, 0u);
+    EXPECT_EQ(m.stats().rowEmpties, 10u);
+
+    DramModel b2b(c); // back to back the auto-precharge waits for tRAS
+    const auto done = drive(b2b, {req(1, at(b2b, 1, 3, 0), 0), req(2, at(b2b, 1, 3, 1), 0)});
+    EXPECT_EQ(done[1].finishPs, clocks(c, c.tRas + c.tRp + idleClocks(c)));
+
+    DramConfig one = c; // a multi-burst request in one row is one access
+    one.banks = 1;
+    DramModel mb(one);
+    const auto d1 = drive(mb, {req(1, 0, 0, 4 * one.burstBytes)});
+    EXPECT_EQ(d1[0].finishPs, clocks(one, idleClocks(one) + 3 * one.tBurst));
+    EXPECT_EQ(mb.stats().rowEmpties, 1u);
+    EXPECT_EQ(mb.stats().rowHits, 3u);
+}
+
+TEST(DramModel, RequestSpanningChannelsCompletesWithItsLastPiece)
+{
+    DramConfig c = DramConfig::preset("gddr3");
+    c.refresh = false;
+    DramModel m(c);
+    // Two bursts in two channels proceed in parallel; four bursts over two bank rows of one channel do not.
+    auto done = drive(m, {req(1, 0, 0, 2 * c.burstBytes)});
+    EXPECT_EQ(done[0].finishPs, clocks(c, idleClocks(c)));
+    DramModel m2(c);
+    done = drive(m2, {req(1, 0, 0, 2 * c.channels * c.burstBytes)});
+    EXPECT_EQ(done[0].finishPs, clocks(c, idleClocks(c) + c.tBurst));
+    EXPECT_EQ(m2.stats().reads, 1u);
+    EXPECT_EQ(m2.stats().bursts, 2u * c.channels);
+
+    DramChannel ch(c, 0);
+    EXPECT_THROW(ch.enqueue(req(1, 0, 0, 2 * c.burstBytes)), std::logic_error);
+}
+
+TEST(DramModel, QueueDepthBoundsAcceptance)
+{
+    DramConfig c = oneChannel();
+    c.queueDepth = 4;
+    DramModel m(c);
+    for (uint64_t i = 0; i < 4; ++i) {
+        EXPECT_TRUE(m.canAccept(at(m, 0, i)));
+        m.enqueue(req(i, at(m, 0, i), 0));
+    }
+    EXPECT_FALSE(m.canAccept(0));
+    EXPECT_THROW(m.enqueue(req(9, 0, 0)), std::logic_error);
+    std::vector<DramCompletion> done;
+    m.advanceTo(clocks(c, c.tRcd), done); // the first RD leaves the queue
+    EXPECT_TRUE(m.canAccept(0));
+}
+
+TEST(DramModel, RefreshBlocksTheChannelForTrfc)
+{
+    DramConfig c = oneChannel();
+    c.refresh = true;
+    DramModel m(c);
+    const uint64_t due = clocks(c, c.tRefi);
+    const auto done = drive(m, {req(1, 0, due)});
+    EXPECT_EQ(done[0].finishPs, due + clocks(c, c.tRfc + idleClocks(c)));
+    EXPECT_EQ(m.stats().refreshes, 1u);
+    EXPECT_EQ(m.nextEventPs(), kNeverPs); // idle: refresh alone asks for no wake-up
+    std::vector<DramCompletion> none;
+    m.advanceTo(due + 10 * clocks(c, c.tRefi), none); // ... and catches up on the next advance
+    EXPECT_EQ(m.stats().refreshes, 11u);
+    EXPECT_TRUE(none.empty());
+
+    DramReservation lt(c, true);
+    EXPECT_EQ(lt.reserve(0, 32, due), done[0].finishPs);
+}
+
+TEST(DramModel, FixedModelIsLatencyPlusSerialisation)
+{
+    DramConfig c = oneChannel();
+    c.model = DramModelKind::Fixed;
+    c.fixedLatencyPs = 50000;
+    c.fixedBytesPerSecond = 32000000000ull; // 64 B in 2000 ps
+    DramModel m(c);
+    auto done = drive(m, {req(1, 0, 1234, 64)});
+    EXPECT_EQ(done[0].finishPs, 1234u + 50000u + 2000u);
+
+    DramModel b(c);
+    std::vector<DramRequest> reqs;
+    for (uint64_t i = 0; i < 8; ++i) reqs.push_back(req(i, i * 64, 0, 64));
+    done = drive(b, reqs);
+    for (uint64_t i = 0; i < 8; ++i) EXPECT_EQ(done[i].finishPs, (i + 1) * 2000 + 50000);
+    EXPECT_EQ(b.stats().dataBusBusyPs, 8u * 2000u);
+
+    // The loosely-timed pipe books the same times; without contention each sees it idle.
+    DramReservation lt(c, true), free(c, false);
+    for (uint64_t i = 0; i < 8; ++i) {
+        EXPECT_EQ(lt.reserve(i * 64, 64, 0), done[i].finishPs);
+        EXPECT_EQ(free.reserve(i * 64, 64, 0), 52000u);
+    }
+}
+
+TEST(DramReservation, IdleLatencyEqualsBankedModel)
+{
+    DramConfig c = DramConfig::preset("ddr4");
+    c.refresh = false;
+    std::mt19937_64 rng(3);
+    for (int i = 0; i < 50; ++i) {
+        const uint64_t addr = rng() % (1u << 30);
+        const uint32_t bytes = uint32_t(1 + rng() % 512);
+        DramModel m(c);
+        DramReservation lt(c, true), free(c, false);
+        const uint64_t now = clocks(c, rng() % 1000);
+        const uint64_t expect = drive(m, {req(1, addr, now, bytes)})[0].finishPs;
+        EXPECT_EQ(lt.reserve(addr, bytes, now), expect);
+        EXPECT_EQ(free.reserve(addr, bytes, now), expect);
+    }
+    // A sparse stream sees the same row hits and misses in both models.
+    DramModel m(c);
+    DramReservation lt(c, true);
+    std::vector<DramRequest> reqs;
+    for (uint64_t i = 0; i < 200; ++i) reqs.push_back(req(i, (rng() % (1u << 20)) & ~uint64_t(63), i * clocks(c, 500), 64));
+    const auto done = drive(m, reqs);
+    for (uint64_t i = 0; i < 200; ++i) EXPECT_EQ(lt.reserve(reqs[i].addr, 64, reqs[i].arrivalPs), done[i].finishPs);
+    EXPECT_EQ(lt.stats().rowHits, m.stats().rowHits);
+    EXPECT_GT(lt.stats().rowHits, 0u);
+}
+
+TEST(DramReservation, WithoutContentionLoadIsIgnored)
+{
+    DramConfig c = DramConfig::preset("gddr3");
+    c.refresh = false;
+    DramReservation free(c, false);
+    for (uint64_t i = 0; i < 100; ++i)
+        EXPECT_EQ(free.reserve((i % 3) * 4096 * 64, 32, 0), clocks(c, idleClocks(c))); // same banks, other rows
+}
+
+TEST(DramReservation, LatencyNeverFallsAsLoadRises)
+{
+    DramConfig c = DramConfig::preset("gddr3");
+    c.refresh = false;
+    std::mt19937_64 rng(11);
+    std::vector<uint64_t> addrs;
+    for (int i = 0; i < 300; ++i) addrs.push_back(rng() % (1u << 22));
+    std::vector<uint64_t> prev;
+    double prevMean = -1;
+    for (uint64_t gap : {64, 32, 16, 8, 4, 2, 1, 0}) { // clocks between requests
+        DramReservation lt(c, true);
+        std::vector<uint64_t> lat;
+        double sum = 0;
+        for (size_t i = 0; i < addrs.size(); ++i) {
+            const uint64_t now = clocks(c, i * gap);
+            lat.push_back(lt.reserve(addrs[i], 32, now) - now);
+            sum += double(lat.back());
+        }
+        for (size_t i = 0; i < prev.size(); ++i) EXPECT_GE(lat[i], prev[i]) << "gap " << gap << " request " << i;
+        EXPECT_GE(sum / double(lat.size()), prevMean);
+        prev = lat;
+        prevMean = sum / double(lat.size());
+    }
+    EXPECT_GT(prevMean, double(clocks(c, idleClocks(c))) * 2);
+}
+
+TEST(DramModel, SameStreamSameCompletions)
+{
+    const DramConfig c = DramConfig::preset("gddr6"); // refresh on
+    auto stream = [&] {
+        std::mt19937_64 rng(5);
+        std::vector<DramRequest> reqs;
+        for (uint64_t i = 0; i < 3000; ++i)
+            reqs.push_back(req(i, rng() % (1u << 24), (i / 4) * 3000, uint32_t(16 + rng() % 100)));
+        return reqs;
+    };
+    DramModel a(c), b(c), sliced(c);
+    const auto da = drive(a, stream());
+    const auto db = drive(b, stream());
+    const auto ds = drive(sliced, stream(), 777);
+    ASSERT_EQ(da.size(), db.size());
+    for (size_t i = 0; i < da.size(); ++i) {
+        EXPECT_EQ(da[i].finishPs, db[i].finishPs);
+        EXPECT_EQ(da[i].finishPs, ds[i].finishPs);
+    }
+    EXPECT_GT(a.stats().refreshes, 0u);
+    EXPECT_EQ(a.stats().totalLatencyPs, sliced.stats().totalLatencyPs);
+}
+
+TEST(AddressDecoder, BijectiveAndChannelsInterleaveFirst)
+{
+    for (const char* name : {"gddr3", "gddr6", "ddr4"}) {
+        const DramConfig c = DramConfig::preset(name);
+        const AddressDecoder d(c);
+        std::vector<std::tuple<uint32_t, uint32_t, uint64_t, uint32_t>> seen;
+        const uint64_t n = uint64_t(1) << 16;
+        uint64_t wrong = 0;
+        for (uint64_t i = 0; i < n; ++i) {
+            const uint64_t addr = i * c.burstBytes;
+            const DramAddress a = d.decode(addr + (i % c.burstBytes)); // any byte of the burst
+            wrong += d.encode(a) != addr || a.channel != i % c.channels || a.bank != (i / c.channels) % c.banks;
+            seen.emplace_back(a.channel, a.bank, a.row, a.column);
+        }
+        EXPECT_EQ(wrong, 0u) << name;
+        std::sort(seen.begin(), seen.end());
+        EXPECT_EQ(std::unique(seen.begin(), seen.end()), seen.end()) << name;
+        // One row of every bank of every channel, then the next row.
+        const uint64_t rowSpan = uint64_t(c.channels) * c.banks * c.rowBytes;
+        EXPECT_EQ(d.decode(rowSpan - 1).row, 0u);
+        EXPECT_EQ(d.decode(rowSpan).row, 1u);
+    }
+}
+
+TEST(DramConfig, PresetsHaveTheirPeakBandwidth)
+{
+    for (const char* name : {"gddr3", "gddr6", "ddr4"}) {
+        const DramConfig c = DramConfig::preset(name);
+        EXPECT_NO_THROW(c.validate());
+        EXPECT_DOUBLE_EQ(c.peakBytesPerSecond(),
+                         double(c.channels) * c.burstBytes * 1e12 / (double(c.tBurst) * double(c.clockPs())));
+    }
+    EXPECT_DOUBLE_EQ(DramConfig::preset("ddr4").peakBytesPerSecond(), 51.2e9); // 625 ps exactly
+    EXPECT_NEAR(DramConfig::preset("gddr3").peakBytesPerSecond(), 70.4e9, 0.1e9);
+    EXPECT_NEAR(DramConfig::preset("gddr6").peakBytesPerSecond(), 448e9, 1e9);
+    EXPECT_THROW(DramConfig::preset("hbm9"), InputError);
+}
+
+TEST(DramConfig, NonsenseIsAnInputError)
+{
+    const auto rejects = [](auto mutate, const char* key) {
+        DramConfig c = DramConfig::preset("gddr3");
+        mutate(c);
+        try {
+            c.validate();
+            ADD_FAILURE() << key << " accepted";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+        }
+    };
+    rejects([](DramConfig& c) { c.banks = 0; }, "dram.banks");
+    rejects([](DramConfig& c) { c.banks = 6; }, "dram.banks");
+    rejects([](DramConfig& c) { c.channels = 3; }, "dram.channels");
+    rejects([](DramConfig& c) { c.burstBytes = 0; }, "dram.burst_bytes");
+    rejects([](DramConfig& c) { c.rowBytes = 16; }, "dram.row_bytes");
+    rejects([](DramConfig& c) { c.clockMHz = 0; }, "dram.clock_mhz");
+    rejects([](DramConfig& c) { c.tBurst = 0; }, "dram.t_burst");
+    rejects([](DramConfig& c) { c.tRas = 1; }, "dram.t_ras");
+    rejects([](DramConfig& c) { c.queueDepth = 0; }, "dram.queue_depth");
+    rejects([](DramConfig& c) { c.tRefi = c.tRfc; }, "dram.t_refi");
+    rejects([](DramConfig& c) { c.model = DramModelKind::Fixed, c.fixedBytesPerSecond = 0; },
+            "dram.fixed_bytes_per_second");
+    DramConfig bad = DramConfig::preset("gddr3");
+    bad.banks = 3;
+    EXPECT_THROW(DramModel{bad}, InputError);
+    EXPECT_THROW((DramReservation{bad, true}), InputError);
+}
