@@ -20,7 +20,21 @@ function(grug_gtest label file)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
+# SystemC tests: one process per test (gtest_discover_tests), sc_main from support/.
+function(grug_sc_test label file)
+  get_filename_component(stem ${file} NAME_WE)
+  set(name ${label}_${stem})
+  add_executable(${name} ${file} ${CMAKE_CURRENT_SOURCE_DIR}/support/ScMain.cpp)
+  target_link_libraries(${name} PRIVATE grug_testsupport grug_platform_timed GTest::gtest grug_warnings)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60 TIMEOUT 300
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
 add_subdirectory(unit)
+file(GLOB GRUG_INTEGRATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
+foreach(f ${GRUG_INTEGRATION_TESTS})
+  grug_sc_test(integration ${f})
+endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hard/CMakeLists.txt)
   add_subdirectory(hard)
 endif()
