@@ -54,7 +54,9 @@ TEST(GridSpace, CellPlanesAgreeWithTheHash)
             const double below = std::nextafter(plane, -1e300);
             EXPECT_EQ(g.cellOfUnits(g.quantize(a, below)), c - 1) << "one ulp below is in cell c-1";
             const float fb = std::nextafter(float(plane), -1e30f);
-            if (double(fb) < plane) EXPECT_EQ(g.cellOfUnits(g.quantize(a, fb)), c - 1);
+            if (double(fb) < plane) {
+                EXPECT_EQ(g.cellOfUnits(g.quantize(a, fb)), c - 1);
+            }
         }
 }
 
