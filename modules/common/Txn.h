@@ -43,6 +43,18 @@ inline TxnInfo& info(tlm::tlm_generic_payload& p)
 inline uint64_t nowPs() { return uint64_t(sc_core::sc_time_stamp().value()); }
 inline sc_core::sc_time ps(uint64_t v) { return sc_core::sc_time(double(v), sc_core::SC_PS); }
 
+// The time window traced variables change in (VCD): outside it they hold still,
+// so the trace stays small.
+struct TraceWindow {
+    uint64_t beginPs = 0, endPs = UINT64_MAX;
+};
+inline TraceWindow g_traceWindow;
+inline void traceSet(int& var, int value)
+{
+    const uint64_t t = nowPs();
+    if (t >= g_traceWindow.beginPs && t < g_traceWindow.endPs) var = value;
+}
+
 // Payloads with a data buffer and a TxnInfo, reused; owned by one initiator.
 class TxnPool {
 public:

@@ -35,7 +35,7 @@ void Core::issueMethod()
         t.region = is.req.region;
         t.issuePs = now;
         m_engine.issued(is.slot);
-        slotsWaiting = ++m_waiting;
+        traceSet(slotsWaiting, ++m_waiting);
         if (is.table) {
             m_unit->lookupAt(*p);
         } else {
@@ -57,7 +57,7 @@ tlm::tlm_sync_enum Core::nbBw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, s
 void Core::onResponse(tlm::tlm_generic_payload& p)
 {
     const TxnInfo& t = info(p);
-    slotsWaiting = --m_waiting;
+    traceSet(slotsWaiting, --m_waiting);
     m_engine.respond(t.slot, nowPs(), p.get_data_ptr());
     m_pool.put(&p);
     m_issueEvent.notify(SC_ZERO_TIME);

@@ -31,6 +31,7 @@ public:
     // The core's GrUG unit, created when the timing says the scheme is GrUG.
     GrugUnit* unit() { return m_unit.get(); }
     const CoreEngine& engine() const { return m_engine; }
+    CoreEngine& engine() { return m_engine; }
 
 private:
     void issueMethod();

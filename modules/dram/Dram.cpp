@@ -42,7 +42,7 @@ tlm::tlm_sync_enum Dram::nbFw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, s
     info(p).arrivePs = nowPs() + uint64_t(d.value());
     m_backlog.push_back(&p);
     m_occ.change(nowPs(), +1);
-    queueDepth = int(m_occ.level());
+    traceSet(queueDepth, int(m_occ.level()));
     m_wake.notify(d);
     ph = tlm::END_REQ;
     return tlm::TLM_UPDATED;
@@ -68,7 +68,7 @@ void Dram::controllerMethod()
         serve(*p);
         account(*p, now);
         m_occ.change(now, -1);
-        queueDepth = int(m_occ.level());
+        traceSet(queueDepth, int(m_occ.level()));
         tlm::tlm_phase ph = tlm::BEGIN_RESP;
         sc_time zero = SC_ZERO_TIME;
         tSocket->nb_transport_bw(*p, ph, zero);

@@ -13,7 +13,7 @@ GrugUnit::GrugUnit(const sc_module_name& name, Response onResponse)
 void GrugUnit::lookupAt(tlm::tlm_generic_payload& p)
 {
     ++m_lookups;
-    lookupsInFlight = ++m_inFlight;
+    traceSet(lookupsInFlight, ++m_inFlight);
     tlm::tlm_phase ph = tlm::BEGIN_REQ;
     sc_time d = SC_ZERO_TIME;
     tableSocket->nb_transport_fw(p, ph, d);
@@ -28,7 +28,7 @@ void GrugUnit::lookupLt(tlm::tlm_generic_payload& p, sc_time& d)
 tlm::tlm_sync_enum GrugUnit::nbBw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_time&)
 {
     if (ph != tlm::BEGIN_RESP) return tlm::TLM_ACCEPTED;
-    lookupsInFlight = --m_inFlight;
+    traceSet(lookupsInFlight, --m_inFlight);
     m_onResponse(p);
     return tlm::TLM_COMPLETED;
 }

@@ -35,7 +35,7 @@ tlm::tlm_sync_enum Interconnect::nbFw(int id, tlm::tlm_generic_payload& p, tlm::
     t.arrivePs = nowPs() + uint64_t(d.value());
     m_queues[size_t(id)].push_back(&p);
     m_reqOcc.change(nowPs(), +1);
-    reqQueueDepth = int(m_reqOcc.level());
+    traceSet(reqQueueDepth, int(m_reqOcc.level()));
     m_arbEvent.notify(d);
     ph = tlm::END_REQ;
     return tlm::TLM_UPDATED;
@@ -56,7 +56,7 @@ void Interconnect::arbitrateMethod()
         tlm::tlm_generic_payload* p = q.front();
         q.pop_front();
         m_reqOcc.change(now, -1);
-        reqQueueDepth = int(m_reqOcc.level());
+        traceSet(reqQueueDepth, int(m_reqOcc.level()));
         m_reqWait.add(now - info(*p).arrivePs, m_cfg.periodPs);
         m_next = (i + 1) % n;
         m_reqFreePs = now + m_cfg.periodPs;

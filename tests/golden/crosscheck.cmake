@@ -35,3 +35,13 @@ if(TARGET gen_rays AND TARGET embree_check AND embree_FOUND)
 else()
   message(STATUS "golden tests: gen_rays, embree_check or Embree missing; Embree cross-checks not declared")
 endif()
+
+# Timed modes against the committed brute-force hits, determinism, sanity of timing.
+add_test(NAME golden_modes COMMAND bash ${_golden_src}/golden_modes.sh $<TARGET_FILE:grugsim> ${_golden_src}/data
+  ${_golden_bin}/work/modes)
+set_tests_properties(golden_modes PROPERTIES LABELS "golden;integration" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
+
+# Bad input: exit code 2, a message naming the fault, nothing half-written.
+add_test(NAME golden_cli_errors COMMAND bash ${_golden_src}/cli_errors.sh $<TARGET_FILE:grugsim>
+  ${_golden_bin}/work/cli/errors)
+set_tests_properties(golden_cli_errors PROPERTIES LABELS "golden" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})

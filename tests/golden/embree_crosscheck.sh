@@ -48,7 +48,7 @@ hits=$work/$stem.hits_kd.csv
 report=$work/$stem.embree.json
 
 "$genrays" --scene "$scenes/$scene" --out "$rays" --n "$n" --seed "$seed" --kind mixed
-"$grugsim" run --scene "$scenes/$scene" --rays "$rays" --hits "$hits" --scheme kd --cache-dir none -q
+"$grugsim" run --scene "$scenes/$scene" --rays "$rays" --hits "$hits" --scheme both --cache-dir none -q
 rc=0
 "$check" --scene "$scenes/$scene" --rays "$rays" --hits "$hits" --report "$report" --show 20 || rc=$?
 case $rc in

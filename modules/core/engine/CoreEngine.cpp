@@ -68,6 +68,8 @@ void CoreEngine::finishRay(Slot& s, uint64_t nowPs)
     r.traversalReads = s.traversalReads;
     ++m_stats.rays;
     m_stats.lastFinishPs = std::max(m_stats.lastFinishPs, nowPs);
+    if (m_sink)
+        m_sink->rayDone(m_coreId, uint32_t(&s - m_slots.data()), s.ray, s.rayStartPs, nowPs, r.hit.valid());
     startRay(s, nowPs);
 }
 
@@ -110,6 +112,7 @@ void CoreEngine::respond(uint32_t slot, uint64_t timePs, const uint8_t* data)
     m_stats.bytes[int(req.region)] += req.bytes;
     ++s.reads;
     if (isTraversalRegion(req.region)) ++s.traversalReads;
+    if (m_sink) m_sink->memory(m_coreId, slot, s.ray, req, s.issuePs, timePs);
 
     s.kernel->supply(data);
     const OpCounts& now = s.kernel->ops();
@@ -133,6 +136,7 @@ void CoreEngine::respond(uint32_t slot, uint64_t timePs, const uint8_t* data)
         s.ddaEndPs = s.ddaStartPs + (m_t.ddaInitCycles + steps) * period;
         m_ddaFreePs = s.ddaEndPs;
         m_stats.ddaBusyPs += s.ddaEndPs - s.ddaStartPs;
+        if (m_sink) m_sink->dda(m_coreId, s.ray, s.ddaStartPs, s.ddaEndPs);
         s.walkStartPs = timePs;
         s.inGroup = true;
         ++m_stats.groups;

@@ -84,6 +84,17 @@ struct EngineStats {
     uint64_t lastFinishPs = 0;
 };
 
+// Observers of a core's activity: trace writers and progress bars. Called on the
+// hot path only when installed.
+class EngineSink {
+public:
+    virtual ~EngineSink() = default;
+    virtual void memory(uint32_t core, uint32_t slot, uint32_t ray, const MemRequest& r, uint64_t issuePs,
+                        uint64_t respPs) = 0;
+    virtual void dda(uint32_t core, uint32_t ray, uint64_t startPs, uint64_t endPs) = 0;
+    virtual void rayDone(uint32_t core, uint32_t slot, uint32_t ray, uint64_t startPs, uint64_t endPs, bool hit) = 0;
+};
+
 class CoreEngine {
 public:
     using KernelFactory = std::function<std::unique_ptr<Kernel>()>;
@@ -104,6 +115,11 @@ public:
     // A response for `slot` arrived at timePs with the requested bytes.
     void respond(uint32_t slot, uint64_t timePs, const uint8_t* data);
     bool finished() const { return m_active == 0; }
+    void setSink(EngineSink* sink, uint32_t coreId)
+    {
+        m_sink = sink;
+        m_coreId = coreId;
+    }
     const EngineStats& stats() const { return m_stats; }
 
 private:
@@ -133,6 +149,8 @@ private:
     uint64_t m_aluFreePs = 0, m_ddaFreePs = 0;
     uint32_t m_active = 0;
     EngineStats m_stats;
+    EngineSink* m_sink = nullptr;
+    uint32_t m_coreId = 0;
 };
 
 } // namespace grug

@@ -33,6 +33,22 @@ SchemeMachine::SchemeMachine(const sc_module_name& name, Scheme scheme, const Ti
     }
 }
 
+void SchemeMachine::observe(EngineSink* sink)
+{
+    for (uint32_t i = 0; i < m_cores.size(); ++i) m_cores[i]->engine().setSink(sink, i);
+}
+
+void SchemeMachine::traceVcd(sc_trace_file* tf) const
+{
+    const std::string n = name();
+    for (const auto& c : m_cores) {
+        sc_trace(tf, c->slotsWaiting, std::string(c->name()) + ".slots_waiting");
+        if (c->unit()) sc_trace(tf, c->unit()->lookupsInFlight, std::string(c->unit()->name()) + ".lookups_in_flight");
+    }
+    sc_trace(tf, m_noc->reqQueueDepth, n + ".interconnect.req_queue");
+    sc_trace(tf, m_dram->queueDepth, n + ".dram.queue");
+}
+
 uint64_t SchemeMachine::endPs() const
 {
     uint64_t end = 0;

@@ -15,6 +15,7 @@
 #include "Dram.h"
 #include "FunctionalRun.h"
 #include "Interconnect.h"
+#include "RunObserver.h"
 #include "TableMemory.h"
 
 namespace grug {
@@ -29,6 +30,10 @@ struct TimedSpec {
     TableMemoryConfig table;
     DramConfig dram;
     uint64_t windowPs = 1000000;
+    // Traces and progress.
+    TraceWindowSpec trace;      // Chrome trace-event JSON
+    std::string vcdPath;        // "" = no VCD
+    bool quiet = false;
 };
 
 class SchemeMachine : public sc_core::sc_module {
@@ -41,6 +46,8 @@ public:
     SchemeStats functionalStats() const;
     nlohmann::json report() const;
     uint64_t endPs() const;
+    void observe(EngineSink* sink);
+    void traceVcd(sc_core::sc_trace_file* tf) const;
 
 private:
     Scheme m_scheme;

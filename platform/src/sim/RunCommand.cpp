@@ -67,6 +67,23 @@ DramConfig dramConfigFrom(const DramParams& d)
     return c;
 }
 
+// Keys for parts of the model that do not exist yet are refused, never ignored.
+void rejectUnmodelled(const Params& p, Config& cfg, bool timed)
+{
+    if (p.l1.enabled) cfg.fail("cache.l1.enabled", "caches are not modelled yet; leave it false");
+    if (p.l2.enabled) cfg.fail("cache.l2.enabled", "caches are not modelled yet; leave it false");
+    if (p.table.cacheKib > 0) cfg.fail("table_memory.cache_kib", "the table cache is not modelled yet; use 0");
+    using M = EffectsParams::Mode;
+    const char* effect = p.effects.shadows == M::On       ? "effects.shadows"
+                         : p.effects.reflections == M::On ? "effects.reflections"
+                         : p.effects.refractions == M::On ? "effects.refractions"
+                         : p.effects.ao == M::On          ? "effects.ao"
+                                                          : nullptr;
+    if (effect) cfg.fail(effect, "secondary rays are not simulated yet (primary rays only); use auto or off");
+    if (!timed && (!p.trace.vcd.empty() || !p.trace.chrome.empty()))
+        cfg.fail(p.trace.vcd.empty() ? "trace.chrome" : "trace.vcd", "traces need a timed mode (run.mode = lt or at)");
+}
+
 TimedSpec timedSpecFrom(const Params& p)
 {
     TimedSpec t;
@@ -104,6 +121,12 @@ TimedSpec timedSpecFrom(const Params& p)
     t.table.latencyCycles = uint32_t(p.table.latencyCycles);
     t.table.windowPs = t.windowPs;
     t.dram = dramConfigFrom(p.dram);
+    t.trace.chromePath = p.trace.chrome;
+    t.trace.rayBegin = p.trace.rayBegin;
+    t.trace.rayEnd = p.trace.effectiveRayEnd();
+    t.trace.timeBeginPs = uint64_t(p.trace.timeBeginNs * 1000.0);
+    t.trace.timeEndPs = p.trace.timeEndNs > 0 ? uint64_t(p.trace.timeEndNs * 1000.0) : UINT64_MAX;
+    t.vcdPath = p.trace.vcd;
     return t;
 }
 
@@ -153,8 +176,10 @@ int runCommand(const RunOptions& opt)
     const bool timed = p.run.mode != RunParams::Mode::Functional;
     const ImageBuildParams bp = buildParamsFrom(p, p.run.scheme != RunParams::Scheme::Grug,
                                                 p.run.scheme != RunParams::Scheme::Kd);
+    rejectUnmodelled(p, cfg, timed);
     TimedSpec spec;
     if (timed) spec = timedSpecFrom(p);
+    spec.quiet = opt.quiet;
 
     const std::string sceneName = p.workload.scene.empty() ? "proc:default" : p.workload.scene;
     const Scene scene = loadSceneSpec(p.workload.scene, p.workload.camera);

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "AtomicFile.h"
+#include "Progress.h"
 #include "geometry/Error.h"
 
 namespace grug {
@@ -14,11 +16,36 @@ std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vecto
     GRUG_CHECK(!used, "SystemC allows one simulation per process");
     used = true;
     sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
+    sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
     std::vector<std::unique_ptr<SchemeMachine>> machines;
     for (Scheme s : schemes) machines.push_back(std::make_unique<SchemeMachine>(schemeName(s), s, spec, img, rays, q));
+    Progress progress(rays.size() * schemes.size(), "simulating", spec.quiet);
+    std::vector<std::unique_ptr<RunObserver>> observers;
+    for (auto& m : machines) {
+        observers.push_back(std::make_unique<RunObserver>(m->name(), spec.trace, &progress));
+        m->observe(observers.back().get());
+    }
+    sc_core::sc_trace_file* vcd = nullptr;
+    const std::string vcdTmp = spec.vcdPath.empty() ? "" : tempPathFor(spec.vcdPath);
+    if (!spec.vcdPath.empty()) {
+        g_traceWindow = {spec.trace.timeBeginPs, spec.trace.timeEndPs};
+        vcd = sc_core::sc_create_vcd_trace_file(vcdTmp.c_str());
+        vcd->set_time_unit(1, sc_core::SC_PS);
+        for (auto& m : machines) m->traceVcd(vcd);
+    }
     const auto t0 = std::chrono::steady_clock::now();
     sc_core::sc_start();
     if (wallSeconds) *wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    progress.finish();
+    if (vcd) {
+        sc_core::sc_close_vcd_trace_file(vcd);
+        commitFileAtomic(vcdTmp + ".vcd", spec.vcdPath);
+    }
+    if (!spec.trace.chromePath.empty()) {
+        std::vector<const RunObserver*> obs;
+        for (const auto& o : observers) obs.push_back(o.get());
+        RunObserver::writeChromeTrace(spec.trace.chromePath, obs, "{\"tool\":\"grugsim\"}");
+    }
 
     std::vector<TimedSchemeResult> out;
     for (const auto& m : machines) {

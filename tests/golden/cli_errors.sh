@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Every bad input gets a clear message naming the file, key or value, exit code 2,
+# and no half-written results. Usage: cli_errors.sh GRUGSIM WORK_DIR
+set -uo pipefail
+grugsim=$1 work=$2
+rm -rf "$work" && mkdir -p "$work"
+fails=0
+# expect PHRASE -- ARGS...: exit code 2, stderr contains PHRASE, no stats.json in $work/out
+expect() {
+  local phrase=$1; shift; shift
+  rm -rf "$work/out"
+  "$grugsim" run --cache-dir none -q --out "$work/out" "$@" > "$work/stdout" 2> "$work/stderr"
+  local rc=$?
+  if [ $rc -ne 2 ]; then echo "FAIL ($rc, want 2): $*"; cat "$work/stderr"; fails=$((fails+1)); return; fi
+  if ! grep -qF -- "$phrase" "$work/stderr"; then
+    echo "FAIL (message lacks '$phrase'): $*"; cat "$work/stderr"; fails=$((fails+1)); return; fi
+  if [ -e "$work/out/stats.json" ]; then echo "FAIL (stats.json written): $*"; fails=$((fails+1)); return; fi
+  echo "ok: $phrase"
+}
+printf 'not a gltf' > "$work/garbage.glb"
+printf '{"asset": {"version": "2.0"}, "buffers": [{"uri": "../outside.bin", "byteLength": 4}]}' > "$work/outside.gltf"
+printf 'abcd' > "$work/../outside.bin"
+printf '[core]\ncont = 4\n' > "$work/typo.toml"
+printf '[core]\ncount = "four"\n' > "$work/type.toml"
+printf 'ox,oy,oz\n' > "$work/badrays.csv"
+# A glTF whose only vertex is NaN.
+/usr/bin/python3 - "$work" <<'PY'
+import base64, json, struct, sys
+w = sys.argv[1]
+pos = struct.pack("<9f", float("nan"), 0, 0, 1, 0, 0, 0, 1, 0)
+doc = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+       "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+       "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+       "bufferViews": [{"buffer": 0, "byteLength": len(pos)}],
+       "buffers": [{"byteLength": len(pos), "uri": "data:application/octet-stream;base64," + base64.b64encode(pos).decode()}]}
+open(f"{w}/nan.gltf", "w").write(json.dumps(doc))
+PY
+expect "missing.glb" -- --scene "$work/missing.glb"
+expect "garbage.glb" -- --scene "$work/garbage.glb"
+expect "outside the scene folder" -- --scene "$work/outside.gltf"
+expect "not finite" -- --scene "$work/nan.gltf"
+expect "unknown key 'core.cont'" -- --config "$work/typo.toml"
+expect "core.count" -- --config "$work/type.toml"
+expect "core.count: must be in 1..1024 (got 0)" -- --cores 0
+expect "build.grug.grid_cells" -- --grid 100
+expect "run.mode" -- --mode fast
+expect "max_table_mib" -- --grid 1024 --scheme grug
+expect "unknown key 'core.clok_mhz'" -- --set core.clok_mhz=5
+expect "badrays.csv:1" -- --rays "$work/badrays.csv"
+expect "proc:nope" -- --scene proc:nope
+expect "missing.toml" -- --config "$work/missing.toml"
+[ $fails -eq 0 ] || { echo "cli_errors: $fails failures"; exit 1; }
+echo "cli_errors: all bad inputs rejected with exit code 2"
