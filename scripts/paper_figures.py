@@ -34,27 +34,37 @@ STAND_IN = {
     "sponza_dabrovic.glb": "Atrium",
     "conference.glb": "Conference",
 }
+# Interior views for architectural scenes without a camera (an outside view of a closed
+# room only sees its walls, which says little about traversal). Others use the scene's
+# camera (sponza) or automatic framing (objects).
+VIEWS = {
+    "conference.glb": ["--set", "workload.eye=1500,320,-150", "--set", "workload.look_at=-800,200,-150",
+                       "--set", "workload.fov_deg=60"],
+    "sibenik.glb": ["--set", "workload.eye=-17,-9,0", "--set", "workload.look_at=17,-5,0",
+                    "--set", "workload.fov_deg=60"],
+}
 DEFAULT_SCENES = ["cornell_box.glb", "cornell_box_spheres.glb", "stanford_bunny.glb", "sponza_dabrovic.glb",
                   "sibenik.glb", "stanford_dragon_100k.glb", "conference.glb"]
 
 
 def run_point(args, scene, grid):
-    out = tempfile.mkdtemp(prefix="grug-fig-")
-    cmd = [args.grugsim, "run", "--scene", os.path.join(args.scenes_dir, scene), "--scheme", "both",
-           "--grid", str(grid), "--width", str(args.width), "--height", str(args.height),
-           "--out", out, "-q"] + (["--cache-dir", args.cache_dir] if args.cache_dir else [])
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()}")
-    with open(os.path.join(out, "stats.json")) as f:
-        st = json.load(f)
-    with open(os.path.join(out, "timing.json")) as f:
-        tm = json.load(f)
+    with tempfile.TemporaryDirectory(prefix="grug-fig-") as out:
+        cmd = [args.grugsim, "run", "--scene", os.path.join(args.scenes_dir, scene), "--scheme", "both",
+               "--grid", str(grid), "--width", str(args.width), "--height", str(args.height),
+               "--out", out, "-q"] + VIEWS.get(scene, []) + (["--cache-dir", args.cache_dir] if args.cache_dir else [])
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0:
+            raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()}")
+        with open(os.path.join(out, "stats.json")) as f:
+            st = json.load(f)
+        with open(os.path.join(out, "timing.json")) as f:
+            tm = json.load(f)
     kd, gr = st["schemes"]["kd"], st["schemes"]["grug"]
     rays = kd["rays"]
     mem = st["memory_mb"]
     return {
-        "scene": scene, "triangles": st["scene"]["triangles"], "grid": grid, "rays": rays,
+        "scene": scene, "view": "interior" if scene in VIEWS else ("scene camera" if st["workload"]["camera"] not in ("auto", "") else "auto-framed"),
+        "triangles": st["scene"]["triangles"], "grid": grid, "rays": rays,
         "hits": kd["hits"], "hits_agree": st["hits_agree"],
         "kd_reads": kd["reads"]["traversal"], "grug_reads": gr["reads"]["traversal"],
         "kd_reads_per_ray": kd["reads"]["traversal"] / rays, "grug_reads_per_ray": gr["reads"]["traversal"] / rays,
@@ -93,10 +103,10 @@ def write_md(rows, args, path, commit):
                      f"{r['grug_tree_mb']:.2f} | {r['boundary_mb']:.2f} | {r['hash_table_mb']:.2f} | "
                      f"{r['grug_total_mb']:.2f} | {paper} |")
     lines.append("\n## Figure 8 form: traversal reads\n")
-    lines.append("| scene | grid | rays | hits | kd reads/ray | GrUG reads/ray | GrUG/kd | groups/ray | DDA steps/ray | hits agree |")
-    lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---|")
+    lines.append("| scene | view | grid | rays | hits | kd reads/ray | GrUG reads/ray | GrUG/kd | groups/ray | DDA steps/ray | hits agree |")
+    lines.append("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|")
     for r in rows:
-        lines.append(f"| {r['scene']} | {r['grid']}^3 | {r['rays']} | {r['hits']} | {r['kd_reads_per_ray']:.2f} | "
+        lines.append(f"| {r['scene']} | {r['view']} | {r['grid']}^3 | {r['rays']} | {r['hits']} | {r['kd_reads_per_ray']:.2f} | "
                      f"{r['grug_reads_per_ray']:.2f} | {r['ratio']:.3f} | {r['groups_per_ray']:.2f} | "
                      f"{r['dda_steps_per_ray']:.1f} | {'yes' if r['hits_agree'] else 'NO'} |")
     with open(path + ".tmp", "w") as f:

@@ -3,6 +3,9 @@
 // Keep configs/README.md in step (the unit_config test checks every key is there).
 #include "Params.h"
 
+#include <cmath>
+#include <cstdio>
+
 #include "Config.h"
 
 namespace grug {
@@ -79,6 +82,21 @@ WorkloadParams WorkloadParams::fromConfig(Config& c)
     p.height = int(c.getInt("workload.height", 256, 1, 16384, "Frame height in pixels."));
     p.camera = c.getString("workload.camera", "", "Camera name in the scene; \"\" = the first camera, or auto-framed when there is none.");
     p.raysFile = c.getString("workload.rays_file", "", "RAYS.csv file to trace instead of camera rays; \"\" = camera rays.");
+    p.eye = c.getString("workload.eye", "", "Explicit camera position \"x,y,z\" (world units); \"\" = the scene's or auto camera.");
+    p.lookAt = c.getString("workload.look_at", "", "Point the explicit camera looks at, \"x,y,z\"; needs workload.eye.");
+    p.fovDeg = c.getDouble("workload.fov_deg", 45.8, 1, 179, "Vertical field of view of the explicit camera, degrees.");
+    if (p.eye.empty() != p.lookAt.empty())
+        c.fail(p.eye.empty() ? "workload.eye" : "workload.look_at", "workload.eye and workload.look_at go together");
+    auto parse3 = [&c](const std::string& key, const std::string& v, float out[3]) {
+        if (v.empty()) return;
+        if (std::sscanf(v.c_str(), "%f,%f,%f", &out[0], &out[1], &out[2]) != 3 || !std::isfinite(out[0]) ||
+            !std::isfinite(out[1]) || !std::isfinite(out[2]))
+            c.fail(key, "must be three finite numbers \"x,y,z\" (got \"" + v + "\")");
+    };
+    parse3("workload.eye", p.eye, p.eyeXyz);
+    parse3("workload.look_at", p.lookAt, p.lookAtXyz);
+    if (!p.eye.empty() && p.eyeXyz[0] == p.lookAtXyz[0] && p.eyeXyz[1] == p.lookAtXyz[1] && p.eyeXyz[2] == p.lookAtXyz[2])
+        c.fail("workload.look_at", "must differ from workload.eye");
     return p;
 }
 

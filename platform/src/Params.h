@@ -36,6 +36,9 @@ struct WorkloadParams {
     std::string camera;   // "" = first camera, or auto-framed
     std::string raysFile; // RAYS.csv instead of camera rays
     std::string preset;   // "" or "paper-1080p"
+    std::string eye, lookAt; // explicit camera, "x,y,z"; "" = none
+    float eyeXyz[3] = {0, 0, 0}, lookAtXyz[3] = {0, 0, 0};
+    double fovDeg = 45.8;
 
     static WorkloadParams fromConfig(Config& c);
 };

@@ -190,7 +190,18 @@ int runCommand(const RunOptions& opt)
     const bool cameraRays = p.workload.raysFile.empty();
     const int width = p.workload.width, height = p.workload.height;
     if (cameraRays) {
-        cam = chooseCamera(scene, p.workload.camera, float(width) / float(height));
+        if (!p.workload.eye.empty()) {
+            cam.name = "explicit";
+            cam.eye = {p.workload.eyeXyz[0], p.workload.eyeXyz[1], p.workload.eyeXyz[2]};
+            const glm::vec3 at{p.workload.lookAtXyz[0], p.workload.lookAtXyz[1], p.workload.lookAtXyz[2]};
+            cam.forward = glm::normalize(at - cam.eye);
+            glm::vec3 up(0, 1, 0);
+            if (std::abs(glm::dot(up, cam.forward)) > 0.999f) up = glm::vec3(0, 0, 1);
+            cam.up = glm::normalize(up - cam.forward * glm::dot(cam.forward, up));
+            cam.yfov = float(p.workload.fovDeg * 3.14159265358979 / 180.0);
+        } else {
+            cam = chooseCamera(scene, p.workload.camera, float(width) / float(height));
+        }
         rays = primaryRays(cam, width, height);
     } else {
         rays = readRaysCsv(p.workload.raysFile);
