@@ -22,7 +22,8 @@
 namespace grug {
 
 struct TxnInfo : tlm::tlm_extension<TxnInfo> {
-    uint32_t requester = 0; // initiator port index at the interconnect / table memory
+    uint32_t requester = 0; // initiator port index at the interconnect
+    uint32_t unit = 0;      // GrUG unit index at the table memory (kept across the interconnect)
     uint32_t slot = 0;      // ray slot of the core
     Region region = Region::KdNodes;
     uint64_t issuePs = 0;   // when the initiator sent it

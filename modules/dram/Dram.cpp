@@ -52,7 +52,7 @@ void Dram::controllerMethod()
 {
     const uint64_t now = nowPs();
     while (!m_backlog.empty() && info(*m_backlog.front()).arrivePs <= now &&
-           m_model.canAccept(m_backlog.front()->get_address())) {
+           m_model.canAccept(m_backlog.front()->get_address(), m_backlog.front()->get_data_length())) {
         tlm::tlm_generic_payload* p = m_backlog.front();
         m_backlog.pop_front();
         const uint64_t id = m_nextId++;

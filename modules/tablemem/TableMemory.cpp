@@ -42,7 +42,7 @@ tlm::tlm_sync_enum TableMemory::nbFw(int id, tlm::tlm_generic_payload& p, tlm::t
 {
     if (ph != tlm::BEGIN_REQ) return tlm::TLM_COMPLETED;
     TxnInfo& t = info(p);
-    t.requester = uint32_t(id);
+    t.unit = uint32_t(id);
     const uint64_t arrive = nowPs() + uint64_t(d.value());
     if (m_cfg.inDram) {
         // Forward to the interconnect as one more requester; the response returns via nbBw.
@@ -53,7 +53,7 @@ tlm::tlm_sync_enum TableMemory::nbFw(int id, tlm::tlm_generic_payload& p, tlm::t
         ph = tlm::END_REQ;
         return tlm::TLM_UPDATED;
     }
-    const uint64_t ready = reserve(arrive, p.get_address(), t.requester);
+    const uint64_t ready = reserve(arrive, p.get_address(), t.unit);
     std::memcpy(p.get_data_ptr(), m_img.atAddress(p.get_address(), p.get_data_length()), p.get_data_length());
     p.set_response_status(tlm::TLM_OK_RESPONSE);
     m_respPeq.notify(p, tlm::BEGIN_RESP, ps(ready - nowPs()));
@@ -67,7 +67,7 @@ tlm::tlm_sync_enum TableMemory::nbBw(tlm::tlm_generic_payload& p, tlm::tlm_phase
     TxnInfo& t = info(p);
     ++m_accesses;
     m_wait.add(nowPs() - t.arrivePs, m_cfg.periodPs);
-    m_waitPerUnit[t.requester].add(nowPs() - t.arrivePs, m_cfg.periodPs);
+    m_waitPerUnit[t.unit].add(nowPs() - t.arrivePs, m_cfg.periodPs);
     m_respPeq.notify(p, tlm::BEGIN_RESP, SC_ZERO_TIME);
     return tlm::TLM_COMPLETED;
 }
@@ -76,12 +76,12 @@ void TableMemory::respondCb(tlm::tlm_generic_payload& p, const tlm::tlm_phase&)
 {
     tlm::tlm_phase ph = tlm::BEGIN_RESP;
     sc_time d = SC_ZERO_TIME;
-    tSocket[int(info(p).requester)]->nb_transport_bw(p, ph, d);
+    tSocket[int(info(p).unit)]->nb_transport_bw(p, ph, d);
 }
 
 void TableMemory::bTransport(int id, tlm::tlm_generic_payload& p, sc_time& d)
 {
-    info(p).requester = uint32_t(id);
+    info(p).unit = uint32_t(id);
     const uint64_t arrive = nowPs() + uint64_t(d.value());
     if (m_cfg.inDram) {
         (*iSocket)->b_transport(p, d);

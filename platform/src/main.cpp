@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "RunCommand.h"
+#include "SceneInfo.h"
 #include "geometry/Error.h"
 
 namespace {
@@ -61,6 +62,22 @@ int sc_main(int argc, char** argv)
                        "Memory-image cache folder (default $GRUG_CACHE_DIR or ~/.cache/grugsim; 'none' disables)");
     runCmd->add_flag("--quiet,-q", run.quiet, "No summary table");
 
+    grug::SceneInfoOptions info;
+    CLI::App* sceneCmd = app.add_subcommand("scene", "Inspect a scene without simulating it");
+    sceneCmd->require_subcommand(1);
+    CLI::App* sceneInfoCmd = sceneCmd->add_subcommand(
+        "info", "Counts, bounds, cameras, lights and the ray effects (shadows, reflections, refractions, ao) "
+                "the scene calls for");
+    sceneInfoCmd
+        ->add_option("scene", info.scene,
+                     "A .gltf/.glb file or proc:<room|terrain|forest|default>[:<triangles>[:<seed>]]")
+        ->required();
+    sceneInfoCmd->add_option("--config,-c", info.configFile, "Experiment config (TOML); effects.* keys apply");
+    // One value per --set, so a --set before the scene does not swallow it.
+    sceneInfoCmd->add_option("--set", info.sets, "Override a config key: --set effects.shadows=off (repeatable)")
+        ->allow_extra_args(false);
+    sceneInfoCmd->add_option("--json", info.jsonOut, "Also write the report as JSON (atomically)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -69,6 +86,7 @@ int sc_main(int argc, char** argv)
     }
     try {
         if (*runCmd) return grug::runCommand(run);
+        if (*sceneInfoCmd) return grug::sceneInfoCommand(info);
     } catch (const grug::InputError& e) {
         std::cerr << "grugsim: error: " << e.what() << "\n";
         return 2;
