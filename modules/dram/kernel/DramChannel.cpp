@@ -167,7 +167,8 @@ void DramChannel::commit(const Choice& c)
         return;
     }
     Burst& b = m_queue[c.burst];
-    Pending& p = m_requests.at(b.request);
+    const uint64_t seq = b.request; // b dies with the erase below
+    Pending& p = m_requests.at(seq);
     if (!b.started) {
         b.started = true;
         const BankState& bank = m_checker.bank(c.bank);
@@ -200,6 +201,7 @@ void DramChannel::commit(const Choice& c)
     m_stats.dataBusBusyPs += m_t.tBurst;
     p.finishPs = std::max(p.finishPs, c.t + m_t.tCl + m_t.tBurst);
     if (--p.burstsLeft == 0) {
+        m_finishing.insert({p.finishPs, seq});
         --m_queuedRequests;
         ++m_stats.reads;
         m_stats.queueOccupancyPs += c.t - p.req.arrivalPs;
@@ -209,9 +211,7 @@ void DramChannel::commit(const Choice& c)
 
 uint64_t DramChannel::nextEventPs() const
 {
-    uint64_t next = kNeverPs;
-    for (const auto& [seq, p] : m_requests)
-        if (p.burstsLeft == 0) next = std::min(next, p.finishPs);
+    uint64_t next = m_finishing.empty() ? kNeverPs : m_finishing.begin()->first;
     // Refresh alone needs no wake-up: an idle channel catches up on its next advance.
     if (!m_queue.empty()) next = std::min(next, nextCommand().t);
     return next;
@@ -226,19 +226,14 @@ void DramChannel::advanceTo(uint64_t nowPs, std::vector<DramCompletion>& done)
         commit(c);
     }
     m_nowPs = nowPs;
-    const size_t first = done.size();
-    for (auto it = m_requests.begin(); it != m_requests.end();) {
+    // In finish order, ties in enqueue order.
+    while (!m_finishing.empty() && m_finishing.begin()->first <= nowPs) {
+        const auto it = m_requests.find(m_finishing.begin()->second);
+        m_finishing.erase(m_finishing.begin());
         const Pending& p = it->second;
-        if (p.burstsLeft == 0 && p.finishPs <= nowPs) {
-            done.push_back({p.req.id, p.req.source, p.req.arrivalPs, p.finishPs});
-            it = m_requests.erase(it);
-        } else {
-            ++it;
-        }
+        done.push_back({p.req.id, p.req.source, p.req.arrivalPs, p.finishPs});
+        m_requests.erase(it);
     }
-    // m_requests iterates in enqueue order; report in finish order.
-    std::stable_sort(done.begin() + std::ptrdiff_t(first), done.end(),
-                     [](const DramCompletion& a, const DramCompletion& b) { return a.finishPs < b.finishPs; });
 }
 
 } // namespace grug

@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <vector>
 
 #include "AddressDecoder.h"
@@ -85,6 +86,9 @@ private:
     TimingChecker m_checker;
     std::vector<Burst> m_queue;
     std::map<uint64_t, Pending> m_requests; // queued or in flight, by enqueue sequence
+    // Requests whose last burst has been read, by (finish time, sequence): the next
+    // completions without scanning m_requests.
+    std::set<std::pair<uint64_t, uint64_t>> m_finishing;
     uint64_t m_nextSeq = 0;
     uint32_t m_queuedRequests = 0;          // requests with bursts still to read
     uint64_t m_nowPs = 0;
