@@ -16,6 +16,7 @@ function(grug_gtest label file)
   set(name ${label}_${stem})
   add_executable(${name} ${file})
   target_link_libraries(${name} PRIVATE grug_testsupport GTest::gtest_main grug_warnings ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/modules/common)
   gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()

@@ -124,9 +124,9 @@ void Interconnect::bTransport(int id, tlm::tlm_generic_payload& p, sc_time& d)
     const uint64_t lat = uint64_t(m_cfg.latencyCycles) * m_cfg.periodPs;
     uint64_t t = nowPs() + uint64_t(d.value());
     if (m_cfg.ltContention) {
-        const uint64_t start = std::max(t, m_reqFreePs);
+        m_reqCal.prune(nowPs());
+        const uint64_t start = m_reqCal.reserve(t, m_cfg.periodPs);
         m_reqWait.add(start - t, m_cfg.periodPs);
-        m_reqFreePs = start + m_cfg.periodPs;
         t = start;
     }
     ++m_requests;
@@ -137,9 +137,9 @@ void Interconnect::bTransport(int id, tlm::tlm_generic_payload& p, sc_time& d)
     t = nowPs() + uint64_t(d.value());
     const uint64_t busy = respCycles(p) * m_cfg.periodPs;
     if (m_cfg.ltContention) {
-        const uint64_t start = std::max(t, m_respFreePs);
+        m_respCal.prune(nowPs());
+        const uint64_t start = m_respCal.reserve(t, busy);
         m_respWait.add(start - t, m_cfg.periodPs);
-        m_respFreePs = start + busy;
         t = start;
     }
     m_respBusyPs += busy;

@@ -12,6 +12,7 @@
 #include <tlm_utils/peq_with_cb_and_phase.h>
 #include <tlm_utils/simple_initiator_socket.h>
 
+#include "Calendar.h"
 #include "Txn.h"
 #include "WaitStats.h"
 
@@ -52,6 +53,7 @@ private:
     std::deque<tlm::tlm_generic_payload*> m_respQueue;
     uint32_t m_next = 0; // round-robin pointer
     uint64_t m_reqFreePs = 0, m_respFreePs = 0;
+    Calendar m_reqCal, m_respCal; // LT bookings (requests arrive out of order there)
     sc_core::sc_event m_arbEvent, m_respEvent;
     tlm_utils::peq_with_cb_and_phase<Interconnect> m_downPeq, m_upPeq;
     WaitStats m_reqWait, m_respWait;

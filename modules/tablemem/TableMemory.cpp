@@ -10,7 +10,7 @@ using namespace sc_core;
 TableMemory::TableMemory(const sc_module_name& name, const TableMemoryConfig& cfg, const MemoryImage& img,
                          uint32_t units)
     : sc_module(name), tSocket("tSocket"), m_cfg(cfg), m_img(img),
-      m_bankFreePs(cfg.banks, 0), m_portFreePs(cfg.ports, 0), m_respPeq(this, &TableMemory::respondCb),
+      m_bankFreePs(cfg.banks, 0), m_portFreePs(cfg.ports, 0), m_bankCal(cfg.banks), m_portCal(cfg.ports), m_respPeq(this, &TableMemory::respondCb),
       m_waitPerUnit(units), m_perBank(cfg.banks, 0)
 {
     tSocket.register_nb_transport_fw(this, &TableMemory::nbFw);
@@ -31,6 +31,40 @@ uint64_t TableMemory::reserve(uint64_t arrivePs, uint64_t addr, uint32_t unit)
     if (m_bankFreePs[bank] > t) ++m_bankConflicts;
     m_bankFreePs[bank] = start + period;
     *port = start + period;
+    ++m_accesses;
+    ++m_perBank[bank];
+    m_wait.add(start - arrivePs, period);
+    m_waitPerUnit[unit].add(start - arrivePs, period);
+    return start + uint64_t(m_cfg.latencyCycles) * period;
+}
+
+uint64_t TableMemory::reserveLt(uint64_t arrivePs, uint64_t addr, uint32_t unit)
+{
+    const uint64_t period = m_cfg.periodPs;
+    const uint64_t t = (arrivePs + period - 1) / period * period;
+    const uint32_t bank = uint32_t((addr / kHashEntryBytes) % m_cfg.banks);
+    Calendar& b = m_bankCal[bank];
+    b.prune(nowPs());
+    // The earliest cycle at which both the bank and some port are free.
+    uint64_t start = t;
+    size_t port = 0;
+    for (int guard = 0; guard < 1 << 20; ++guard) {
+        start = b.earliest(start, period);
+        uint64_t best = UINT64_MAX;
+        for (size_t p = 0; p < m_portCal.size(); ++p) {
+            m_portCal[p].prune(nowPs());
+            const uint64_t s = m_portCal[p].earliest(start, period);
+            if (s < best) {
+                best = s;
+                port = p;
+            }
+        }
+        if (best == start) break;
+        start = best;
+    }
+    if (start > t) ++m_bankConflicts;
+    b.book(start, period);
+    m_portCal[port].book(start, period);
     ++m_accesses;
     ++m_perBank[bank];
     m_wait.add(start - arrivePs, period);
@@ -91,7 +125,7 @@ void TableMemory::bTransport(int id, tlm::tlm_generic_payload& p, sc_time& d)
         m_waitPerUnit[size_t(id)].add(done - arrive, m_cfg.periodPs);
         return;
     }
-    const uint64_t ready = reserve(arrive, p.get_address(), uint32_t(id));
+    const uint64_t ready = reserveLt(arrive, p.get_address(), uint32_t(id));
     std::memcpy(p.get_data_ptr(), m_img.atAddress(p.get_address(), p.get_data_length()), p.get_data_length());
     p.set_response_status(tlm::TLM_OK_RESPONSE);
     d = ps(ready - nowPs());

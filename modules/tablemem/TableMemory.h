@@ -15,6 +15,7 @@
 #include <tlm_utils/peq_with_cb_and_phase.h>
 #include <tlm_utils/simple_initiator_socket.h>
 
+#include "Calendar.h"
 #include "Txn.h"
 #include "WaitStats.h"
 #include "build/GrugBuilder.h"
@@ -45,12 +46,14 @@ private:
     tlm::tlm_sync_enum nbFw(int id, tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
     tlm::tlm_sync_enum nbBw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
     void bTransport(int id, tlm::tlm_generic_payload& p, sc_core::sc_time& d);
-    uint64_t reserve(uint64_t arrivePs, uint64_t addr, uint32_t unit); // returns data-ready time
+    uint64_t reserve(uint64_t arrivePs, uint64_t addr, uint32_t unit); // AT: in arrival order; data-ready time
+    uint64_t reserveLt(uint64_t arrivePs, uint64_t addr, uint32_t unit); // LT: any order, by calendar
     void respondCb(tlm::tlm_generic_payload& p, const tlm::tlm_phase& ph);
 
     TableMemoryConfig m_cfg;
     const MemoryImage& m_img;
     std::vector<uint64_t> m_bankFreePs, m_portFreePs;
+    std::vector<Calendar> m_bankCal, m_portCal;
     tlm_utils::peq_with_cb_and_phase<TableMemory> m_respPeq;
     std::vector<WaitStats> m_waitPerUnit;
     WaitStats m_wait;
