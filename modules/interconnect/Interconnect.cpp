@@ -163,6 +163,8 @@ nlohmann::json Interconnect::stats(uint64_t endPs) const
             {"request_queue_mean", m_reqOcc.mean(endPs)},
             {"request_queue_max", m_reqOcc.max()},
             {"response_queue_mean", m_respOcc.mean(endPs)},
+            {"request_queue_series", m_reqOcc.windows()},
+            {"response_queue_series", m_respOcc.windows()},
             {"requests_per_requester", m_perRequester}};
 }
 
