@@ -25,15 +25,16 @@ for scene in stanford_bunny.glb conference.glb; do
     for mode in functional lt at; do
       times=()
       for r in $(seq "$reps"); do
-        out=$work/o_$mode_$r
+        out=$work/o_${mode}_${r}
         "$grugsim" run --config "$config" --scene "$scenes/$scene" --scheme $scheme --mode $mode \
-          --width "$w" --height "$h" ${views[$scene]:-} --out "$out" --cache-dir "$cache" -q
+          --width "$w" --height "$h" ${views[$scene]:-} --out "$out" --cache-dir "$cache" -q \
+          --set effects.shadows=off --set effects.reflections=off --set effects.refractions=off
         times+=("$(/usr/bin/python3 -c "import json,sys; t=json.load(open('$out/timing.json')); print(t.get('simulation_wall_seconds', t['schemes']['$scheme']['wall_seconds']))")")
       done
       med[$mode]=$(printf "%s\n" "${times[@]}" | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
     done
     for mode in functional lt at; do
-      rays=$((w * h))
+      rays=$((w * h)) # primary rays (scene effects are switched off below)
       /usr/bin/python3 -c "t=${med[$mode]}; f=${med[functional]}; print('%-20s %-6s %-10s %10.3f %12.4f %10.1fx' % ('$scene', '$scheme', '$mode', t, $rays/t/1e6, t/f))"
     done
   done

@@ -21,11 +21,14 @@
 // Not a Google Benchmark: it is linked with benchmark like every bench/ file, but
 // measures accuracy, not time, and has its own main().
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -167,8 +170,11 @@ glm::vec3 grownOrigin(SplitMix64& r, const grug::Aabb& b)
     return {r.range(lo.x, hi.x), r.range(lo.y, hi.y), r.range(lo.z, hi.z)};
 }
 
-enum RayClass : uint8_t { kRandom, kAdversarial, kPlane, kClassCount };
-const char* const kClassNames[kClassCount] = {"random", "adversarial", "plane"};
+// Corner rays get their own class: a ray exactly through a cell corner is an exact tie
+// that the integer DDA breaks by axis order and the float reference by rounding, so
+// their walks may differ by which corner-touching cell is visited, whatever N is.
+enum RayClass : uint8_t { kRandom, kAdversarial, kPlane, kCorner, kClassCount };
+const char* const kClassNames[kClassCount] = {"random", "adversarial", "plane", "corner"};
 
 std::vector<grug::Ray> randomRays(const grug::Scene& s, size_t n, SplitMix64& r)
 {
@@ -225,7 +231,8 @@ float snapToPlane(const grug::GridSpace& g, int a, float x)
 
 // Rays built on this grid's cell planes: in a plane (direction exactly 0 on that axis),
 // along a cell edge line (two components 0), and through a cell corner (any direction).
-std::vector<grug::Ray> planeRays(const grug::Scene& s, const grug::GridSpace& g, size_t n, SplitMix64& r)
+std::vector<grug::Ray> planeRays(const grug::Scene& s, const grug::GridSpace& g, size_t n, SplitMix64& r,
+                                 std::vector<uint8_t>& cls)
 {
     const grug::Aabb b = s.bounds();
     std::vector<grug::Ray> rays;
@@ -235,7 +242,9 @@ std::vector<grug::Ray> planeRays(const grug::Scene& s, const grug::GridSpace& g,
         const glm::vec3 inside{r.range(b.lo.x, b.hi.x), r.range(b.lo.y, b.hi.y), r.range(b.lo.z, b.hi.z)};
         const int a = int(r.below(3));
         const int a2 = (a + 1 + int(r.below(2))) % 3;
-        switch (r.below(4)) {
+        const uint32_t kind = r.below(4);
+        cls.push_back(kind == 3 ? kCorner : kPlane);
+        switch (kind) {
         case 0:
         case 1: // in a cell plane
             ray.o = grownOrigin(r, b);
@@ -308,31 +317,99 @@ void walkInteger(const grug::GridSpace& g, const uint32_t q[3], const float d[3]
     }
 }
 
-void walkFloat(const grug::GridSpace& g, const double p[3], const float d[3], std::vector<Cell>& out)
+// tExit[i] receives the parameter at which the real ray leaves cell i.
+void walkFloat(const grug::GridSpace& g, const double p[3], const float d[3], std::vector<Cell>& out,
+               std::vector<double>& tExit)
 {
     out.clear();
+    tExit.clear();
     grug::FloatDda dda;
     dda.init(g, p, d);
     const int64_t n = g.cellsPerAxis();
     out.push_back({{dda.cell()[0], dda.cell()[1], dda.cell()[2]}});
     for (uint64_t guard = 0; guard < 4ull * uint64_t(n) + 8; ++guard) {
+        tExit.push_back(dda.tNext());
         const int a = dda.step();
         if (a < 0 || dda.cell()[a] < 0 || dda.cell()[a] >= n) break;
         out.push_back({{dda.cell()[0], dda.cell()[1], dda.cell()[2]}});
     }
+    tExit.resize(out.size(), tExit.empty() ? 0.0 : tExit.back());
+}
+
+uint32_t packCell(const Cell& c) { return uint32_t(c.c[0] << 20 | c.c[1] << 10 | c.c[2]); } // cells < 1024
+
+// The margin this ray needs: the largest L-infinity distance, in grid units, from a
+// point of the real ray inside a cell the integer walk skips to the nearest cell the
+// integer walk visits. Groups are unions of cells, so this bounds the distance to the
+// nearest visited group's box from above: a group margin at least this large keeps
+// every triangle the real ray meets in some visited group's list. Sampled at 9 points
+// per skipped cell; integer cells are searched near the same walk position first.
+double strayUnits(const grug::GridSpace& g, const double p[3], const float d[3], const std::vector<Cell>& ci,
+                  const std::vector<Cell>& cf, const std::vector<double>& tExit, std::vector<uint32_t>& sortedInt)
+{
+    sortedInt.clear();
+    for (const Cell& c : ci) sortedInt.push_back(packCell(c));
+    std::sort(sortedInt.begin(), sortedInt.end());
+    const double cellUnits = double(g.unitsPerCell());
+    double rel[3], du[3];
+    for (int a = 0; a < 3; ++a) {
+        rel[a] = (p[a] - g.worldOfUnits(a, 0)) / g.unit(a); // exact scalings by powers of two
+        du[a] = double(d[a]) / g.unit(a);
+    }
+    auto distToCell = [&](const double x[3], const Cell& c) {
+        double m = 0.0;
+        for (int a = 0; a < 3; ++a) {
+            const double lo = double(c.c[a]) * cellUnits, hi = lo + cellUnits;
+            m = std::max(m, std::max(lo - x[a], x[a] - hi));
+        }
+        return m;
+    };
+    double worst = 0.0;
+    const int64_t window = 16 + std::abs(int64_t(ci.size()) - int64_t(cf.size()));
+    for (size_t i = 0; i < cf.size(); ++i) {
+        if (std::binary_search(sortedInt.begin(), sortedInt.end(), packCell(cf[i]))) continue;
+        const double t0 = i == 0 ? 0.0 : tExit[i - 1], t1 = tExit[i];
+        for (int s = 0; s <= 8; ++s) {
+            const double t = t0 + (t1 - t0) * double(s) / 8.0;
+            const double x[3] = {rel[0] + t * du[0], rel[1] + t * du[1], rel[2] + t * du[2]};
+            double best = std::numeric_limits<double>::infinity();
+            const size_t lo = size_t(std::max<int64_t>(0, int64_t(i) - window));
+            const size_t hi = std::min(ci.size(), i + size_t(window) + 1);
+            for (size_t j = lo; j < hi; ++j) best = std::min(best, distToCell(x, ci[j]));
+            if (best > 4.0) // far from the window: search the whole walk before believing it
+                for (const Cell& c : ci) best = std::min(best, distToCell(x, c));
+            worst = std::max(worst, best);
+        }
+    }
+    return worst;
+}
+
+std::string rayText(const grug::Ray& r);
+std::string fmt(double v);
+
+std::string cellText(const std::vector<Cell>& cells, size_t k)
+{
+    if (k >= cells.size()) return "(left the grid)";
+    const Cell& c = cells[k];
+    return "(" + std::to_string(c.c[0]) + "," + std::to_string(c.c[1]) + "," + std::to_string(c.c[2]) + ")";
 }
 
 struct DdaResult {
     uint64_t rays = 0, mismatchRays = 0, startMismatch = 0;
+    uint64_t mismatchByClass[kClassCount] = {0, 0, 0, 0};
     uint64_t intSteps = 0, floatSteps = 0;
     int64_t extraSteps = 0;
     uint64_t maxAbsExtra = 0;
+    double maxStray = 0.0; // units (strayUnits)
+    size_t worstRay = 0;
+    uint64_t strayOver1 = 0; // rays whose walk needs a margin above 1 unit
 };
 
 // Walks the integer DDA from the kernel's own quantised start (GrugTraversal::startUnits,
 // so the study measures exactly what the traversal walks) against the float reference on
 // the unquantised ray. Rays that miss the grid start no walk and are not counted.
-DdaResult compareDda(const grug::MemoryImage& img, const std::vector<grug::Ray>& rays)
+DdaResult compareDda(const grug::MemoryImage& img, const std::vector<grug::Ray>& rays, const std::vector<uint8_t>& cls,
+                     const std::string& tag, uint64_t examples)
 {
     DdaResult r;
     const grug::GridSpace g = img.constants.grid();
@@ -340,7 +417,10 @@ DdaResult compareDda(const grug::MemoryImage& img, const std::vector<grug::Ray>&
     auto* grugKernel = dynamic_cast<grug::GrugTraversal*>(kernel.get());
     GRUG_CHECK(grugKernel, "the GrUG kernel is not a GrugTraversal");
     std::vector<Cell> ci, cf;
-    for (const grug::Ray& ray : rays) {
+    std::vector<double> tExit;
+    std::vector<uint32_t> scratch;
+    for (size_t i = 0; i < rays.size(); ++i) {
+        const grug::Ray& ray = rays[i];
         kernel->start(ray, grug::Query::Closest);
         if (kernel->done()) continue; // missed the grid: no table lookup, no DDA
         const uint32_t* q = grugKernel->startUnits();
@@ -352,9 +432,25 @@ DdaResult compareDda(const grug::MemoryImage& img, const std::vector<grug::Ray>&
             ++r.startMismatch;
         const float d[3] = {ray.d.x, ray.d.y, ray.d.z};
         walkInteger(g, q, d, ci);
-        walkFloat(g, p, d, cf);
+        walkFloat(g, p, d, cf, tExit);
         ++r.rays;
-        if (ci != cf) ++r.mismatchRays;
+        if (ci != cf) {
+            const double stray = strayUnits(g, p, d, ci, cf, tExit, scratch);
+            if (stray > r.maxStray) {
+                r.maxStray = stray;
+                r.worstRay = i;
+            }
+            if (stray > 1.0) ++r.strayOver1;
+            ++r.mismatchRays;
+            ++r.mismatchByClass[cls[i]];
+            if (r.mismatchRays <= examples) {
+                size_t k = 0;
+                while (k < ci.size() && k < cf.size() && ci[k] == cf[k]) ++k;
+                std::cerr << "dda-mismatch: " << tag << " class=" << kClassNames[cls[i]] << " ray " << rayText(ray)
+                          << " q=(" << q[0] << "," << q[1] << "," << q[2] << ") differ at step " << k << ": int "
+                          << cellText(ci, k) << " float " << cellText(cf, k) << "\n";
+            }
+        }
         // Steps taken = cells walked minus the start cell.
         r.intSteps += ci.size() - 1;
         r.floatSteps += cf.size() - 1;
@@ -362,7 +458,15 @@ DdaResult compareDda(const grug::MemoryImage& img, const std::vector<grug::Ray>&
         r.extraSteps += extra;
         r.maxAbsExtra = std::max<uint64_t>(r.maxAbsExtra, uint64_t(extra < 0 ? -extra : extra));
     }
+    if (r.maxStray > 0.0 && examples > 0)
+        std::cerr << "dda-stray: " << tag << " worst " << fmt(r.maxStray) << " units, class="
+                  << kClassNames[cls[r.worstRay]] << " ray " << rayText(rays[r.worstRay]) << "\n";
     return r;
+}
+
+double nowSeconds()
+{
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 std::string fmt(double v)
@@ -391,9 +495,11 @@ std::string hitText(const grug::Hit& h)
 
 const char* const kCsvHeader =
     "scene,triangles,bits,grid,log2_grid,margin,margin_cells,rays,rays_in_grid,"
-    "mismatches,mismatch_random,mismatch_adversarial,mismatch_plane,anyhit_mismatches,"
-    "kd_mismatches,dda_rays,dda_mismatch_rays,dda_start_disagree,dda_int_steps,dda_float_steps,"
-    "dda_extra_steps,dda_extra_steps_mean,dda_extra_steps_max_abs,"
+    "mismatches,mismatch_random,mismatch_adversarial,mismatch_plane,mismatch_corner,anyhit_mismatches,"
+    "kd_mismatches,dda_rays,dda_mismatch_rays,dda_mismatch_random,dda_mismatch_adversarial,dda_mismatch_plane,"
+    "dda_mismatch_corner,"
+    "dda_start_disagree,dda_int_steps,dda_float_steps,"
+    "dda_extra_steps,dda_extra_steps_mean,dda_extra_steps_max_abs,dda_max_stray_units,dda_stray_over_1,"
     "groups_per_ray,hash_lookups_per_ray,dda_steps_per_ray,trav_reads_per_ray,reads_per_ray,"
     "tri_tests_per_ray,kd_trav_reads_per_ray,kd_reads_per_ray,"
     "groups,mean_tris_per_group,table_bytes,grug_bytes,"
@@ -438,9 +544,8 @@ int run(const Options& o)
             std::vector<grug::Ray> rays = shared;
             std::vector<uint8_t> cls = sharedClass;
             std::vector<grug::Hit> brute = sharedBrute;
-            for (const auto& r : planeRays(scene, g, nPlane, prng)) {
+            for (const auto& r : planeRays(scene, g, nPlane, prng, cls)) {
                 rays.push_back(r);
-                cls.push_back(kPlane);
                 brute.push_back(grug::bruteForce(scene, r, grug::Query::Closest));
             }
             std::vector<grug::Hit> kdHits;
@@ -448,25 +553,26 @@ int run(const Options& o)
             uint64_t kdMismatch = 0;
             for (size_t i = 0; i < rays.size(); ++i) kdMismatch += grug::sameHit(kdHits[i], brute[i]) ? 0 : 1;
 
+            std::optional<DdaResult> ddaOnce;
             for (int margin : o.margins) {
                 grug::ImageBuildParams p;
                 p.buildKd = false; // the kd baseline above serves every point
                 p.grug.log2Cells = k;
                 p.grug.fixedBits = bits;
                 p.grug.marginUnits = uint32_t(margin);
-                const double tb = grug::nowSeconds();
+                const double tb = nowSeconds();
                 const grug::MemoryImage img = grug::buildImage(scene, p);
-                const double buildS = grug::nowSeconds() - tb;
+                const double buildS = nowSeconds() - tb;
                 const grug::GridSpace ig = img.constants.grid();
                 GRUG_CHECK(ig.exp[0] == g.exp[0] && ig.originUnits[2] == g.originUnits[2],
                            "the image's grid differs from GridSpace::fit");
 
-                const double tr = grug::nowSeconds();
+                const double tr = nowSeconds();
                 std::vector<grug::Hit> hits, anyHits;
                 const grug::SchemeStats st =
                     grug::runFunctional(img, grug::Scheme::Grug, rays, grug::Query::Closest, &hits);
                 grug::runFunctional(img, grug::Scheme::Grug, rays, grug::Query::Any, &anyHits);
-                uint64_t mism[kClassCount] = {0, 0, 0}, anyMism = 0, inGrid = 0, shown = 0;
+                uint64_t mism[kClassCount] = {0, 0, 0, 0}, anyMism = 0, inGrid = 0, shown = 0;
                 for (size_t i = 0; i < rays.size(); ++i) {
                     inGrid += st.readsPerRay[i] > 0 ? 1 : 0;
                     if (anyHits[i].valid() != brute[i].valid()) ++anyMism;
@@ -478,34 +584,45 @@ int run(const Options& o)
                                   << rayText(rays[i]) << " grug " << hitText(hits[i]) << " brute "
                                   << hitText(brute[i]) << "\n";
                 }
-                const DdaResult dda = compareDda(img, rays);
-                const double runS = grug::nowSeconds() - tr;
+                // The DDA does not depend on the margin: walk it once per (bits, grid).
+                if (!ddaOnce)
+                    ddaOnce = compareDda(img, rays, cls,
+                                         o.label + " bits=" + std::to_string(bits) + " grid=" + std::to_string(grid),
+                                         o.examples);
+                const DdaResult& dda = *ddaOnce;
+                const double runS = nowSeconds() - tr;
 
                 const double nr = double(rays.size());
                 uint64_t grugBytes = 0;
                 for (grug::Region rg : {grug::Region::GrugNodes, grug::Region::GrugLeafLists,
                                         grug::Region::GrugRecords, grug::Region::HashTable})
-                    grugBytes += img.region(rg).bytes.size();
-                const uint64_t tableBytes = img.region(grug::Region::HashTable).bytes.size();
+                    grugBytes += img.size(rg);
+                const uint64_t tableBytes = img.size(grug::Region::HashTable);
                 const auto& gb = img.manifest["grug_build"];
                 // Hardware proxy (Dda.h): positions and direction N bits; tmax/delta
                 // accumulators N + 2N bits; per step a 3-way minimum of tmax (2
                 // comparators of 3N bits) and 3 accumulator adders of 3N bits; the hash
-                // concatenates the top k bits of each axis.
+                // concatenates the top k bits of each axis. datapath_bits sums the
+                // registers (3 positions, 3 directions, 3 tmax, 3 delta) and the
+                // comparator and adder widths: 39N, a first-order area proxy.
                 const int pos = bits, dir = bits, acc = 3 * bits, cmpN = 2, addN = 3, idx = 3 * k;
                 const int datapath = 3 * pos + 3 * dir + 6 * acc + cmpN * acc + addN * acc;
-                const uint64_t mismatches = mism[0] + mism[1] + mism[2];
+                const uint64_t mismatches = mism[0] + mism[1] + mism[2] + mism[3];
                 csv += o.label + "," + std::to_string(tris) + "," + std::to_string(bits) + "," + std::to_string(grid) +
                        "," + std::to_string(k) + "," + std::to_string(margin) + "," +
                        fmt(double(margin) / double(ig.unitsPerCell())) + "," + std::to_string(rays.size()) + "," +
                        std::to_string(inGrid) + "," + std::to_string(mismatches) + "," + std::to_string(mism[0]) +
-                       "," + std::to_string(mism[1]) + "," + std::to_string(mism[2]) + "," + std::to_string(anyMism) +
+                       "," + std::to_string(mism[1]) + "," + std::to_string(mism[2]) + "," +
+                       std::to_string(mism[3]) + "," + std::to_string(anyMism) +
                        "," + std::to_string(kdMismatch) + "," + std::to_string(dda.rays) + "," +
-                       std::to_string(dda.mismatchRays) + "," + std::to_string(dda.startMismatch) + "," +
+                       std::to_string(dda.mismatchRays) + "," + std::to_string(dda.mismatchByClass[0]) + "," +
+                       std::to_string(dda.mismatchByClass[1]) + "," + std::to_string(dda.mismatchByClass[2]) + "," + std::to_string(dda.mismatchByClass[3]) + "," +
+                       std::to_string(dda.startMismatch) + "," +
                        std::to_string(dda.intSteps) + "," + std::to_string(dda.floatSteps) + "," +
                        std::to_string(dda.extraSteps) + "," +
                        fmt(dda.rays ? double(dda.extraSteps) / double(dda.rays) : 0.0) + "," +
-                       std::to_string(dda.maxAbsExtra) + "," + fmt(double(st.ops.groupsVisited) / nr) + "," +
+                       std::to_string(dda.maxAbsExtra) + "," + fmt(dda.maxStray) + "," +
+                       std::to_string(dda.strayOver1) + "," + fmt(double(st.ops.groupsVisited) / nr) + "," +
                        fmt(double(st.ops.hashLookups) / nr) + "," + fmt(double(st.ops.ddaSteps) / nr) + "," +
                        fmt(double(st.traversalReads()) / nr) + "," + fmt(double(st.totalReads()) / nr) + "," +
                        fmt(double(st.ops.triTests) / nr) + "," + fmt(double(kd.traversalReads()) / nr) + "," +
@@ -517,7 +634,7 @@ int run(const Options& o)
                        std::to_string(datapath) + "," + fmt(buildS) + "," + fmt(runS) + "\n";
                 std::cerr << "width_study: " << o.label << " bits=" << bits << " grid=" << grid << " margin=" << margin
                           << ": mismatches " << mismatches << " (any-hit " << anyMism << "), dda "
-                          << dda.mismatchRays << "/" << dda.rays << ", build " << fmt(buildS) << " s, run "
+                          << dda.mismatchRays << "/" << dda.rays << " (max stray " << fmt(dda.maxStray) << " units), build " << fmt(buildS) << " s, run "
                           << fmt(runS) << " s\n";
             }
         }

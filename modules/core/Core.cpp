@@ -7,10 +7,16 @@ namespace grug {
 using namespace sc_core;
 
 Core::Core(const sc_module_name& name, TimedMode mode, uint64_t quantumPs, const CoreTiming& timing,
-           const CoreEngine::KernelFactory& make, RaySource& rays, std::vector<RayResult>& results)
-    : sc_module(name), iSocket("iSocket"), m_mode(mode), m_quantumPs(quantumPs),
-      m_engine(timing, make, rays, results)
+           const CoreEngine::KernelFactory& make, RaySource& rays)
+    : sc_module(name), iSocket("iSocket"), m_mode(mode), m_quantumPs(quantumPs), m_engine(timing, make, rays),
+      m_source(rays)
 {
+    // Secondary rays spawned anywhere in the machine wake this core's idle slots.
+    rays.onMore([this](uint64_t t) {
+        m_engine.wake(std::max(t, nowPs()));
+        if (m_mode == TimedMode::At) m_issueEvent.notify(sc_core::SC_ZERO_TIME);
+        else m_wakeEvent.notify(sc_core::SC_ZERO_TIME);
+    });
     iSocket.register_nb_transport_bw(this, &Core::nbBw);
     if (timing.grug) m_unit = std::make_unique<GrugUnit>("grug", [this](tlm::tlm_generic_payload& p) { onResponse(p); });
     m_engine.begin(); // slots take their first rays in core order: deterministic
@@ -69,7 +75,13 @@ void Core::ltThread()
     qk.set_global_quantum(ps(m_quantumPs));
     qk.reset();
     CoreEngine::Issue is;
-    while (m_engine.peek(is)) {
+    for (;;) {
+        if (!m_engine.peek(is)) {
+            if (m_source.exhausted()) break;
+            qk.sync();
+            wait(m_wakeEvent); // other cores may still spawn secondary rays
+            continue;
+        }
         // The core's local time is the issue time; it may run ahead of the kernel by a quantum.
         const uint64_t now = nowPs();
         const uint64_t issue = std::max(is.timePs, now);

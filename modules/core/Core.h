@@ -25,7 +25,7 @@ public:
 
     SC_HAS_PROCESS(Core);
     Core(const sc_core::sc_module_name& name, TimedMode mode, uint64_t quantumPs, const CoreTiming& timing,
-         const CoreEngine::KernelFactory& make, RaySource& rays, std::vector<RayResult>& results);
+         const CoreEngine::KernelFactory& make, RaySource& rays);
     ~Core() override;
 
     // The core's GrUG unit, created when the timing says the scheme is GrUG.
@@ -44,7 +44,8 @@ private:
     CoreEngine m_engine;
     std::unique_ptr<GrugUnit> m_unit;
     TxnPool m_pool;
-    sc_core::sc_event m_issueEvent;
+    RaySource& m_source;
+    sc_core::sc_event m_issueEvent, m_wakeEvent;
     int m_waiting = 0;
 };
 

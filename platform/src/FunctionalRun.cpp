@@ -62,33 +62,52 @@ uint64_t SchemeStats::totalReads() const
 SchemeStats runFunctional(const MemoryImage& img, Scheme scheme, const std::vector<Ray>& rays, Query q,
                           std::vector<Hit>* hits)
 {
+    std::vector<RayJob> jobs = primaryJobs(rays, q);
+    return runFunctionalJobs(img, scheme, jobs, nullptr, hits);
+}
+
+SchemeStats runFunctionalJobs(const MemoryImage& img, Scheme scheme, std::vector<RayJob>& jobs,
+                              const SecondaryRays* secondary, std::vector<Hit>* hits)
+{
     SchemeStats st;
     st.scheme = scheme;
-    st.rays = rays.size();
-    st.traversalReadsPerRay.resize(rays.size());
-    st.readsPerRay.resize(rays.size());
-    if (hits) hits->resize(rays.size());
     auto kernel = makeKernel(scheme, img);
+    std::vector<Hit> local;
+    std::vector<Hit>& out = hits ? *hits : local;
+    out.clear();
     const auto t0 = std::chrono::steady_clock::now();
-    for (size_t i = 0; i < rays.size(); ++i) {
-        kernel->start(rays[i], q);
-        if (rayIsValid(rays[i])) ++st.validRays;
+    for (size_t i = 0; i < jobs.size(); ++i) {
+        const RayJob job = jobs[i]; // copy: spawning below may reallocate jobs
+        kernel->start(job.ray, job.query);
+        if (rayIsValid(job.ray)) ++st.validRays;
+        const uint64_t triBefore = kernel->ops().triTests;
         uint32_t trav = 0, all = 0;
+        uint64_t bytes = 0;
         while (!kernel->done()) {
             const MemRequest& rq = kernel->request();
             const uint8_t* data = img.at(rq.region, rq.addr, rq.bytes);
             ++st.reads[int(rq.region)];
             st.bytes[int(rq.region)] += rq.bytes;
+            bytes += rq.bytes;
             ++all;
             if (isTraversalRegion(rq.region)) ++trav;
             kernel->supply(data);
         }
-        st.traversalReadsPerRay[i] = trav;
-        st.readsPerRay[i] = all;
+        st.traversalReadsPerRay.push_back(trav);
+        st.readsPerRay.push_back(all);
         const Hit& h = kernel->hit();
         if (h.valid()) ++st.hits;
-        if (hits) (*hits)[i] = h;
+        TypeStats& ts = st.byType[int(job.type)];
+        ++ts.rays;
+        ts.hits += h.valid();
+        ts.reads += all;
+        ts.traversalReads += trav;
+        ts.bytes += bytes;
+        ts.triTests += kernel->ops().triTests - triBefore;
+        out.push_back(h);
+        if (secondary) secondary->spawn(job, h, jobs);
     }
+    st.rays = jobs.size();
     st.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     st.ops = kernel->ops();
     return st;

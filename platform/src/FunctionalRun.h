@@ -10,6 +10,7 @@
 
 #include "Kernel.h"
 #include "image/MemoryImage.h"
+#include "rays/RayJobs.h"
 
 namespace grug {
 
@@ -20,6 +21,12 @@ bool parseScheme(const std::string& s, Scheme& out);
 // Kernels read through the memory image only; the image's constants are their registers.
 std::unique_ptr<Kernel> makeKernel(Scheme s, const MemoryImage& img);
 
+// Figures of one ray type (primary, shadow, ...). Only types that occur are reported.
+struct TypeStats {
+    uint64_t rays = 0, hits = 0, reads = 0, traversalReads = 0, bytes = 0, triTests = 0;
+    uint64_t cycles = 0; // timed modes: summed ray latencies in core cycles
+};
+
 struct SchemeStats {
     Scheme scheme = Scheme::Kd;
     uint64_t rays = 0, validRays = 0, hits = 0;
@@ -28,6 +35,7 @@ struct SchemeStats {
     OpCounts ops;
     std::vector<uint32_t> traversalReadsPerRay; // excludes triangle reads, as the paper counts
     std::vector<uint32_t> readsPerRay;          // every read
+    std::array<TypeStats, kRayTypeCount> byType{};
     double wallSeconds = 0.0;
 
     uint64_t traversalReads() const;
@@ -37,5 +45,9 @@ struct SchemeStats {
 // Runs every ray to completion. `hits` (optional) receives one hit per ray.
 SchemeStats runFunctional(const MemoryImage& img, Scheme scheme, const std::vector<Ray>& rays, Query q,
                           std::vector<Hit>* hits);
+// Runs ray jobs to completion, in queue order; with `secondary`, each finished job's
+// children are appended to `jobs` and run too. Per-job vectors follow `jobs`.
+SchemeStats runFunctionalJobs(const MemoryImage& img, Scheme scheme, std::vector<RayJob>& jobs,
+                              const SecondaryRays* secondary, std::vector<Hit>* hits);
 
 } // namespace grug

@@ -284,11 +284,11 @@ EffectsParams EffectsParams::fromConfig(Config& c)
     p.shadows = choice<Mode>(c, "effects.shadows", "auto", modes, "Shadow rays to the lights; auto = when the scene has lights.");
     p.reflections = choice<Mode>(c, "effects.reflections", "auto", modes, "Reflection rays; auto = when the scene has metallic materials.");
     p.refractions = choice<Mode>(c, "effects.refractions", "auto", modes, "Refraction rays; auto = when the scene has transmissive materials.");
-    p.ao = choice<Mode>(c, "effects.ao", "off", modes, "Ambient-occlusion rays; auto = on for every scene.");
+    p.ao = choice<Mode>(c, "effects.ao", "off", modes, "Ambient-occlusion rays; a scene never calls for them, so auto = off; on runs them.");
     p.aoRays = int(c.getInt("effects.ao_rays", 4, 1, 1024, "Ambient-occlusion rays per primary hit."));
     p.metallicThreshold = c.getDouble("effects.metallic_threshold", 0.5, 0, 1,
                                       "A material at least this metallic spawns reflection rays.");
-    p.maxDepth = int(c.getInt("effects.max_depth", 2, 0, 16, "Maximum bounces of reflection/refraction rays."));
+    p.maxDepth = int(c.getInt("effects.max_depth", 2, 0, 14, "Maximum bounces of reflection/refraction rays."));
     p.areaLightSamples = int(c.getInt("effects.area_light_samples", 1, 1, 1024, "Shadow rays per area light per hit."));
     return p;
 }

@@ -26,6 +26,9 @@ nlohmann::json schemeTimingJson(const SchemeStats& st);
 nlohmann::json figure5Json(const MemoryImage& img);
 std::string figure5Table(const std::string& scene, uint64_t triangles, const nlohmann::json& f5);
 
+// Rays per type (primary, shadow, ...) for each scheme, when a run has more than primary rays.
+std::string rayTypeTable(const nlohmann::json& stats);
+
 // The timed figures of every scheme in stats.json["schemes"][*]["timed"].
 std::string timedSummary(const nlohmann::json& stats);
 

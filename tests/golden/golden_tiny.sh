@@ -115,14 +115,18 @@ sys.exit(1 if bad else 0)
 PY
 }
 
+# This golden fixes primary-ray figures: the scene's secondary rays are switched off
+# (golden_modes covers the effects).
+PRIMARY_ONLY=(--set effects.shadows=off --set effects.reflections=off --set effects.refractions=off)
 camera_run() { # camera_run OUTDIR [extra args]
     local out=$1
     shift
-    "$grugsim" run --scene "$SCENE" --width 64 --height 48 --scheme kd --out "$out" --cache-dir none -q "$@"
+    "$grugsim" run --scene "$SCENE" --width 64 --height 48 --scheme kd --out "$out" --cache-dir none -q \
+        "${PRIMARY_ONLY[@]}" "$@"
 }
 rays_run() { # rays_run OUTDIR
     "$grugsim" run --scene "$SCENE" --rays "$data/tiny_rays.csv" --hits "$1/hits.csv" --scheme kd --out "$1" \
-        --cache-dir none -q
+        --cache-dir none -q "${PRIMARY_ONLY[@]}"
 }
 
 if [ "$regen" = 1 ]; then

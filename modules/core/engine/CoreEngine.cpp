@@ -6,9 +6,8 @@
 
 namespace grug {
 
-CoreEngine::CoreEngine(const CoreTiming& t, const KernelFactory& make, RaySource& rays,
-                       std::vector<RayResult>& results)
-    : m_t(t), m_make(make), m_rays(rays), m_results(results)
+CoreEngine::CoreEngine(const CoreTiming& t, const KernelFactory& make, RaySource& rays)
+    : m_t(t), m_make(make), m_rays(rays)
 {
     uint32_t n = std::max<uint32_t>(1, t.raysInFlight);
     if (t.grug) n = std::min(n, std::max<uint32_t>(1, t.doneBufferCapacity));
@@ -48,7 +47,8 @@ void CoreEngine::startRay(Slot& s, uint64_t nowPs)
     s.inGroup = false;
     s.rayStartPs = nowPs;
     const OpCounts prior = s.kernel->ops();
-    s.kernel->start(m_rays.ray(index), m_rays.query());
+    const RayJob& job = m_rays.job(index);
+    s.kernel->start(job.ray, job.query);
     const OpCounts& now = s.kernel->ops();
     m_stats.ops.hashLookups += now.hashLookups - prior.hashLookups;
     s.before = now;
@@ -60,7 +60,7 @@ void CoreEngine::startRay(Slot& s, uint64_t nowPs)
 
 void CoreEngine::finishRay(Slot& s, uint64_t nowPs)
 {
-    RayResult& r = m_results[s.ray];
+    RayResult r;
     r.hit = s.kernel->hit();
     r.startPs = s.rayStartPs;
     r.endPs = nowPs;
@@ -70,7 +70,14 @@ void CoreEngine::finishRay(Slot& s, uint64_t nowPs)
     m_stats.lastFinishPs = std::max(m_stats.lastFinishPs, nowPs);
     if (m_sink)
         m_sink->rayDone(m_coreId, uint32_t(&s - m_slots.data()), s.ray, s.rayStartPs, nowPs, r.hit.valid());
+    m_rays.finished(s.ray, r, nowPs); // may spawn children and wake idle slots
     startRay(s, nowPs);
+}
+
+void CoreEngine::wake(uint64_t timePs)
+{
+    for (auto& s : m_slots)
+        if (!s.busy) startRay(s, timePs);
 }
 
 bool CoreEngine::peek(Issue& out) const

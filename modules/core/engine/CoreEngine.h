@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "Kernel.h"
+#include "rays/RayJobs.h"
 
 namespace grug {
 
@@ -43,32 +44,56 @@ struct CoreTiming {
     uint32_t doneBufferCapacity = 16, doneCycles = 1, rehashCycles = 1;
 };
 
-// Rays handed out to cores in request order: the shared work queue.
-class RaySource {
-public:
-    RaySource(const std::vector<Ray>& rays, Query q) : m_rays(rays), m_query(q) {}
-    bool next(uint32_t& index)
-    {
-        if (m_next >= m_rays.size()) return false;
-        index = uint32_t(m_next++);
-        return true;
-    }
-    const Ray& ray(uint32_t i) const { return m_rays[i]; }
-    Query query() const { return m_query; }
-    size_t size() const { return m_rays.size(); }
-    size_t issued() const { return m_next; }
-
-private:
-    const std::vector<Ray>& m_rays;
-    Query m_query;
-    size_t m_next = 0;
-};
-
 struct RayResult {
     Hit hit;
     uint64_t startPs = 0, endPs = 0;
     uint32_t reads = 0;
     uint32_t traversalReads = 0; // excluding triangle reads, as the paper counts
+};
+
+// The shared work queue of a machine: ray jobs handed to cores in request order.
+// A finished job's children (secondary rays, when the scene calls for them) join
+// the queue, and idle cores are woken to take them.
+class RaySource {
+public:
+    RaySource(std::vector<RayJob> jobs, const SecondaryRays* secondary)
+        : m_jobs(std::move(jobs)), m_results(m_jobs.size()), m_secondary(secondary)
+    {
+    }
+    bool next(uint32_t& index)
+    {
+        if (m_next >= m_jobs.size()) return false;
+        index = uint32_t(m_next++);
+        return true;
+    }
+    const RayJob& job(uint32_t i) const { return m_jobs[i]; }
+    size_t size() const { return m_jobs.size(); }
+    // Job i finished at timePs: record it, spawn its children, wake the listeners.
+    void finished(uint32_t i, const RayResult& r, uint64_t timePs)
+    {
+        m_results[i] = r;
+        ++m_done;
+        if (m_secondary) {
+            m_scratch.clear();
+            m_secondary->spawn(m_jobs[i], r.hit, m_scratch);
+            m_jobs.insert(m_jobs.end(), m_scratch.begin(), m_scratch.end());
+            m_results.resize(m_jobs.size());
+        }
+        if (!m_scratch.empty() || exhausted())
+            for (auto& f : m_listeners) f(timePs);
+    }
+    bool exhausted() const { return m_next == m_jobs.size() && m_done == m_jobs.size(); }
+    void onMore(std::function<void(uint64_t)> f) { m_listeners.push_back(std::move(f)); }
+    const std::vector<RayJob>& jobs() const { return m_jobs; }
+    const std::vector<RayResult>& results() const { return m_results; }
+
+private:
+    std::vector<RayJob> m_jobs;
+    std::vector<RayResult> m_results;
+    const SecondaryRays* m_secondary;
+    std::vector<RayJob> m_scratch;
+    std::vector<std::function<void(uint64_t)>> m_listeners;
+    size_t m_next = 0, m_done = 0;
 };
 
 struct EngineStats {
@@ -99,7 +124,7 @@ class CoreEngine {
 public:
     using KernelFactory = std::function<std::unique_ptr<Kernel>()>;
 
-    CoreEngine(const CoreTiming& t, const KernelFactory& make, RaySource& rays, std::vector<RayResult>& results);
+    CoreEngine(const CoreTiming& t, const KernelFactory& make, RaySource& rays);
 
     struct Issue {
         uint32_t slot = 0;
@@ -115,6 +140,8 @@ public:
     // A response for `slot` arrived at timePs with the requested bytes.
     void respond(uint32_t slot, uint64_t timePs, const uint8_t* data);
     bool finished() const { return m_active == 0; }
+    // New jobs arrived: idle slots take them, from timePs on.
+    void wake(uint64_t timePs);
     void setSink(EngineSink* sink, uint32_t coreId)
     {
         m_sink = sink;
@@ -144,7 +171,6 @@ private:
     CoreTiming m_t;
     KernelFactory m_make;
     RaySource& m_rays;
-    std::vector<RayResult>& m_results;
     std::vector<Slot> m_slots;
     uint64_t m_aluFreePs = 0, m_ddaFreePs = 0;
     uint32_t m_active = 0;

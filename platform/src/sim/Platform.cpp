@@ -2,13 +2,15 @@
 
 #include <algorithm>
 
+#include "Intersect.h"
+
 namespace grug {
 
 using namespace sc_core;
 
 SchemeMachine::SchemeMachine(const sc_module_name& name, Scheme scheme, const TimedSpec& spec,
-                             const MemoryImage& img, const std::vector<Ray>& rays, Query q)
-    : sc_module(name), m_scheme(scheme), m_spec(spec), m_source(rays, q), m_results(rays.size())
+                             const MemoryImage& img, std::vector<RayJob> jobs, const SecondaryRays* secondary)
+    : sc_module(name), m_scheme(scheme), m_spec(spec), m_source(std::move(jobs), secondary)
 {
     const bool grug = scheme == Scheme::Grug;
     const bool tableInDram = grug && spec.table.inDram;
@@ -26,8 +28,7 @@ SchemeMachine::SchemeMachine(const sc_module_name& name, Scheme scheme, const Ti
     auto factory = [&img, scheme]() { return makeKernel(scheme, img); };
     for (uint32_t i = 0; i < spec.cores; ++i) {
         const std::string n = "core" + std::to_string(i);
-        m_cores.push_back(std::make_unique<Core>(n.c_str(), spec.mode, spec.quantumPs, timing, factory, m_source,
-                                                 m_results));
+        m_cores.push_back(std::make_unique<Core>(n.c_str(), spec.mode, spec.quantumPs, timing, factory, m_source));
         m_cores.back()->iSocket.bind(m_noc->tSocket);
         if (grug) m_cores.back()->unit()->tableSocket.bind(m_table->tSocket);
     }
@@ -60,9 +61,9 @@ SchemeStats SchemeMachine::functionalStats() const
 {
     SchemeStats st;
     st.scheme = m_scheme;
-    st.rays = m_results.size();
-    st.traversalReadsPerRay.resize(m_results.size());
-    st.readsPerRay.resize(m_results.size());
+    st.rays = results().size();
+    st.traversalReadsPerRay.resize(results().size());
+    st.readsPerRay.resize(results().size());
     for (const auto& c : m_cores) {
         const EngineStats& e = c->engine().stats();
         for (int r = 0; r < kRegionCount; ++r) {
@@ -71,10 +72,19 @@ SchemeStats SchemeMachine::functionalStats() const
         }
         st.ops += e.ops;
     }
-    for (size_t i = 0; i < m_results.size(); ++i) {
-        if (m_results[i].hit.valid()) ++st.hits;
-        st.readsPerRay[i] = m_results[i].reads;
-        st.traversalReadsPerRay[i] = m_results[i].traversalReads;
+    const auto& jobs = m_source.jobs();
+    for (size_t i = 0; i < results().size(); ++i) {
+        const RayResult& r = results()[i];
+        if (r.hit.valid()) ++st.hits;
+        if (rayIsValid(jobs[i].ray)) ++st.validRays;
+        st.readsPerRay[i] = r.reads;
+        st.traversalReadsPerRay[i] = r.traversalReads;
+        TypeStats& ts = st.byType[int(jobs[i].type)];
+        ++ts.rays;
+        ts.hits += r.hit.valid();
+        ts.reads += r.reads;
+        ts.traversalReads += r.traversalReads;
+        ts.cycles += (r.endPs - r.startPs) / m_spec.timing.corePeriodPs;
     }
     return st;
 }
@@ -100,18 +110,18 @@ nlohmann::json SchemeMachine::report() const
         reqs += e.requests;
         groups += e.groups;
     }
-    std::vector<uint32_t> cyclesPerRay(m_results.size());
+    std::vector<uint32_t> cyclesPerRay(results().size());
     double cycleSum = 0;
-    for (size_t i = 0; i < m_results.size(); ++i) {
-        const uint64_t c = (m_results[i].endPs - m_results[i].startPs) / m_spec.timing.corePeriodPs;
+    for (size_t i = 0; i < results().size(); ++i) {
+        const uint64_t c = (results()[i].endPs - results()[i].startPs) / m_spec.timing.corePeriodPs;
         cyclesPerRay[i] = uint32_t(std::min<uint64_t>(c, UINT32_MAX));
         cycleSum += double(c);
     }
     nlohmann::json j;
     j["simulated_ns"] = double(end) * 1e-3;
     j["total_cycles"] = end / m_spec.timing.corePeriodPs;
-    j["rays_per_second_modelled"] = seconds > 0 ? double(m_results.size()) / seconds : 0.0;
-    j["cycles_per_ray_mean"] = m_results.empty() ? 0.0 : cycleSum / double(m_results.size());
+    j["rays_per_second_modelled"] = seconds > 0 ? double(results().size()) / seconds : 0.0;
+    j["cycles_per_ray_mean"] = results().empty() ? 0.0 : cycleSum / double(results().size());
     j["core_clock_mhz"] = clockHz * 1e-6;
     j["mean_memory_latency_ns"] = reqs ? double(memWait) / double(reqs) * 1e-3 : 0.0;
     j["alu_busy_fraction"] = end ? double(alu) / double(end) / double(m_cores.size()) : 0.0;

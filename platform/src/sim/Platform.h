@@ -39,9 +39,10 @@ struct TimedSpec {
 class SchemeMachine : public sc_core::sc_module {
 public:
     SchemeMachine(const sc_core::sc_module_name& name, Scheme scheme, const TimedSpec& spec, const MemoryImage& img,
-                  const std::vector<Ray>& rays, Query q);
+                  std::vector<RayJob> jobs, const SecondaryRays* secondary);
     Scheme scheme() const { return m_scheme; }
-    const std::vector<RayResult>& results() const { return m_results; }
+    const std::vector<RayResult>& results() const { return m_source.results(); }
+    const std::vector<RayJob>& jobs() const { return m_source.jobs(); }
     // Functional figures (reads by region, ops, hits) summed over the cores.
     SchemeStats functionalStats() const;
     nlohmann::json report() const;
@@ -53,7 +54,6 @@ private:
     Scheme m_scheme;
     TimedSpec m_spec;
     RaySource m_source;
-    std::vector<RayResult> m_results;
     std::vector<std::unique_ptr<Core>> m_cores;
     std::unique_ptr<Interconnect> m_noc;
     std::unique_ptr<TableMemory> m_table;

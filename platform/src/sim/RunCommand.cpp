@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <unordered_map>
 
 #include <nlohmann/json.hpp>
 
@@ -16,6 +17,7 @@
 #include "Config.h"
 #include "Intersect.h"
 #include "Params.h"
+#include "SceneInfo.h"
 #include "SceneSource.h"
 #include "TimedRun.h"
 #include "geometry/Error.h"
@@ -73,13 +75,6 @@ void rejectUnmodelled(const Params& p, Config& cfg, bool timed)
     if (p.l1.enabled) cfg.fail("cache.l1.enabled", "caches are not modelled yet; leave it false");
     if (p.l2.enabled) cfg.fail("cache.l2.enabled", "caches are not modelled yet; leave it false");
     if (p.table.cacheKib > 0) cfg.fail("table_memory.cache_kib", "the table cache is not modelled yet; use 0");
-    using M = EffectsParams::Mode;
-    const char* effect = p.effects.shadows == M::On       ? "effects.shadows"
-                         : p.effects.reflections == M::On ? "effects.reflections"
-                         : p.effects.refractions == M::On ? "effects.refractions"
-                         : p.effects.ao == M::On          ? "effects.ao"
-                                                          : nullptr;
-    if (effect) cfg.fail(effect, "secondary rays are not simulated yet (primary rays only); use auto or off");
     if (!timed && (!p.trace.vcd.empty() || !p.trace.chrome.empty()))
         cfg.fail(p.trace.vcd.empty() ? "trace.chrome" : "trace.vcd", "traces need a timed mode (run.mode = lt or at)");
 }
@@ -130,32 +125,91 @@ TimedSpec timedSpecFrom(const Params& p)
     return t;
 }
 
-FrameLayers shade(const Scene& scene, const std::vector<Ray>& rays, const std::vector<Hit>& hits, int w, int h)
+// Simple shading from the ray tree: a primary hit takes its material colour, lit by
+// its shadow rays (the unoccluded fraction) or, without shadow rays, by a headlight;
+// mirror and glass surfaces mix in the colour their reflection/refraction ray found.
+FrameLayers shade(const Scene& scene, const std::vector<RayJob>& jobs, const std::vector<Hit>& hits, int w, int h)
 {
     FrameLayers f;
     f.resize(w, h);
-    for (size_t i = 0; i < hits.size(); ++i) {
-        const Hit& hit = hits[i];
-        if (!hit.valid()) {
-            for (int k = 0; k < 3; ++k) f.color[3 * i + size_t(k)] = 0.05f;
-            continue;
-        }
+    std::unordered_map<RayName, size_t, RayNameHash> byKey;
+    byKey.reserve(jobs.size());
+    for (size_t i = 0; i < jobs.size(); ++i) byKey[nameOf(jobs[i])] = i;
+    std::vector<glm::vec3> colour(jobs.size(), glm::vec3(0.05f));
+    std::vector<glm::vec3> normal(jobs.size(), glm::vec3(0.0f));
+    for (size_t k = jobs.size(); k-- > 0;) { // children come after their parents
+        const RayJob& job = jobs[k];
+        const Hit& hit = hits[k];
+        if (job.type == RayType::Shadow || job.type == RayType::Ao || !hit.valid()) continue;
         const auto& tri = scene.triangles[size_t(hit.prim)];
         const glm::vec3 a = scene.positions[tri[0]], b = scene.positions[tri[1]], c = scene.positions[tri[2]];
         glm::vec3 n = glm::cross(b - a, c - a);
         const float len = glm::length(n);
         n = len > 0.0f ? n / len : glm::vec3(0, 1, 0);
+        normal[k] = n;
         const Material& m = scene.materials[scene.triMaterial[size_t(hit.prim)]];
-        const float cosine = std::abs(glm::dot(n, glm::normalize(rays[i].d)));
-        const glm::vec3 col = m.baseColor * (0.15f + 0.85f * cosine) + m.emissive * m.emissiveStrength;
-        for (int k = 0; k < 3; ++k) {
-            f.color[3 * i + size_t(k)] = col[k];
-            f.normal[3 * i + size_t(k)] = n[k];
+        const float headlight = std::abs(glm::dot(n, glm::normalize(job.ray.d)));
+        int shadows = 0, lit = 0, aoRays = 0, aoOpen = 0;
+        glm::vec3 reflected(0.0f), refracted(0.0f);
+        bool hasReflection = false, hasRefraction = false;
+        for (uint64_t slot = 0; slot < 16; ++slot) {
+            const auto it = byKey.find(RayName{job.pixel, job.path * 16 + slot});
+            if (it == byKey.end()) continue;
+            const RayJob& ch = jobs[it->second];
+            const bool blocked = hits[it->second].valid();
+            if (ch.type == RayType::Shadow) {
+                ++shadows;
+                lit += !blocked;
+            } else if (ch.type == RayType::Ao) {
+                ++aoRays;
+                aoOpen += !blocked;
+            } else if (ch.type == RayType::Reflection) {
+                reflected = colour[it->second];
+                hasReflection = true;
+            } else if (ch.type == RayType::Refraction) {
+                refracted = colour[it->second];
+                hasRefraction = true;
+            }
         }
-        f.depth[i] = hit.t;
-        f.primId[i] = uint32_t(hit.prim);
+        float light = shadows ? 0.15f + 0.85f * float(lit) / float(shadows) * (0.3f + 0.7f * headlight)
+                              : 0.15f + 0.85f * headlight;
+        if (aoRays) light *= 0.4f + 0.6f * float(aoOpen) / float(aoRays);
+        glm::vec3 col = m.baseColor * light + m.emissive * m.emissiveStrength;
+        if (hasReflection) col = glm::mix(col, reflected * m.baseColor, std::min(1.0f, m.metallic));
+        if (hasRefraction) col = glm::mix(col, refracted, std::min(1.0f, m.transmission));
+        colour[k] = col;
+    }
+    const size_t pixels = size_t(w) * size_t(h);
+    for (size_t i = 0; i < pixels && i < jobs.size(); ++i) {
+        for (int c = 0; c < 3; ++c) {
+            f.color[3 * i + size_t(c)] = colour[i][c];
+            f.normal[3 * i + size_t(c)] = normal[i][c];
+        }
+        if (hits[i].valid()) {
+            f.depth[i] = hits[i].t;
+            f.primId[i] = uint32_t(hits[i].prim);
+        }
     }
     return f;
+}
+
+nlohmann::json typeStatsJson(const SchemeStats& st)
+{
+    nlohmann::json j = nlohmann::json::object();
+    for (int t = 0; t < kRayTypeCount; ++t) {
+        const TypeStats& ts = st.byType[size_t(t)];
+        if (ts.rays == 0) continue; // absent ray types are not reported (and cost nothing)
+        const double n = double(ts.rays);
+        j[rayTypeName(RayType(t))] = {{"rays", ts.rays},
+                                      {"hits", ts.hits},
+                                      {"reads", ts.reads},
+                                      {"traversal_reads", ts.traversalReads},
+                                      {"bytes", ts.bytes},
+                                      {"reads_per_ray", double(ts.reads) / n},
+                                      {"traversal_reads_per_ray", double(ts.traversalReads) / n},
+                                      {"cycles_per_ray", double(ts.cycles) / n}};
+    }
+    return j;
 }
 
 } // namespace
@@ -207,6 +261,13 @@ int runCommand(const RunOptions& opt)
         rays = readRaysCsv(p.workload.raysFile);
     }
 
+    // Only the effects the scene calls for (and the config allows) make rays.
+    const EffectPolicy policy = effectPolicyFrom(p.effects);
+    const EffectReport fx = analyseEffects(scene, policy);
+    const SecondaryRays generator(scene, fx, policy, p.run.seed);
+    const SecondaryRays* secondary = generator.any() ? &generator : nullptr;
+    const std::vector<RayJob> primaries = primaryJobs(rays, query);
+
     if (!opt.outDir.empty()) {
         std::error_code ec;
         fs::create_directories(opt.outDir, ec);
@@ -218,37 +279,51 @@ int runCommand(const RunOptions& opt)
 
     std::vector<SchemeStats> stats;
     std::vector<std::vector<Hit>> hits(schemes.size());
+    std::vector<std::vector<RayJob>> jobs(schemes.size());
     std::vector<std::vector<uint32_t>> cycles(schemes.size());
     std::vector<nlohmann::json> timedReports(schemes.size());
     double timedWall = 0;
     if (timed) {
-        auto results = runTimed(img.image, schemes, rays, query, spec, &timedWall);
+        auto results = runTimed(img.image, schemes, primaries, secondary, spec, &timedWall);
         for (size_t s = 0; s < schemes.size(); ++s) {
             stats.push_back(results[s].functional);
             stats.back().wallSeconds = timedWall;
             hits[s] = std::move(results[s].hits);
+            jobs[s] = std::move(results[s].jobs);
             cycles[s] = std::move(results[s].cyclesPerRay);
             timedReports[s] = std::move(results[s].report);
         }
-        for (auto& st : stats) {
-            st.validRays = 0;
-            for (const Ray& r : rays) st.validRays += rayIsValid(r);
-        }
     } else {
-        for (size_t s = 0; s < schemes.size(); ++s)
-            stats.push_back(runFunctional(img.image, schemes[s], rays, query, &hits[s]));
+        for (size_t s = 0; s < schemes.size(); ++s) {
+            jobs[s] = primaries;
+            stats.push_back(runFunctionalJobs(img.image, schemes[s], jobs[s], secondary, &hits[s]));
+        }
     }
 
-    // Every scheme must agree with the first, hit for hit (any-hit: hit or miss).
+    // Every scheme must agree with the first, ray for ray, matched by the rays' keys
+    // (secondary rays finish in different orders in different machines).
     uint64_t mismatches = 0;
-    for (size_t s = 1; s < schemes.size(); ++s)
-        for (size_t i = 0; i < rays.size(); ++i) {
-            const bool same = query == Query::Closest ? sameHit(hits[0][i], hits[s][i])
-                                                      : hits[0][i].valid() == hits[s][i].valid();
-            if (!same) ++mismatches;
+    {
+        std::unordered_map<RayName, size_t, RayNameHash> first;
+        for (size_t i = 0; i < jobs[0].size(); ++i) first[nameOf(jobs[0][i])] = i;
+        for (size_t s = 1; s < schemes.size(); ++s) {
+            if (jobs[s].size() != jobs[0].size()) ++mismatches;
+            for (size_t i = 0; i < jobs[s].size(); ++i) {
+                const auto it = first.find(nameOf(jobs[s][i]));
+                if (it == first.end()) {
+                    ++mismatches;
+                    continue;
+                }
+                const Hit& a = hits[0][it->second];
+                const Hit& b = hits[s][i];
+                const bool same = jobs[s][i].query == Query::Closest ? sameHit(a, b) : a.valid() == b.valid();
+                if (!same) ++mismatches;
+            }
         }
+    }
 
-    if (!opt.hitsFile.empty()) writeFileAtomic(opt.hitsFile, hitsCsv(hits[0]));
+    if (!opt.hitsFile.empty()) // the primary rays: the first jobs, in ray order, in every mode
+        writeFileAtomic(opt.hitsFile, hitsCsv(std::vector<Hit>(hits[0].begin(), hits[0].begin() + std::ptrdiff_t(rays.size()))));
 
     nlohmann::json j;
     j["schema_version"] = kStatsSchemaVersion;
@@ -274,10 +349,12 @@ int runCommand(const RunOptions& opt)
     for (size_t s = 0; s < stats.size(); ++s) {
         const auto& st = stats[s];
         j["schemes"][schemeName(st.scheme)] = schemeStatsJson(st);
+        j["schemes"][schemeName(st.scheme)]["by_ray_type"] = typeStatsJson(st);
         if (timed) j["schemes"][schemeName(st.scheme)]["timed"] = timedReports[s];
         timing["schemes"][schemeName(st.scheme)] = schemeTimingJson(st);
     }
     if (timed) timing["simulation_wall_seconds"] = timedWall;
+    j["effects"] = effectReportJson(fx);
     j["hits_agree"] = mismatches == 0;
     j["hit_mismatches"] = mismatches;
 
@@ -286,15 +363,16 @@ int runCommand(const RunOptions& opt)
         writeFileAtomic((fs::path(opt.outDir) / "stats.json").string(), j.dump(2) + "\n");
         writeFileAtomic((fs::path(opt.outDir) / "timing.json").string(), timing.dump(2) + "\n");
         if (cameraRays) {
-            FrameLayers f = shade(scene, rays, hits[0], width, height);
+            FrameLayers f = shade(scene, jobs[0], hits[0], width, height);
             for (size_t s = 0; s < stats.size(); ++s) {
                 const auto& st = stats[s];
                 const auto& per = st.traversalReadsPerRay;
+                const auto pix = std::ptrdiff_t(rays.size()); // the primary rays are the first jobs
                 f.scalars.push_back({std::string("reads_") + schemeName(st.scheme),
-                                     std::vector<float>(per.begin(), per.end())});
+                                     std::vector<float>(per.begin(), per.begin() + pix)});
                 if (timed)
                     f.scalars.push_back({std::string("cycles_") + schemeName(st.scheme),
-                                         std::vector<float>(cycles[s].begin(), cycles[s].end())});
+                                         std::vector<float>(cycles[s].begin(), cycles[s].begin() + pix)});
             }
             writeExr((fs::path(opt.outDir) / "frame.exr").string(), f);
             writePngColor((fs::path(opt.outDir) / "color.png").string(), f);
@@ -306,6 +384,7 @@ int runCommand(const RunOptions& opt)
 
     if (!opt.quiet) {
         std::cout << summaryTable(j, stats);
+        std::cout << rayTypeTable(j);
         if (timed) std::cout << timedSummary(j);
         std::cout << "  image " << (img.fromCache ? "loaded from cache" : "built") << " in " << img.buildSeconds
                   << " s" << (opt.outDir.empty() ? "" : "; results in " + opt.outDir) << "\n";

@@ -12,14 +12,21 @@ std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vecto
                                         const std::vector<Ray>& rays, Query q, const TimedSpec& spec,
                                         double* wallSeconds)
 {
+    return runTimed(img, schemes, primaryJobs(rays, q), nullptr, spec, wallSeconds);
+}
+
+std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vector<Scheme>& schemes,
+                                        const std::vector<RayJob>& jobs, const SecondaryRays* secondary,
+                                        const TimedSpec& spec, double* wallSeconds)
+{
     static bool used = false;
     GRUG_CHECK(!used, "SystemC allows one simulation per process");
     used = true;
     sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
     sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
     std::vector<std::unique_ptr<SchemeMachine>> machines;
-    for (Scheme s : schemes) machines.push_back(std::make_unique<SchemeMachine>(schemeName(s), s, spec, img, rays, q));
-    Progress progress(rays.size() * schemes.size(), "simulating", spec.quiet);
+    for (Scheme s : schemes) machines.push_back(std::make_unique<SchemeMachine>(schemeName(s), s, spec, img, jobs, secondary));
+    Progress progress(jobs.size() * schemes.size(), "simulating", spec.quiet);
     std::vector<std::unique_ptr<RunObserver>> observers;
     for (auto& m : machines) {
         observers.push_back(std::make_unique<RunObserver>(m->name(), spec.trace, &progress));
@@ -56,7 +63,8 @@ std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vecto
             r.hits.push_back(rr.hit);
             r.cyclesPerRay.push_back(uint32_t((rr.endPs - rr.startPs) / spec.timing.corePeriodPs));
         }
-        GRUG_CHECK(r.functional.rays == rays.size(), "not every ray finished");
+        r.jobs = m->jobs();
+        GRUG_CHECK(r.functional.rays == r.jobs.size() && r.jobs.size() >= jobs.size(), "not every ray finished");
         out.push_back(std::move(r));
     }
     return out;

@@ -11,11 +11,16 @@ namespace grug {
 
 struct TimedSchemeResult {
     SchemeStats functional;              // same figures the functional mode reports
-    std::vector<Hit> hits;
+    std::vector<RayJob> jobs;            // every ray traced, primaries first, in completion order after
+    std::vector<Hit> hits;               // per job
     std::vector<uint32_t> cyclesPerRay;  // for the EXR layer
     nlohmann::json report;               // bandwidth, contention, overlap, ...
 };
 
+std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vector<Scheme>& schemes,
+                                        const std::vector<RayJob>& jobs, const SecondaryRays* secondary,
+                                        const TimedSpec& spec, double* wallSeconds = nullptr);
+// Primary rays only.
 std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vector<Scheme>& schemes,
                                         const std::vector<Ray>& rays, Query q, const TimedSpec& spec,
                                         double* wallSeconds = nullptr);
