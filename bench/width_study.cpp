@@ -173,8 +173,11 @@ glm::vec3 grownOrigin(SplitMix64& r, const grug::Aabb& b)
 // Corner rays get their own class: a ray exactly through a cell corner is an exact tie
 // that the integer DDA breaks by axis order and the float reference by rounding, so
 // their walks may differ by which corner-touching cell is visited, whatever N is.
-enum RayClass : uint8_t { kRandom, kAdversarial, kPlane, kCorner, kClassCount };
-const char* const kClassNames[kClassCount] = {"random", "adversarial", "plane", "corner"};
+// Grazing rays run almost parallel to a face of the grid towards a vertex lying within a
+// few units of that face: where the walk leaves the grid, a start-point error of a unit
+// becomes an error of a unit divided by the slope along the ray (see planeRays).
+enum RayClass : uint8_t { kRandom, kAdversarial, kPlane, kCorner, kGrazing, kClassCount };
+const char* const kClassNames[kClassCount] = {"random", "adversarial", "plane", "corner", "grazing"};
 
 std::vector<grug::Ray> randomRays(const grug::Scene& s, size_t n, SplitMix64& r)
 {
@@ -276,6 +279,60 @@ std::vector<grug::Ray> planeRays(const grug::Scene& s, const grug::GridSpace& g,
     return rays;
 }
 
+// Rays towards vertices that lie within 2 units of a face of the grid, almost parallel to
+// that face: the tangential part is a random unit vector in the face, the part towards
+// the face a slope of 10^-7 .. 10^-1, and the origin lies 5 .. 50 % of the grid's extent
+// back along the ray. Inside the grid a start point floored by up to one unit only
+// shifts where each cell boundary is crossed; at the grid's face the integer walk may
+// leave up to (1.5 units / slope) before the real ray does, and nothing is visited
+// after that. These rays probe that tail. Where no vertex is that close to a face the
+// class falls back to the nearest vertex of each face.
+std::vector<grug::Ray> grazingRays(const grug::Scene& s, const grug::GridSpace& g, size_t n, SplitMix64& r)
+{
+    std::vector<grug::Ray> rays;
+    if (s.positions.empty() || n == 0) return rays;
+    const grug::AabbD wb = g.worldBox();
+    struct Near {
+        uint32_t vertex;
+        int axis, side; // side 0: the lo face (the ray moves towards -axis), 1: the hi face
+    };
+    std::vector<Near> near;
+    for (int a = 0; a < 3; ++a)
+        for (int side = 0; side < 2; ++side) {
+            const double face = side ? wb.hi[a] : wb.lo[a];
+            uint32_t best = 0;
+            double bestGap = std::numeric_limits<double>::infinity();
+            for (uint32_t v = 0; v < s.positions.size(); ++v) {
+                const double gap = std::abs(double(s.positions[v][a]) - face) / g.unit(a);
+                if (gap <= 2.0) near.push_back({v, a, side});
+                if (gap < bestGap) {
+                    bestGap = gap;
+                    best = v;
+                }
+            }
+            // The bounding face the scene touches always has a vertex on it; a face the
+            // scene does not reach (the extent is rounded up) still gets its nearest vertex.
+            if (bestGap > 2.0) near.push_back({best, a, side});
+        }
+    double extent = 0.0;
+    for (int a = 0; a < 3; ++a) extent = std::max(extent, wb.hi[a] - wb.lo[a]);
+    for (size_t i = 0; i < n; ++i) {
+        const Near& t = near[r.below(uint32_t(near.size()))];
+        const glm::vec3 v = s.positions[t.vertex];
+        const int b = (t.axis + 1) % 3, c = (t.axis + 2) % 3;
+        const float phi = 6.28318530717958647692f * r.uniform();
+        const float slope = std::pow(10.0f, r.range(-7.0f, -1.0f));
+        grug::Ray ray;
+        ray.d[b] = std::cos(phi);
+        ray.d[c] = std::sin(phi);
+        ray.d[t.axis] = t.side ? slope : -slope;
+        const float back = float(extent) * r.range(0.05f, 0.5f);
+        ray.o = v - back * ray.d;
+        rays.push_back(ray);
+    }
+    return rays;
+}
+
 // The start point as GrugTraversal computes it (GrugTraversal.cpp: the origin at tmin,
 // or the entry into the grid with the entry axis set exactly on the face), unquantised.
 void startPoint(const grug::GridSpace& g, const grug::Ray& ray, double p[3])
@@ -301,20 +358,34 @@ struct Cell {
     bool operator==(const Cell& o) const { return c[0] == o.c[0] && c[1] == o.c[1] && c[2] == o.c[2]; }
 };
 
+// Where the integer walk left the grid: the axis of the last step and the boundary
+// crossed, in grid units.
+struct IntExit {
+    int axis = -1;
+    int64_t planeUnits = 0;
+};
+
 // Both walks run from the start cell until they leave the grid; the guard only stops a
 // walk that could never end (it cannot: every step moves one cell along its axis).
-void walkInteger(const grug::GridSpace& g, const uint32_t q[3], const float d[3], std::vector<Cell>& out)
+IntExit walkInteger(const grug::GridSpace& g, const uint32_t q[3], const float d[3], std::vector<Cell>& out)
 {
     out.clear();
     grug::IntegerDda dda;
     dda.init(g, q, d);
     const uint32_t n = g.cellsPerAxis();
     out.push_back({{dda.cell()[0], dda.cell()[1], dda.cell()[2]}});
+    IntExit e;
     for (uint64_t guard = 0; guard < 4ull * n + 8; ++guard) {
         const int a = dda.step();
-        if (a < 0 || dda.cell()[a] >= n) break; // unsigned wrap: a step below 0 is huge
+        if (a < 0) break;
+        if (dda.cell()[a] >= n) { // unsigned wrap: a step below 0 is huge
+            e.axis = a;
+            e.planeUnits = dda.cell()[a] == n ? int64_t(n) << g.cellShift() : 0;
+            break;
+        }
         out.push_back({{dda.cell()[0], dda.cell()[1], dda.cell()[2]}});
     }
+    return e;
 }
 
 // tExit[i] receives the parameter at which the real ray leaves cell i.
@@ -336,26 +407,51 @@ void walkFloat(const grug::GridSpace& g, const double p[3], const float d[3], st
     tExit.resize(out.size(), tExit.empty() ? 0.0 : tExit.back());
 }
 
+// The ray in grid units: x(t) = rel + t * du (real ray, from the start point p).
+struct UnitRay {
+    double rel[3], du[3];
+    UnitRay(const grug::GridSpace& g, const double p[3], const float d[3])
+    {
+        for (int a = 0; a < 3; ++a) {
+            rel[a] = (p[a] - g.worldOfUnits(a, 0)) / g.unit(a); // exact scalings by powers of two
+            du[a] = double(d[a]) / g.unit(a);
+        }
+    }
+    double speed() const { return std::max(std::abs(du[0]), std::max(std::abs(du[1]), std::abs(du[2]))); }
+};
+
+// The real-ray parameter at which the quantised ray (start q, direction D of
+// quantiseDirection) crosses the integer walk's exit boundary. D is the real direction
+// in units per t scaled by s = (2^N - 1) / (2^N * max_a |d_a 2^-exp_a|), so a quantised
+// parameter tau corresponds to real t = tau * s.
+double quantisedExitT(const grug::GridSpace& g, const uint32_t q[3], const float d[3], const IntExit& e)
+{
+    int64_t dq[3];
+    grug::quantiseDirection(g, d, dq);
+    double maxAbs = 0.0;
+    for (int a = 0; a < 3; ++a) maxAbs = std::max(maxAbs, std::abs(std::ldexp(double(d[a]), -g.exp[a])));
+    if (e.axis < 0 || dq[e.axis] == 0 || maxAbs == 0.0) return 0.0;
+    const double tau = double(e.planeUnits - int64_t(q[e.axis])) / double(dq[e.axis]);
+    return tau * (std::ldexp(1.0, g.bits) - 1.0) / (std::ldexp(1.0, g.bits) * maxAbs);
+}
+
 uint32_t packCell(const Cell& c) { return uint32_t(c.c[0] << 20 | c.c[1] << 10 | c.c[2]); } // cells < 1024
 
-// The margin this ray needs: the largest L-infinity distance, in grid units, from a
-// point of the real ray inside a cell the integer walk skips to the nearest cell the
-// integer walk visits. Groups are unions of cells, so this bounds the distance to the
-// nearest visited group's box from above: a group margin at least this large keeps
-// every triangle the real ray meets in some visited group's list. Sampled at 9 points
-// per skipped cell; integer cells are searched near the same walk position first.
-double strayUnits(const grug::GridSpace& g, const double p[3], const float d[3], const std::vector<Cell>& ci,
-                  const std::vector<Cell>& cf, const std::vector<double>& tExit, std::vector<uint32_t>& sortedInt)
+// The margin this ray needs inside the grid: the largest L-infinity distance, in grid
+// units, from a point of the real ray inside a cell the integer walk skips to the
+// nearest cell the integer walk visits, over real-ray parameters up to tCut (where the
+// quantised ray leaves the grid: beyond it lies the tail, measured separately). Groups
+// are unions of cells, so this bounds the distance to the nearest visited group's box
+// from above: a group margin at least this large keeps every triangle the real ray meets
+// there in some visited group's list. Sampled at 9 points per skipped cell; integer
+// cells are searched near the same walk position first.
+double strayUnits(const grug::GridSpace& g, const UnitRay& u, const std::vector<Cell>& ci, const std::vector<Cell>& cf,
+                  const std::vector<double>& tExit, double tCut, std::vector<uint32_t>& sortedInt)
 {
     sortedInt.clear();
     for (const Cell& c : ci) sortedInt.push_back(packCell(c));
     std::sort(sortedInt.begin(), sortedInt.end());
     const double cellUnits = double(g.unitsPerCell());
-    double rel[3], du[3];
-    for (int a = 0; a < 3; ++a) {
-        rel[a] = (p[a] - g.worldOfUnits(a, 0)) / g.unit(a); // exact scalings by powers of two
-        du[a] = double(d[a]) / g.unit(a);
-    }
     auto distToCell = [&](const double x[3], const Cell& c) {
         double m = 0.0;
         for (int a = 0; a < 3; ++a) {
@@ -368,10 +464,13 @@ double strayUnits(const grug::GridSpace& g, const double p[3], const float d[3],
     const int64_t window = 16 + std::abs(int64_t(ci.size()) - int64_t(cf.size()));
     for (size_t i = 0; i < cf.size(); ++i) {
         if (std::binary_search(sortedInt.begin(), sortedInt.end(), packCell(cf[i]))) continue;
-        const double t0 = i == 0 ? 0.0 : tExit[i - 1], t1 = tExit[i];
+        // A start point just outside the grid (the float clip is widened) can give the
+        // first cell a negative exit parameter: the ray spends no length inside it.
+        const double t0 = i == 0 ? 0.0 : tExit[i - 1], t1 = std::max(t0, tExit[i]);
         for (int s = 0; s <= 8; ++s) {
             const double t = t0 + (t1 - t0) * double(s) / 8.0;
-            const double x[3] = {rel[0] + t * du[0], rel[1] + t * du[1], rel[2] + t * du[2]};
+            if (t > tCut) break;
+            const double x[3] = {u.rel[0] + t * u.du[0], u.rel[1] + t * u.du[1], u.rel[2] + t * u.du[2]};
             double best = std::numeric_limits<double>::infinity();
             const size_t lo = size_t(std::max<int64_t>(0, int64_t(i) - window));
             const size_t hi = std::min(ci.size(), i + size_t(window) + 1);
@@ -396,13 +495,15 @@ std::string cellText(const std::vector<Cell>& cells, size_t k)
 
 struct DdaResult {
     uint64_t rays = 0, mismatchRays = 0, startMismatch = 0;
-    uint64_t mismatchByClass[kClassCount] = {0, 0, 0, 0};
+    uint64_t mismatchByClass[kClassCount] = {};
     uint64_t intSteps = 0, floatSteps = 0;
     int64_t extraSteps = 0;
     uint64_t maxAbsExtra = 0;
-    double maxStray = 0.0; // units (strayUnits)
-    size_t worstRay = 0;
+    double maxStray = 0.0;   // units inside the grid (strayUnits)
     uint64_t strayOver1 = 0; // rays whose walk needs a margin above 1 unit
+    double maxTail = 0.0;    // units the real ray runs inside the grid after the quantised ray left
+    uint64_t tailOver8 = 0;  // rays whose tail is longer than the default margin
+    size_t worstStrayRay = 0, worstTailRay = 0;
 };
 
 // Walks the integer DDA from the kernel's own quantised start (GrugTraversal::startUnits,
@@ -431,14 +532,22 @@ DdaResult compareDda(const grug::MemoryImage& img, const std::vector<grug::Ray>&
         if (g.quantize(0, p[0]) != q[0] || g.quantize(1, p[1]) != q[1] || g.quantize(2, p[2]) != q[2])
             ++r.startMismatch;
         const float d[3] = {ray.d.x, ray.d.y, ray.d.z};
-        walkInteger(g, q, d, ci);
+        const IntExit ie = walkInteger(g, q, d, ci);
         walkFloat(g, p, d, cf, tExit);
         ++r.rays;
+        const UnitRay u(g, p, d);
+        const double tq = quantisedExitT(g, q, d, ie);
+        const double tail = std::max(0.0, tExit.back() - tq) * u.speed();
+        if (tail > r.maxTail) {
+            r.maxTail = tail;
+            r.worstTailRay = i;
+        }
+        if (tail > double(grug::kDefaultMarginUnits)) ++r.tailOver8;
         if (ci != cf) {
-            const double stray = strayUnits(g, p, d, ci, cf, tExit, scratch);
+            const double stray = strayUnits(g, u, ci, cf, tExit, tq, scratch);
             if (stray > r.maxStray) {
                 r.maxStray = stray;
-                r.worstRay = i;
+                r.worstStrayRay = i;
             }
             if (stray > 1.0) ++r.strayOver1;
             ++r.mismatchRays;
@@ -458,9 +567,12 @@ DdaResult compareDda(const grug::MemoryImage& img, const std::vector<grug::Ray>&
         r.extraSteps += extra;
         r.maxAbsExtra = std::max<uint64_t>(r.maxAbsExtra, uint64_t(extra < 0 ? -extra : extra));
     }
-    if (r.maxStray > 0.0 && examples > 0)
+    if (examples > 0 && r.maxStray > 0.0)
         std::cerr << "dda-stray: " << tag << " worst " << fmt(r.maxStray) << " units, class="
-                  << kClassNames[cls[r.worstRay]] << " ray " << rayText(rays[r.worstRay]) << "\n";
+                  << kClassNames[cls[r.worstStrayRay]] << " ray " << rayText(rays[r.worstStrayRay]) << "\n";
+    if (examples > 0 && r.maxTail > 0.0)
+        std::cerr << "dda-tail: " << tag << " worst " << fmt(r.maxTail) << " units, class="
+                  << kClassNames[cls[r.worstTailRay]] << " ray " << rayText(rays[r.worstTailRay]) << "\n";
     return r;
 }
 
@@ -495,11 +607,13 @@ std::string hitText(const grug::Hit& h)
 
 const char* const kCsvHeader =
     "scene,triangles,bits,grid,log2_grid,margin,margin_cells,rays,rays_in_grid,"
-    "mismatches,mismatch_random,mismatch_adversarial,mismatch_plane,mismatch_corner,anyhit_mismatches,"
+    "mismatches,mismatch_random,mismatch_adversarial,mismatch_plane,mismatch_corner,mismatch_grazing,"
+    "anyhit_mismatches,"
     "kd_mismatches,dda_rays,dda_mismatch_rays,dda_mismatch_random,dda_mismatch_adversarial,dda_mismatch_plane,"
-    "dda_mismatch_corner,"
+    "dda_mismatch_corner,dda_mismatch_grazing,"
     "dda_start_disagree,dda_int_steps,dda_float_steps,"
     "dda_extra_steps,dda_extra_steps_mean,dda_extra_steps_max_abs,dda_max_stray_units,dda_stray_over_1,"
+    "dda_max_tail_units,dda_tail_over_8,"
     "groups_per_ray,hash_lookups_per_ray,dda_steps_per_ray,trav_reads_per_ray,reads_per_ray,"
     "tri_tests_per_ray,kd_trav_reads_per_ray,kd_reads_per_ray,"
     "groups,mean_tris_per_group,table_bytes,grug_bytes,"
@@ -515,8 +629,8 @@ int run(const Options& o)
 
     // The shared three quarters of every point's rays, and their oracle hits.
     SplitMix64 rng(o.seed);
-    const size_t nRandom = size_t(o.rays / 2), nAdv = size_t(o.rays / 4);
-    const size_t nPlane = size_t(o.rays) - nRandom - nAdv;
+    const size_t nRandom = size_t(o.rays / 2), nAdv = size_t(o.rays / 6), nGrazing = size_t(o.rays / 6);
+    const size_t nPlane = size_t(o.rays) - nRandom - nAdv - nGrazing;
     std::vector<grug::Ray> shared = randomRays(scene, nRandom, rng);
     {
         const std::vector<grug::Ray> adv = adversarialRays(scene, nAdv, rng);
@@ -548,6 +662,11 @@ int run(const Options& o)
                 rays.push_back(r);
                 brute.push_back(grug::bruteForce(scene, r, grug::Query::Closest));
             }
+            for (const auto& r : grazingRays(scene, g, nGrazing, prng)) {
+                rays.push_back(r);
+                cls.push_back(kGrazing);
+                brute.push_back(grug::bruteForce(scene, r, grug::Query::Closest));
+            }
             std::vector<grug::Hit> kdHits;
             const grug::SchemeStats kd = grug::runFunctional(kdImage, grug::Scheme::Kd, rays, grug::Query::Closest, &kdHits);
             uint64_t kdMismatch = 0;
@@ -572,7 +691,7 @@ int run(const Options& o)
                 const grug::SchemeStats st =
                     grug::runFunctional(img, grug::Scheme::Grug, rays, grug::Query::Closest, &hits);
                 grug::runFunctional(img, grug::Scheme::Grug, rays, grug::Query::Any, &anyHits);
-                uint64_t mism[kClassCount] = {0, 0, 0, 0}, anyMism = 0, inGrid = 0, shown = 0;
+                uint64_t mism[kClassCount] = {}, anyMism = 0, inGrid = 0, shown = 0;
                 for (size_t i = 0; i < rays.size(); ++i) {
                     inGrid += st.readsPerRay[i] > 0 ? 1 : 0;
                     if (anyHits[i].valid() != brute[i].valid()) ++anyMism;
@@ -607,22 +726,24 @@ int run(const Options& o)
                 // comparator and adder widths: 39N, a first-order area proxy.
                 const int pos = bits, dir = bits, acc = 3 * bits, cmpN = 2, addN = 3, idx = 3 * k;
                 const int datapath = 3 * pos + 3 * dir + 6 * acc + cmpN * acc + addN * acc;
-                const uint64_t mismatches = mism[0] + mism[1] + mism[2] + mism[3];
+                const uint64_t mismatches = mism[0] + mism[1] + mism[2] + mism[3] + mism[4];
                 csv += o.label + "," + std::to_string(tris) + "," + std::to_string(bits) + "," + std::to_string(grid) +
                        "," + std::to_string(k) + "," + std::to_string(margin) + "," +
                        fmt(double(margin) / double(ig.unitsPerCell())) + "," + std::to_string(rays.size()) + "," +
                        std::to_string(inGrid) + "," + std::to_string(mismatches) + "," + std::to_string(mism[0]) +
                        "," + std::to_string(mism[1]) + "," + std::to_string(mism[2]) + "," +
-                       std::to_string(mism[3]) + "," + std::to_string(anyMism) +
+                       std::to_string(mism[3]) + "," + std::to_string(mism[4]) + "," + std::to_string(anyMism) +
                        "," + std::to_string(kdMismatch) + "," + std::to_string(dda.rays) + "," +
                        std::to_string(dda.mismatchRays) + "," + std::to_string(dda.mismatchByClass[0]) + "," +
                        std::to_string(dda.mismatchByClass[1]) + "," + std::to_string(dda.mismatchByClass[2]) + "," + std::to_string(dda.mismatchByClass[3]) + "," +
+                       std::to_string(dda.mismatchByClass[4]) + "," +
                        std::to_string(dda.startMismatch) + "," +
                        std::to_string(dda.intSteps) + "," + std::to_string(dda.floatSteps) + "," +
                        std::to_string(dda.extraSteps) + "," +
                        fmt(dda.rays ? double(dda.extraSteps) / double(dda.rays) : 0.0) + "," +
                        std::to_string(dda.maxAbsExtra) + "," + fmt(dda.maxStray) + "," +
-                       std::to_string(dda.strayOver1) + "," + fmt(double(st.ops.groupsVisited) / nr) + "," +
+                       std::to_string(dda.strayOver1) + "," + fmt(dda.maxTail) + "," + std::to_string(dda.tailOver8) +
+                       "," + fmt(double(st.ops.groupsVisited) / nr) + "," +
                        fmt(double(st.ops.hashLookups) / nr) + "," + fmt(double(st.ops.ddaSteps) / nr) + "," +
                        fmt(double(st.traversalReads()) / nr) + "," + fmt(double(st.totalReads()) / nr) + "," +
                        fmt(double(st.ops.triTests) / nr) + "," + fmt(double(kd.traversalReads()) / nr) + "," +
@@ -634,7 +755,8 @@ int run(const Options& o)
                        std::to_string(datapath) + "," + fmt(buildS) + "," + fmt(runS) + "\n";
                 std::cerr << "width_study: " << o.label << " bits=" << bits << " grid=" << grid << " margin=" << margin
                           << ": mismatches " << mismatches << " (any-hit " << anyMism << "), dda "
-                          << dda.mismatchRays << "/" << dda.rays << " (max stray " << fmt(dda.maxStray) << " units), build " << fmt(buildS) << " s, run "
+                          << dda.mismatchRays << "/" << dda.rays << " (max stray " << fmt(dda.maxStray) << " units, tail "
+                          << fmt(dda.maxTail) << "), build " << fmt(buildS) << " s, run "
                           << fmt(runS) << " s\n";
             }
         }

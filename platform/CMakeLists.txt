@@ -17,7 +17,8 @@ add_library(grug_platform_timed STATIC ${GRUG_TIMED_SOURCES})
 add_library(grug::platform_timed ALIAS grug_platform_timed)
 target_include_directories(grug_platform_timed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/sim)
 target_link_libraries(grug_platform_timed PUBLIC grug_platform grug::modules PRIVATE grug_warnings)
-target_compile_definitions(grug_platform_timed PRIVATE GRUGSIM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(grug_platform_timed PRIVATE GRUGSIM_VERSION="${PROJECT_VERSION}"
+  GRUG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
   add_executable(grugsim src/main.cpp)

@@ -78,7 +78,8 @@ void Core::ltThread()
     for (;;) {
         if (!m_engine.peek(is)) {
             if (m_source.exhausted()) break;
-            qk.sync();
+            qk.sync(); // other cores may wake our slots meanwhile: look again before sleeping
+            if (m_engine.peek(is) || m_source.exhausted()) continue;
             wait(m_wakeEvent); // other cores may still spawn secondary rays
             continue;
         }

@@ -97,6 +97,7 @@ std::string figure5Table(const std::string& scene, uint64_t triangles, const nlo
 
 std::string rayTypeTable(const nlohmann::json& j)
 {
+    // Types appear in JSON key order; the table lists them by scheme.
     std::ostringstream os;
     char buf[256];
     bool header = false;
@@ -104,14 +105,18 @@ std::string rayTypeTable(const nlohmann::json& j)
         if (!sch.contains("by_ray_type") || sch["by_ray_type"].size() < 2) continue;
         if (!header) {
             std::snprintf(buf, sizeof buf, "  %-6s %-11s %10s %10s %12s %12s\n", "scheme", "ray type", "rays", "hits",
-                          "reads/ray", "cycles/ray");
+                          "trav.reads/ray", "cycles/ray");
             os << buf;
             header = true;
         }
         for (const auto& [type, t] : sch["by_ray_type"].items()) {
-            std::snprintf(buf, sizeof buf, "  %-6s %-11s %10llu %10llu %12.2f %12.0f\n", name.c_str(), type.c_str(),
+            const double cyc = t["cycles_per_ray"].get<double>();
+            char cycles[32];
+            if (sch.contains("timed")) std::snprintf(cycles, sizeof cycles, "%.0f", cyc);
+            else std::snprintf(cycles, sizeof cycles, "-");
+            std::snprintf(buf, sizeof buf, "  %-6s %-11s %10llu %10llu %14.2f %12s\n", name.c_str(), type.c_str(),
                           (unsigned long long)t["rays"].get<uint64_t>(), (unsigned long long)t["hits"].get<uint64_t>(),
-                          t["reads_per_ray"].get<double>(), t["cycles_per_ray"].get<double>());
+                          t["traversal_reads_per_ray"].get<double>(), cycles);
             os << buf;
         }
     }

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "LadderCommand.h"
 #include "RunCommand.h"
 #include "SceneInfo.h"
 #include "geometry/Error.h"
@@ -63,6 +64,27 @@ int sc_main(int argc, char** argv)
     runCmd->add_flag("--quiet,-q", run.quiet, "No summary table");
 
     grug::SceneInfoOptions info;
+    grug::LadderOptions ladder;
+    ladder.self = argc > 0 ? argv[0] : "grugsim";
+    CLI::App* ladderCmd = app.add_subcommand(
+        "ladder", "Run one workload on every fidelity rung (functional, lt at several quanta, at) and report "
+                  "wall time against the error of every timed figure");
+    ladderCmd->add_option("--config,-c", ladder.configFile, "Experiment config (TOML)");
+    ladderCmd->add_option("--set", ladder.sets, "Override any config key (repeatable)")->allow_extra_args(false);
+    ladderCmd->add_option_function<std::string>(
+        "--scene", [&ladder](const std::string& v) { ladder.flagOverrides.push_back({"workload.scene", v}); },
+        "Scene file or proc: spec (config key workload.scene)");
+    ladderCmd->add_option_function<std::string>(
+        "--width", [&ladder](const std::string& v) { ladder.flagOverrides.push_back({"workload.width", v}); },
+        "Image width (config key workload.width)");
+    ladderCmd->add_option_function<std::string>(
+        "--height", [&ladder](const std::string& v) { ladder.flagOverrides.push_back({"workload.height", v}); },
+        "Image height (config key workload.height)");
+    ladderCmd->add_option("--quanta", ladder.quantaNs, "LT quanta in ns (default 1 10 100 1000 10000)");
+    ladderCmd->add_option("--out", ladder.outDir, "Output folder: ladder.csv, ladder.json, one folder per rung");
+    ladderCmd->add_option("--cache-dir", ladder.cacheDir, "Memory-image cache folder");
+    ladderCmd->add_flag("--quiet,-q", ladder.quiet, "No per-rung progress lines");
+
     CLI::App* sceneCmd = app.add_subcommand("scene", "Inspect a scene without simulating it");
     sceneCmd->require_subcommand(1);
     CLI::App* sceneInfoCmd = sceneCmd->add_subcommand(
@@ -87,6 +109,7 @@ int sc_main(int argc, char** argv)
     try {
         if (*runCmd) return grug::runCommand(run);
         if (*sceneInfoCmd) return grug::sceneInfoCommand(info);
+        if (*ladderCmd) return grug::ladderCommand(ladder);
     } catch (const grug::InputError& e) {
         std::cerr << "grugsim: error: " << e.what() << "\n";
         return 2;

@@ -176,6 +176,18 @@ private:
     std::unique_ptr<Kernel> m_kernel;
 };
 
+// No ray may read more than the whole structure once: each group is visited at most
+// once (the DDA is monotone per axis, so no ping-pong), each subtree node at most once
+// per walk, each listed triangle at most once per leaf (2 x records: table + record
+// reads; nodes; leaf-list chunks and the triangles they name; single-triangle leaves).
+inline uint32_t structureReadBound(const MemoryImage& img, Scheme s)
+{
+    if (s == Scheme::Kd)
+        return uint32_t(2 * img.elements(Region::KdNodes) + 2 * img.elements(Region::KdLeafLists) + 1);
+    return uint32_t(2 * img.elements(Region::GrugRecords) + 2 * img.elements(Region::GrugNodes) +
+                    2 * img.elements(Region::GrugLeafLists) + 1);
+}
+
 inline std::string describeRay(const Ray& r)
 {
     char buf[256];
@@ -214,6 +226,7 @@ inline Summary expectMatchesBruteForce(const std::string& tag, const Scene& s, c
     Summary sum;
     sum.rays = rays.size();
     Driver drv(b.img, b.scheme);
+    const uint32_t bound = std::min(kMaxReads, structureReadBound(b.img, b.scheme));
     size_t reported = 0;
     auto report = [&](const std::string& what) {
         ++sum.mismatches;
@@ -224,7 +237,7 @@ inline Summary expectMatchesBruteForce(const std::string& tag, const Scene& s, c
         const std::string rayText = "ray " + std::to_string(i) + " " + describeRay(r);
         const Hit want = bruteForce(s, r, Query::Closest);
         if (want.valid()) ++sum.bruteHits;
-        const RayRun got = drv.run(r, Query::Closest);
+        const RayRun got = drv.run(r, Query::Closest, bound);
         if (!got.error.empty()) {
             report(rayText + ": closest: " + got.error);
             continue;
@@ -239,7 +252,7 @@ inline Summary expectMatchesBruteForce(const std::string& tag, const Scene& s, c
             report(rayText + ": closest: brute " + describeHit(want) + ", " + schemeName(b.scheme) + " " +
                    describeHit(got.hit));
         const Hit wantAny = bruteForce(s, r, Query::Any);
-        const RayRun any = drv.run(r, Query::Any);
+        const RayRun any = drv.run(r, Query::Any, bound);
         if (!any.error.empty() || !any.finished) {
             report(rayText + ": any: " + (any.error.empty() ? std::string("not finished") : any.error));
             continue;

@@ -10,7 +10,8 @@
 
 using namespace grug;
 
-TEST(SecondaryTimed, AtSpawnsTheSameRaysAndHitsAsFunctional)
+namespace {
+void check(TimedMode mode, uint64_t quantumPs)
 {
     const Scene s = makeProcedural("proc:room:3000:2");
     ImageBuildParams bp;
@@ -22,7 +23,9 @@ TEST(SecondaryTimed, AtSpawnsTheSameRaysAndHitsAsFunctional)
     const SecondaryRays gen(s, fx, pol, 1);
     ASSERT_TRUE(gen.any());
     TimedSpec spec;
-    spec.cores = 3;
+    spec.mode = mode;
+    spec.quantumPs = quantumPs;
+    spec.cores = 4;
     spec.dram.channels = 2;
     const auto timed = runTimed(img, {Scheme::Kd, Scheme::Grug}, primaryJobs(rays, Query::Closest), &gen, spec);
     for (size_t k = 0; k < 2; ++k) {
@@ -45,3 +48,11 @@ TEST(SecondaryTimed, AtSpawnsTheSameRaysAndHitsAsFunctional)
         EXPECT_EQ(t.functional.totalReads(), f.totalReads());
     }
 }
+} // namespace
+
+TEST(SecondaryTimed, AtSpawnsTheSameRaysAndHitsAsFunctional) { check(TimedMode::At, 0); }
+
+// A large quantum lets cores run far apart: secondary rays spawned by one core
+// must still wake another core that is synchronising (a lost wake-up once left
+// rays unfinished here).
+TEST(SecondaryTimed, LtWithALargeQuantumFinishesEveryRay) { check(TimedMode::Lt, 10000000); }

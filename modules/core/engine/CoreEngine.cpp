@@ -44,6 +44,7 @@ void CoreEngine::startRay(Slot& s, uint64_t nowPs)
     s.ray = index;
     s.reads = 0;
     s.traversalReads = 0;
+    s.bytes = 0;
     s.inGroup = false;
     s.rayStartPs = nowPs;
     const OpCounts prior = s.kernel->ops();
@@ -66,6 +67,7 @@ void CoreEngine::finishRay(Slot& s, uint64_t nowPs)
     r.endPs = nowPs;
     r.reads = s.reads;
     r.traversalReads = s.traversalReads;
+    r.bytes = s.bytes;
     ++m_stats.rays;
     m_stats.lastFinishPs = std::max(m_stats.lastFinishPs, nowPs);
     if (m_sink)
@@ -118,6 +120,7 @@ void CoreEngine::respond(uint32_t slot, uint64_t timePs, const uint8_t* data)
     ++m_stats.reads[int(req.region)];
     m_stats.bytes[int(req.region)] += req.bytes;
     ++s.reads;
+    s.bytes += req.bytes;
     if (isTraversalRegion(req.region)) ++s.traversalReads;
     if (m_sink) m_sink->memory(m_coreId, slot, s.ray, req, s.issuePs, timePs);
 

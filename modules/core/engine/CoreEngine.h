@@ -49,6 +49,7 @@ struct RayResult {
     uint64_t startPs = 0, endPs = 0;
     uint32_t reads = 0;
     uint32_t traversalReads = 0; // excluding triangle reads, as the paper counts
+    uint64_t bytes = 0;
 };
 
 // The shared work queue of a machine: ray jobs handed to cores in request order.
@@ -160,6 +161,7 @@ private:
         OpCounts before;
         uint64_t rayStartPs = 0;
         uint32_t reads = 0, traversalReads = 0;
+        uint64_t bytes = 0;
         // Current GrUG group.
         uint64_t ddaEndPs = 0, walkStartPs = 0, ddaStartPs = 0;
         bool inGroup = false;

@@ -84,6 +84,7 @@ SchemeStats SchemeMachine::functionalStats() const
         ts.hits += r.hit.valid();
         ts.reads += r.reads;
         ts.traversalReads += r.traversalReads;
+        ts.bytes += r.bytes;
         ts.cycles += (r.endPs - r.startPs) / m_spec.timing.corePeriodPs;
     }
     return st;

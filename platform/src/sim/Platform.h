@@ -43,6 +43,7 @@ public:
     Scheme scheme() const { return m_scheme; }
     const std::vector<RayResult>& results() const { return m_source.results(); }
     const std::vector<RayJob>& jobs() const { return m_source.jobs(); }
+    bool allRaysFinished() const { return m_source.exhausted(); }
     // Functional figures (reads by region, ops, hits) summed over the cores.
     SchemeStats functionalStats() const;
     nlohmann::json report() const;

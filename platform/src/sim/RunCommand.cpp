@@ -317,7 +317,16 @@ int runCommand(const RunOptions& opt)
                 const Hit& a = hits[0][it->second];
                 const Hit& b = hits[s][i];
                 const bool same = jobs[s][i].query == Query::Closest ? sameHit(a, b) : a.valid() == b.valid();
-                if (!same) ++mismatches;
+                if (!same && mismatches++ == 0) {
+                    const RayJob& jb = jobs[s][i];
+                    std::fprintf(stderr,
+                                 "grugsim: first disagreement: %s ray (pixel %u) o=(%.9g,%.9g,%.9g) d=(%.9g,%.9g,%.9g) "
+                                 "[%.9g,%.9g]: %s prim %d t=%.9g, %s prim %d t=%.9g\n",
+                                 rayTypeName(jb.type), jb.pixel, double(jb.ray.o.x), double(jb.ray.o.y), double(jb.ray.o.z),
+                                 double(jb.ray.d.x), double(jb.ray.d.y), double(jb.ray.d.z), double(jb.ray.tmin),
+                                 double(jb.ray.tmax), schemeName(schemes[0]), a.prim, double(a.t), schemeName(schemes[s]),
+                                 b.prim, double(b.t));
+                }
             }
         }
     }

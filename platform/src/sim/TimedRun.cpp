@@ -64,6 +64,7 @@ std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vecto
             r.cyclesPerRay.push_back(uint32_t((rr.endPs - rr.startPs) / spec.timing.corePeriodPs));
         }
         r.jobs = m->jobs();
+        GRUG_CHECK(m->allRaysFinished(), m->name() << ": the simulation ended with rays unfinished");
         GRUG_CHECK(r.functional.rays == r.jobs.size() && r.jobs.size() >= jobs.size(), "not every ray finished");
         out.push_back(std::move(r));
     }

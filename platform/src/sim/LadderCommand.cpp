@@ -1,0 +1,197 @@
+#include "LadderCommand.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "AtomicFile.h"
+#include "geometry/Error.h"
+
+namespace fs = std::filesystem;
+
+namespace grug {
+
+namespace {
+
+std::string quote(const std::string& s)
+{
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+struct Rung {
+    std::string name;
+    std::vector<std::string> args; // extra run arguments
+};
+
+nlohmann::json readJson(const fs::path& p)
+{
+    std::ifstream f(p);
+    if (!f) throw InputError(p.string() + ": missing (the rung did not finish)");
+    return nlohmann::json::parse(f);
+}
+
+// The timed figures compared against the reference, per scheme.
+struct Figures {
+    double cycles = 0, raysPerSecond = 0, tableWait = 0, nocWait = 0, dramLatency = 0, overlap = 0;
+    std::vector<double> channelGbps;
+};
+
+Figures figures(const nlohmann::json& t)
+{
+    Figures f;
+    f.cycles = double(t["total_cycles"].get<uint64_t>());
+    f.raysPerSecond = t["rays_per_second_modelled"].get<double>();
+    f.nocWait = t["interconnect"]["request_wait"]["mean_ns"].get<double>();
+    f.dramLatency = t["dram"]["latency"]["mean_ns"].get<double>();
+    if (t.contains("table_memory")) f.tableWait = t["table_memory"]["wait"]["mean_ns"].get<double>();
+    if (t.contains("overlap")) f.overlap = t["overlap"]["hidden_fraction"].get<double>();
+    for (const auto& c : t["dram"]["channels"]) f.channelGbps.push_back(c["bandwidth_gbps"].get<double>());
+    return f;
+}
+
+double relErr(double x, double ref)
+{
+    if (ref == 0.0) return x == 0.0 ? 0.0 : 1.0;
+    return std::abs(x - ref) / std::abs(ref);
+}
+
+} // namespace
+
+int ladderCommand(const LadderOptions& opt)
+{
+    std::vector<Rung> rungs;
+    rungs.push_back({"functional", {"--mode", "functional"}});
+    for (double q : opt.quantaNs) {
+        char name[64];
+        std::snprintf(name, sizeof name, "lt q=%gns", q);
+        rungs.push_back({name, {"--mode", "lt", "--set", "lt.quantum_ns=" + std::to_string(q), "--set", "lt.contention=true"}});
+        std::snprintf(name, sizeof name, "lt q=%gns nocont", q);
+        rungs.push_back({name, {"--mode", "lt", "--set", "lt.quantum_ns=" + std::to_string(q), "--set", "lt.contention=false"}});
+    }
+    rungs.push_back({"at fixed-dram", {"--mode", "at", "--set", "dram.model=fixed"}});
+    rungs.push_back({"at (reference)", {"--mode", "at"}});
+
+    fs::create_directories(opt.outDir);
+    std::string common = quote(opt.self) + " run -q";
+    if (!opt.configFile.empty()) common += " --config " + quote(opt.configFile);
+    for (const auto& [k, v] : opt.flagOverrides) common += " --set " + quote(k + "=" + v);
+    for (const auto& s : opt.sets) common += " --set " + quote(s);
+    if (!opt.cacheDir.empty()) common += " --cache-dir " + quote(opt.cacheDir);
+
+    std::vector<nlohmann::json> stats, timing;
+    for (size_t i = 0; i < rungs.size(); ++i) {
+        const fs::path dir = fs::path(opt.outDir) / ("rung" + std::to_string(i));
+        std::string cmd = common + " --out " + quote(dir.string());
+        for (const auto& a : rungs[i].args) cmd += " " + quote(a);
+        if (!opt.quiet) std::cerr << "ladder: " << rungs[i].name << " ...\n";
+        const int rc = std::system(cmd.c_str());
+        if (rc != 0) {
+            std::cerr << "ladder: rung '" << rungs[i].name << "' failed (" << rc << "): " << cmd << "\n";
+            return 2;
+        }
+        stats.push_back(readJson(dir / "stats.json"));
+        timing.push_back(readJson(dir / "timing.json"));
+    }
+
+    // Functional figures must be identical on every rung.
+    std::vector<std::string> schemes;
+    for (const auto& [name, _] : stats[0]["schemes"].items()) schemes.push_back(name);
+    bool identical = true;
+    for (size_t i = 1; i < rungs.size(); ++i)
+        for (const auto& s : schemes) {
+            const auto& a = stats[0]["schemes"][s];
+            const auto& b = stats[i]["schemes"][s];
+            bool same = a["reads"] == b["reads"] && a["hits"] == b["hits"] &&
+                        a["per_ray"]["traversal_reads"] == b["per_ray"]["traversal_reads"] &&
+                        a["by_ray_type"].size() == b["by_ray_type"].size();
+            for (const auto& [type, ta] : a["by_ray_type"].items())
+                for (const char* k : {"rays", "hits", "reads", "traversal_reads", "bytes"})
+                    same = same && b["by_ray_type"].contains(type) && ta[k] == b["by_ray_type"][type][k];
+            if (!same) {
+                identical = false;
+                std::cerr << "ladder: rung '" << rungs[i].name << "' changed the functional figures of " << s << "\n";
+            }
+        }
+
+    const size_t ref = rungs.size() - 1;
+    auto wall = [&](size_t i) {
+        const auto& t = timing[i];
+        if (t.contains("simulation_wall_seconds")) return t["simulation_wall_seconds"].get<double>();
+        double w = 0;
+        for (const auto& [_, s] : t["schemes"].items()) w += s["wall_seconds"].get<double>();
+        return w;
+    };
+    const double rays = double(stats[0]["workload"]["rays"].get<uint64_t>());
+    nlohmann::json out = {{"scene", stats[0]["scene"]["source"]}, {"rays", rays}, {"identical_functional_figures", identical}};
+    std::ostringstream csv;
+    csv << "rung,scheme,wall_s,rays_per_wall_s,speedup_vs_ref,err_cycles,err_rays_per_s,err_bandwidth_max_channel,"
+           "err_table_wait,err_noc_wait,err_dram_latency,err_overlap\n";
+    char buf[512];
+    std::printf("%-22s %-5s %9s %11s %8s %9s %9s %9s %9s %9s %9s %9s\n", "rung", "schem", "wall s", "rays/wall-s",
+                "speedup", "cycles", "rays/s", "bw/chan", "table", "noc", "dram lat", "overlap");
+    for (size_t i = 0; i < rungs.size(); ++i) {
+        const double w = wall(i);
+        for (const auto& s : schemes) {
+            nlohmann::json row = {{"rung", rungs[i].name}, {"scheme", s}, {"wall_seconds", w},
+                                  {"rays_per_wall_second", w > 0 ? rays / w : 0.0},
+                                  {"speedup_vs_reference", w > 0 ? wall(ref) / w : 0.0}};
+            std::string errs = "       -         -         -         -         -         -         -";
+            if (stats[i]["schemes"][s].contains("timed")) {
+                const Figures f = figures(stats[i]["schemes"][s]["timed"]);
+                const Figures r = figures(stats[ref]["schemes"][s]["timed"]);
+                double bw = 0;
+                for (size_t c = 0; c < f.channelGbps.size() && c < r.channelGbps.size(); ++c)
+                    bw = std::max(bw, relErr(f.channelGbps[c], r.channelGbps[c]));
+                row["error"] = {{"total_cycles", relErr(f.cycles, r.cycles)},
+                                {"rays_per_second", relErr(f.raysPerSecond, r.raysPerSecond)},
+                                {"bandwidth_per_channel_max", bw},
+                                {"table_wait", relErr(f.tableWait, r.tableWait)},
+                                {"noc_wait", relErr(f.nocWait, r.nocWait)},
+                                {"dram_latency", relErr(f.dramLatency, r.dramLatency)},
+                                {"overlap", relErr(f.overlap, r.overlap)}};
+                const auto& e = row["error"];
+                std::snprintf(buf, sizeof buf, "%8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%%",
+                              100 * e["total_cycles"].get<double>(), 100 * e["rays_per_second"].get<double>(),
+                              100 * bw, 100 * e["table_wait"].get<double>(), 100 * e["noc_wait"].get<double>(),
+                              100 * e["dram_latency"].get<double>(), 100 * e["overlap"].get<double>());
+                errs = buf;
+            }
+            std::printf("%-22s %-5s %9.3f %11.0f %7.1fx %s\n", rungs[i].name.c_str(), s.c_str(), w,
+                        w > 0 ? rays / w : 0.0, w > 0 ? wall(ref) / w : 0.0, errs.c_str());
+            csv << '"' << rungs[i].name << "\"," << s << "," << w << "," << (w > 0 ? rays / w : 0.0) << ","
+                << (w > 0 ? wall(ref) / w : 0.0);
+            if (row.contains("error")) {
+                const auto& e = row["error"];
+                for (const char* k : {"total_cycles", "rays_per_second", "bandwidth_per_channel_max", "table_wait", "noc_wait",
+                                      "dram_latency", "overlap"})
+                    csv << "," << e[k].get<double>();
+            } else {
+                csv << ",,,,,,,";
+            }
+            csv << "\n";
+            out["rungs"].push_back(row);
+        }
+    }
+    std::printf("functional figures identical on every rung: %s\n", identical ? "yes" : "NO");
+    writeFileAtomic((fs::path(opt.outDir) / "ladder.csv").string(), csv.str());
+    writeFileAtomic((fs::path(opt.outDir) / "ladder.json").string(), out.dump(2) + "\n");
+#ifdef GRUG_SOURCE_DIR
+    // The plot needs matplotlib; without it the CSV and JSON are the result.
+    const std::string plot = std::string(GRUG_SOURCE_DIR) + "/scripts/plot_ladder.py";
+    if (fs::exists(plot) && fs::exists("/usr/bin/python3")) {
+        const std::string cmd = "/usr/bin/python3 " + quote(plot) + " " + quote(opt.outDir) + " 2>/dev/null";
+        if (std::system(cmd.c_str()) == 0) std::printf("plot: %s\n", (fs::path(opt.outDir) / "ladder.png").c_str());
+    }
+#endif
+    return identical ? 0 : 3;
+}
+
+} // namespace grug
