@@ -10,6 +10,7 @@
 #include "LadderCommand.h"
 #include "RunCommand.h"
 #include "SceneInfo.h"
+#include "SweepCommand.h"
 #include "geometry/Error.h"
 
 namespace {
@@ -85,6 +86,16 @@ int sc_main(int argc, char** argv)
     ladderCmd->add_option("--cache-dir", ladder.cacheDir, "Memory-image cache folder");
     ladderCmd->add_flag("--quiet,-q", ladder.quiet, "No per-rung progress lines");
 
+    grug::SweepOptions sweep;
+    sweep.self = argc > 0 ? argv[0] : "grugsim";
+    CLI::App* sweepCmd = app.add_subcommand(
+        "sweep", "Run a design-space sweep (configs/sweeps/README.md): one `run` per point, resumable, "
+                 "aggregated into DIR/results.csv");
+    sweepCmd->add_option("spec", sweep.specFile, "Sweep spec (TOML)")->required();
+    sweepCmd->add_option("--out,-o", sweep.outDir, "Output folder: points/<id>/, cache/, results.csv");
+    sweepCmd->add_option("-j,--jobs", sweep.jobs, "Points run at once")->check(CLI::Range(1, 1024));
+    sweepCmd->add_flag("--dry-run", sweep.dryRun, "List the points (id and overrides) and exit");
+
     CLI::App* sceneCmd = app.add_subcommand("scene", "Inspect a scene without simulating it");
     sceneCmd->require_subcommand(1);
     CLI::App* sceneInfoCmd = sceneCmd->add_subcommand(
@@ -110,6 +121,7 @@ int sc_main(int argc, char** argv)
         if (*runCmd) return grug::runCommand(run);
         if (*sceneInfoCmd) return grug::sceneInfoCommand(info);
         if (*ladderCmd) return grug::ladderCommand(ladder);
+        if (*sweepCmd) return grug::sweepCommand(sweep);
     } catch (const grug::InputError& e) {
         std::cerr << "grugsim: error: " << e.what() << "\n";
         return 2;

@@ -45,3 +45,8 @@ set_tests_properties(golden_modes PROPERTIES LABELS "golden;integration" TIMEOUT
 add_test(NAME golden_cli_errors COMMAND bash ${_golden_src}/cli_errors.sh $<TARGET_FILE:grugsim>
   ${_golden_bin}/work/cli/errors)
 set_tests_properties(golden_cli_errors PROPERTIES LABELS "golden" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
+
+# A sweep killed with -9 mid-run resumes without losing or repeating a point.
+add_test(NAME golden_sweep_resume COMMAND bash ${_golden_src}/sweep_resume.sh $<TARGET_FILE:grugsim>
+  ${PROJECT_SOURCE_DIR} ${_golden_bin}/work/sweep_resume)
+set_tests_properties(golden_sweep_resume PROPERTIES LABELS "golden" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
