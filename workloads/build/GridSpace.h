@@ -51,7 +51,7 @@ struct GridSpace {
 
     // Exact floor conversion of a world coordinate; NaN maps to 0.
     uint32_t quantize(int a, double x) const;
-    uint32_t cellOfUnits(uint32_t q) const { return q >> cellShift(); }
+    uint32_t cellOfUnits(uint32_t q) const { return uint32_t(uint64_t(q) >> cellShift()); } // shift may be 32
     // Concatenation of the top log2Cells bits of each axis: x is most significant.
     uint64_t hash(uint32_t cx, uint32_t cy, uint32_t cz) const
     {
