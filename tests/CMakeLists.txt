@@ -25,7 +25,7 @@ endfunction()
 function(grug_sc_test label file)
   get_filename_component(stem ${file} NAME_WE)
   set(name ${label}_${stem})
-  add_executable(${name} ${file} ${CMAKE_CURRENT_SOURCE_DIR}/support/ScMain.cpp)
+  add_executable(${name} ${file} ${PROJECT_SOURCE_DIR}/tests/support/ScMain.cpp)
   target_link_libraries(${name} PRIVATE grug_testsupport grug_platform_timed GTest::gtest grug_warnings)
   gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60 TIMEOUT 300
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

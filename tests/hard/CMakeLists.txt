@@ -1,11 +1,25 @@
 # Hard numerical cases (label "hard"): every tests/hard/*.cpp is its own executable,
-# hard_<name>. Files ending in _timed.cpp elaborate the SystemC platform, so they use
-# grug_sc_test (sc_main from support/, one process per TEST); the others are plain gtest.
-# HardSupport.h (same folder) holds the shared checks, scenes and ray families.
+# hard_<name>. Files ending in _timed.cpp elaborate the SystemC platform (sc_main from
+# tests/support, one process per TEST); the others are plain gtest.
+# HardSupport.h (checks, driver, structure views) and HardCases.h (scenes, ray families)
+# are shared headers in this folder.
+
+# grug_sc_test() of tests/CMakeLists.txt names ScMain.cpp relative to
+# CMAKE_CURRENT_SOURCE_DIR, which is this folder when it is called from here; so this
+# is the same function with the path taken from the project root.
+function(hard_sc_test label file)
+  get_filename_component(stem ${file} NAME_WE)
+  set(name ${label}_${stem})
+  add_executable(${name} ${file} ${PROJECT_SOURCE_DIR}/tests/support/ScMain.cpp)
+  target_link_libraries(${name} PRIVATE grug_testsupport grug_platform_timed GTest::gtest grug_warnings)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60 TIMEOUT 300
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
 file(GLOB _hard_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(f ${_hard_files})
   if(f MATCHES "_timed\\.cpp$")
-    grug_sc_test(hard ${f})
+    hard_sc_test(hard ${f})
   else()
     grug_gtest(hard ${f} LIBS grug::workloads grug::core_kernel grug::grug_kernel grug_platform)
   endif()

@@ -4,7 +4,7 @@
 // boundary (case 20). Every ray is checked against brute force for both schemes.
 #include <array>
 
-#include "HardSupport.h"
+#include "HardCases.h"
 #include "build/Clip.h"
 
 using namespace grug;

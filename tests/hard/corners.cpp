@@ -2,7 +2,7 @@
 // shared vertex (case 9), a shared edge on a group boundary plane (case 10), and an
 // axis-aligned floor on a group boundary (case 11). Every ray is checked against
 // brute force for both schemes.
-#include "HardSupport.h"
+#include "HardCases.h"
 
 using namespace grug;
 using namespace grug::hard;

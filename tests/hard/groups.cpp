@@ -5,7 +5,7 @@
 // occluder or a group boundary (case 23). Checked against brute force, both schemes.
 #include <algorithm>
 
-#include "HardSupport.h"
+#include "HardCases.h"
 
 using namespace grug;
 using namespace grug::hard;
@@ -40,38 +40,40 @@ std::vector<GridCase> boundaryGrids()
 
 } // namespace
 
-// Case 12: a long triangle L in the plane x + z = 1 spans every group along x; a small
-// triangle S at x = 0.6 (in group B, beyond x = 0.5) lies in front of it. Rays start in
-// group A (x < 0.5), where the walk already meets L's hit (at x = 1 - z, inside B).
-// Expected: S wins for every ray (L has the lower index, so only t decides), in both
-// schemes, exactly as brute force.
+// Case 12: a long triangle L, nearly parallel to the rays (plane z = 0.2 + 0.2 x), spans
+// every group along x; a small triangle S at x = 0.6 (in group B, beyond x = 0.5) lies in
+// front of it. Rays run close to +x above L from x < 0.2 (group A) and reach S before
+// they reach L (checked: without S they hit L). On the 2^1 grids A's group lists L, so
+// the walk there meets L's far hit first (checked). Expected: S wins for every ray (L
+// has the lower index, so only t decides), in both schemes, exactly as brute force.
 TEST(Groups, LongTriangleAcrossGroupsLosesToACloserOneInTheNextGroup)
 {
     Scene s = test::emptyScene("long and small");
     addUnitBounds(s);
-    test::addTriangle(s, {0, 0, 1}, {0, 1, 1}, {1, 0.5f, 0}); // L = 4, in the plane x + z = 1
-    test::addTriangle(s, {0.6f, 0.3f, 0.15f}, {0.6f, 0.5f, 0.15f}, {0.6f, 0.4f, 0.35f}); // S = 5
+    test::addTriangle(s, {0, 0, 0.2f}, {0, 1, 0.2f}, {1, 0.5f, 0.4f}); // L = 4
+    Scene withoutS = s;
+    test::addTriangle(s, {0.6f, 0.2f, 0.3f}, {0.6f, 0.8f, 0.3f}, {0.6f, 0.5f, 0.6f}); // S = 5
     test::Rng rng(12);
     std::vector<Ray> rays;
     for (int k = 0; k < 300; ++k) {
-        const float u = rng.uniform(), v = rng.uniform() * (1.0f - u);
-        const glm::vec3 target = (1 - u - v) * glm::vec3(0.6f, 0.3f, 0.15f) + u * glm::vec3(0.6f, 0.5f, 0.15f) +
-                                 v * glm::vec3(0.6f, 0.4f, 0.35f);
-        glm::vec3 o(rng.range(0.0f, 0.45f), rng.range(0.0f, 1.0f), rng.range(0.0f, 0.45f));
-        if (k % 3 == 0) o = {rng.range(-0.5f, 0.45f), target.y, target.z}; // along +x
-        const Ray r = makeRay(o, target - o);
+        const glm::vec3 o(rng.range(0.0f, 0.2f), rng.range(0.45f, 0.55f), rng.range(0.325f, 0.34f));
+        const glm::vec3 d(1, rng.range(-0.05f, 0.05f), rng.range(0.0f, 0.02f)); // above L at S, below it by x = 0.8
+        const Ray r = makeRay(o, d);
         const Hit h = bruteForce(s, r);
         EXPECT_EQ(h.prim, 5) << "case 12: " << describeRay(r) << " must hit the small triangle, got " << describeHit(h);
+        EXPECT_EQ(bruteForce(withoutS, r).prim, 4) << "L lies behind S: " << describeRay(r);
         rays.push_back(r);
     }
-    std::vector<GridCase> grids = boundaryGrids();
-    for (const GridCase& gc : grids) {
+    for (const GridCase& gc : boundaryGrids()) {
         const auto b = buildGrugImage(s, gc);
-        if (gc.threshold == Threshold::Cells) {
-            // The ray's first group lists L (so the walk there finds L's far hit first).
-            const uint32_t a = groupAt(b->img, {0.25, 0.4, 0.25});
-            EXPECT_TRUE(groupTriangles(b->img, groupRecords(b->img)[a]).count(4)) << gc.name();
-            EXPECT_NE(a, groupAt(b->img, {0.6, 0.4, 0.25})) << gc.name() << ": S is in another group";
+        const std::vector<GroupRecord> recs = groupRecords(b->img);
+        if (gc.log2Cells == 1) {
+            Driver drv(b->img, Scheme::Grug);
+            for (const Ray& r : rays) {
+                const RayRun run = drv.run(r, Query::Closest);
+                ASSERT_GE(run.records.size(), 2u) << gc.name() << ": the ray must go on past A";
+                EXPECT_TRUE(groupTriangles(b->img, recs[run.records[0]]).count(4)) << gc.name() << ": A lists L";
+            }
         }
         expectMatchesBruteForce("12 long across groups", s, *b, rays);
     }
@@ -98,10 +100,10 @@ TEST(Groups, HitExactlyAtTheGroupExitStoredOnlyInTheNextGroup)
         const float ox = k % 4 == 0 ? -1.5f : (k % 4 == 1 ? -0.5f : (k % 4 == 2 ? 0.0f : 0.25f));
         const Ray r = makeRay({ox, yz.y, yz.z}, {1, 0, 0});
         const Hit h = bruteForce(s, r);
-        EXPECT_EQ(h.prim, 4) << describeRay(r);
-        if (ox == -0.5f || ox == -1.5f) {
+        if (ox == -0.5f || ox == -1.5f) { // the tie: T wins by index, at A's exit t
+            EXPECT_EQ(h.prim, 4) << describeRay(r);
             EXPECT_EQ(h.t, 0.5f - ox) << "the tie sits exactly at A's exit t";
-        }
+        } // from nearer, T and U are 1 unit apart in t, and rounding decides
         rays.push_back(r);
         rays.push_back(makeRay({1.5f, yz.y, yz.z}, {-1, 0, 0})); // from B: T is simply first
         glm::vec3 d = glm::vec3(1, rng.range(-0.2f, 0.2f), rng.range(-0.2f, 0.2f));
@@ -110,7 +112,7 @@ TEST(Groups, HitExactlyAtTheGroupExitStoredOnlyInTheNextGroup)
     for (const GridCase& gc : boundaryGrids()) {
         const auto b = buildGrugImage(s, gc);
         if (gc.bits == 32 && gc.threshold == Threshold::Cells) {
-            const GroupRecord a = groupRecords(b->img)[groupAt(b->img, {0.25, 0.4, 0.4})];
+            const GroupRecord a = groupRecords(b->img)[groupAt(b->img, {0.4999, 0.4, 0.4})]; // next to x = 0.5
             const std::set<uint32_t> inA = groupTriangles(b->img, a);
             EXPECT_TRUE(inA.count(5)) << gc.name() << ": U, on the boundary, is in A";
             EXPECT_FALSE(inA.count(4)) << gc.name() << ": T, 256 units past A, is stored only in B";

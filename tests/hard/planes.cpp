@@ -1,7 +1,7 @@
 // Rays lying in split and grid planes (case 4), running along grid edge lines (case 5),
 // and the sign of zero direction components (case 6). Every ray is checked against
 // brute force for both schemes.
-#include "HardSupport.h"
+#include "HardCases.h"
 
 using namespace grug;
 using namespace grug::hard;
@@ -200,5 +200,6 @@ TEST(InPlane, AllSignedZeroCombinationsGiveIdenticalResults)
         all.insert(all.end(), vs.begin(), vs.end());
     }
     EXPECT_GT(groups, 250u);
-    for (const auto& b : images) expectMatchesBruteForce("6 signed zeros", s, *b, all);
+    const BruteRef ref = bruteRef(s, all);
+    for (const auto& b : images) expectMatchesBruteForce("6 signed zeros", s, *b, all, &ref, &b - images.data() < 2);
 }

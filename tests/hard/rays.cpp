@@ -2,7 +2,7 @@
 // anywhere in the ray (case 8), and rays that miss, touch or graze the box (case 14).
 // Each is checked against brute force for both schemes, and every ray must finish
 // within a read bound (never more than the whole structure once).
-#include "HardSupport.h"
+#include "HardCases.h"
 
 using namespace grug;
 using namespace grug::hard;
@@ -110,9 +110,10 @@ TEST(DegenerateRays, ZeroDirectionIsACleanMissWithoutReads)
     EXPECT_TRUE(rayIsValid(makeRay({0, 0, 0}, {1e-40f, 0, 0}))) << "a denormal direction is not zero";
 }
 
-// Case 8: NaN or infinity in the origin, the direction, tmin or tmax, tmin > tmax, a
-// zero direction. Expected: exactly these rays are invalid (rayIsValid), and each is a
-// clean miss with no read and no lookup in both schemes, both queries.
+// Case 8: NaN or infinity in the origin, the direction, tmin or tmax, tmin > tmax,
+// tmin < 0 (rays go forwards: Intersect.h), a zero direction. Expected: exactly these
+// rays are invalid (rayIsValid), and each is a clean miss with no read and no lookup
+// in both schemes, both queries.
 TEST(DegenerateRays, NonFiniteRaysMissCleanlyWithoutReads)
 {
     const Scene s = hardScene();
@@ -121,7 +122,7 @@ TEST(DegenerateRays, NonFiniteRaysMissCleanlyWithoutReads)
     for (const Ray& r : nonFiniteRays()) {
         const bool nonFinite = !std::isfinite(r.o.x) || !std::isfinite(r.o.y) || !std::isfinite(r.o.z) ||
                                !std::isfinite(r.d.x) || !std::isfinite(r.d.y) || !std::isfinite(r.d.z);
-        const bool badInterval = std::isnan(r.tmin) || std::isnan(r.tmax) || r.tmin > r.tmax;
+        const bool badInterval = std::isnan(r.tmin) || std::isnan(r.tmax) || r.tmin > r.tmax || r.tmin < 0.0f;
         const bool zero = r.d == glm::vec3(0);
         EXPECT_EQ(rayIsValid(r), !(nonFinite || badInterval || zero)) << describeRay(r);
         if (rayIsValid(r)) continue;
@@ -132,22 +133,21 @@ TEST(DegenerateRays, NonFiniteRaysMissCleanlyWithoutReads)
     EXPECT_GE(invalid, 20u);
 }
 
-// Case 8': the valid rays with an infinite end: [-inf, inf], [inf, inf], [-inf, -inf],
-// [-inf, 0.5], [0.7, inf], from outside and from a point inside the scene. Expected:
-// each ends within the read bound and equals brute force (for tmin = -inf the closest
-// hit is the one with the most negative t, behind the origin).
+// Case 8': the valid rays with an infinite end ([0.7, inf], [inf, inf], from outside
+// and from a point inside the scene). Expected: each ends within the read bound and
+// equals brute force.
 TEST(DegenerateRays, InfiniteIntervalEndsMatchBruteForceWithinBoundedSteps)
 {
     const Scene s = hardScene();
     std::vector<Ray> rays;
     for (const Ray& r : nonFiniteRays())
         if (rayIsValid(r)) rays.push_back(r);
-    EXPECT_GE(rays.size(), 8u);
+    EXPECT_GE(rays.size(), 4u);
     expectAllMatch("8 infinite interval", s, rays);
 }
 
-// Case 8'': finite negative tmin (the interval reaching behind the origin), the finite
-// version of tmin = -inf. Expected: equals brute force (hits at negative t included).
+// Case 8'': finite negative tmin (the interval reaching behind the origin). Such rays
+// are invalid (rays go forwards); expected: brute force and both schemes miss them.
 TEST(DegenerateRays, NegativeTminMatchesBruteForce)
 {
     const Scene s = hardScene();
@@ -200,7 +200,8 @@ TEST(DegenerateRays, MissesCostNoLookupAndBoxTouchingRaysMatch)
         const glm::vec3 o = glm::vec3(0.5f) + 3.0f * randomUnit(rng);
         rays.push_back(makeRay(o, s.positions[i] - o));
     }
-    for (const auto& b : images) expectMatchesBruteForce("14 outside / box edge", s, *b, rays);
+    const BruteRef ref = bruteRef(s, rays);
+    for (const auto& b : images) expectMatchesBruteForce("14 outside / box edge", s, *b, rays, &ref, &b - images.data() < 2);
 }
 
 // Case 14': the ray parallel to the face x = 0 one ulp outside it (o.x = -1.4e-45, the

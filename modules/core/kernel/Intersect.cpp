@@ -13,7 +13,9 @@ bool rayIsValid(const Ray& r)
     if (!finite3(r.o) || !finite3(r.d)) return false;
     if (r.d.x == 0.0f && r.d.y == 0.0f && r.d.z == 0.0f) return false;
     if (std::isnan(r.tmin) || std::isnan(r.tmax)) return false;
-    return r.tmin <= r.tmax;
+    // Rays go forwards: the traversals walk from the origin on, so a negative tmin
+    // (hits behind the origin) is not a ray this model traces.
+    return r.tmin >= 0.0f && r.tmin <= r.tmax;
 }
 
 RayPre precompute(const Ray& r)
@@ -54,6 +56,12 @@ bool intersectTriangle(const RayPre& p, const glm::vec3& v0, const glm::vec3& v1
         eu = float(double(cx) * double(by) - double(cy) * double(bx));
         ev = float(double(ax) * double(cy) - double(ay) * double(cx));
         ew = float(double(bx) * double(ay) - double(by) * double(ax));
+        // A ray through a vertex of a zero-area triangle lands here with the third
+        // edge function left as rounding noise: reject triangles whose exact cross
+        // product (float inputs, double arithmetic) is zero.
+        const glm::dvec3 e1 = glm::dvec3(v1) - glm::dvec3(v0), e2 = glm::dvec3(v2) - glm::dvec3(v0);
+        const glm::dvec3 n = glm::cross(e1, e2);
+        if (n.x == 0.0 && n.y == 0.0 && n.z == 0.0) return false;
     }
 
     if ((eu < 0.0f || ev < 0.0f || ew < 0.0f) && (eu > 0.0f || ev > 0.0f || ew > 0.0f))
@@ -68,7 +76,7 @@ bool intersectTriangle(const RayPre& p, const glm::vec3& v0, const glm::vec3& v1
 
     const float rcp = 1.0f / det;
     const float th = tt * rcp;
-    if (!(th >= tmin && th <= tmax)) return false; // also rejects NaN
+    if (!(th >= tmin && th <= tmax) || !std::isfinite(th)) return false; // also rejects NaN, and inf from 1/det
     t = th;
     u = ev * rcp;
     v = ew * rcp;

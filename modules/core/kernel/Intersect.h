@@ -13,6 +13,7 @@
 //
 // Interval convention: a hit is reported when tmin <= t <= tmax (closed at both ends),
 // t is finite, and the determinant is non-zero. Back faces are hit too (no culling).
+// Zero-area triangles never hit (checked exactly when an edge function is zero).
 #pragma once
 
 #include <glm/glm.hpp>
@@ -29,7 +30,7 @@ struct RayPre {
 };
 
 // A ray is valid when origin and direction are finite, the direction is not zero,
-// and tmin <= tmax with neither NaN. Invalid rays miss everything, in every scheme,
+// and 0 <= tmin <= tmax with neither NaN. Invalid rays miss everything, in every scheme,
 // without touching memory.
 bool rayIsValid(const Ray& r);
 

@@ -87,7 +87,7 @@ void KdWalker::supply(const uint8_t* data, const RayCtx& ray, Hit& best, OpCount
             return fetchNode(first);
         }
         // The sign of tp is exact; only its magnitude is widened.
-        const float tp = planeT(split, o, ray.invD[a]);
+        const float tp = planeT(split, o, d, ray.invD[a]);
         if (!(tp > 0.0f)) return fetchNode(first); // moving away from (or starting on) the plane
         const float tpLo = widenDown(tp), tpHi = widenUp(tp);
         if (tpLo > m_tf) return fetchNode(first);

@@ -22,11 +22,14 @@ constexpr float kPlaneEps = 1.0f / 1048576.0f;
 // Relative slack for stopping: 2^-18, above the triangle test's t error bound.
 constexpr float kStopEps = 1.0f / 262144.0f;
 
-// (p - o) / d along one axis, with 0 when p == o (so that an infinite 1/d never gives NaN).
-inline float planeT(float p, float o, float invD)
+// (p - o) / d along one axis, with 0 when p == o (so that an infinite 1/d never gives
+// NaN). When 1/d overflowed (|d| below about 3e-39, a denormal) the division is done
+// directly: delta * inf would put a plane at a finite distance at infinity.
+inline float planeT(float p, float o, float d, float invD)
 {
     const float delta = p - o;
-    return delta == 0.0f ? 0.0f : delta * invD;
+    if (delta == 0.0f) return 0.0f;
+    return std::isinf(invD) ? delta / d : delta * invD;
 }
 
 inline float widenDown(float t) { return t >= 0.0f ? t * (1.0f - kPlaneEps) : t * (1.0f + kPlaneEps); }
@@ -42,8 +45,8 @@ inline bool clipToBox(const glm::vec3& o, const glm::vec3& d, const glm::vec3& i
             if (o[a] < b.lo[a] || o[a] > b.hi[a]) return false;
             continue;
         }
-        float tn = planeT(b.lo[a], o[a], invD[a]);
-        float tf = planeT(b.hi[a], o[a], invD[a]);
+        float tn = planeT(b.lo[a], o[a], d[a], invD[a]);
+        float tf = planeT(b.hi[a], o[a], d[a], invD[a]);
         if (tn > tf) std::swap(tn, tf);
         t0 = std::max(t0, widenDown(tn));
         t1 = std::min(t1, widenUp(tf));

@@ -45,6 +45,14 @@ void IntegerDda::init(const GridSpace& g, const uint32_t q[3], const float d[3])
     }
 }
 
+void IntegerDda::freezeAxis(int a)
+{
+    if (m_dir[a] == 0) return;
+    m_cell[a] = uint32_t(int64_t(m_cell[a]) - m_dir[a]);
+    m_dir[a] = 0;
+    m_stuck = m_dir[0] == 0 && m_dir[1] == 0 && m_dir[2] == 0;
+}
+
 int IntegerDda::step()
 {
     if (m_stuck) return -1;

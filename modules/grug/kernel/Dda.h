@@ -45,6 +45,10 @@ public:
     // One step; returns the axis stepped, or -1 when the direction is all zero after quantisation.
     int step();
     bool stuck() const { return m_stuck; }
+    // After an exit through axis a's grid face: step back into the grid and stop
+    // moving along a (the walk then slides along that face, in its cell layer).
+    // tmax of the other axes share the factor |D_a|, so their order is unchanged.
+    void freezeAxis(int a);
 
 private:
     uint32_t m_cell[3] = {0, 0, 0};

@@ -27,6 +27,7 @@ void GrugTraversal::start(const Ray& ray, Query q)
     m_ray.init(ray, q, m_cfg.sceneBox);
     float t0 = ray.tmin, t1 = ray.tmax;
     if (!clipToBox(ray.o, ray.d, m_ray.invD, m_gridBox, t0, t1)) return; // a miss costs no lookup
+    m_tGridExit = t1;
 
     // Hash init: the start point, in double so that it lies on the ray. Outside the
     // grid it is the entry point, with the entry axis set exactly to the grid face.
@@ -79,16 +80,8 @@ void GrugTraversal::supply(const uint8_t* data)
         }
         const uint32_t root = loadU32(data + 12);
         // The DDA runs to the group's exit; in hardware this overlaps the subtree walk.
-        m_exit = m_dda.runToExit(lo, hi);
-        m_ops.ddaSteps += m_exit.steps;
+        runDda(lo, hi);
         const Ray& r = m_ray.ray;
-        if (m_dda.stuck()) {
-            m_tExit = std::numeric_limits<float>::infinity();
-        } else {
-            const int a = m_exit.axis;
-            const double plane = m_cfg.grid.cellPlane(a, m_exit.plane);
-            m_tExit = float((plane - double(r.o[a])) / double(r.d[a]));
-        }
         if (root != kNoSubtree) {
             const Aabb box = roundOut(m_cfg.grid.cellBox(lo, hi, int64_t(m_cfg.marginUnits)));
             float tn = r.tmin, tf = r.tmax;
@@ -109,6 +102,40 @@ void GrugTraversal::supply(const uint8_t* data)
     }
 }
 
+void GrugTraversal::runDda(const uint32_t lo[3], const uint32_t hi[3])
+{
+    const Ray& r = m_ray.ray;
+    const GridSpace& g = m_cfg.grid;
+    for (int slides = 0;; ++slides) {
+        m_exit = m_dda.runToExit(lo, hi);
+        m_ops.ddaSteps += m_exit.steps;
+        if (m_dda.stuck()) {
+            m_tExit = std::numeric_limits<float>::infinity();
+            return;
+        }
+        const int a = m_exit.axis;
+        const double plane = g.cellPlane(a, m_exit.plane);
+        const double t = (plane - double(r.o[a])) / double(r.d[a]);
+        m_tExit = float(t);
+        if (!m_exit.leftGrid || slides >= 3) return;
+        // A grazing ray within a unit of a grid face: its quantised twin may reach
+        // the face long before the real ray does. Where the real ray crosses the face
+        // tells: if that is another cell of the layer, slide along the face there.
+        bool early = false;
+        for (int b = 0; b < 3; ++b) {
+            if (b == a) continue;
+            const uint32_t cb = g.cellOfUnits(g.quantize(b, double(r.o[b]) + t * double(r.d[b])));
+            if (cb != m_dda.cell()[b]) early = true;
+        }
+        if (!early) return;
+        m_dda.freezeAxis(a);
+        if (m_dda.stuck()) {
+            m_exit.leftGrid = true;
+            return;
+        }
+    }
+}
+
 // The done buffer: retire the ray, or re-hash the DDA's exit cell.
 void GrugTraversal::afterGroup()
 {
@@ -124,7 +151,7 @@ void GrugTraversal::afterGroup()
             return;
         }
     }
-    if (m_dda.stuck() || m_exit.leftGrid || widenDown(m_tExit) > r.tmax) {
+    if (m_dda.stuck() || m_exit.leftGrid || widenDown(m_tExit) > r.tmax || widenDown(m_tExit) > m_tGridExit) {
         m_state = State::Done;
         return;
     }

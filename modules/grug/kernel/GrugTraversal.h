@@ -38,6 +38,7 @@ private:
     enum class State : uint8_t { TableRead, RecordRead, Walk, Done };
     void requestTable(const uint32_t cell[3]);
     void afterGroup();
+    void runDda(const uint32_t lo[3], const uint32_t hi[3]);
 
     GrugKernelConfig m_cfg;
     Aabb m_gridBox;
@@ -47,6 +48,7 @@ private:
     IntegerDda m_dda;
     DdaExit m_exit;
     float m_tExit = 0;
+    float m_tGridExit = 0; // the real ray's exit from the grid box (widened)
     uint32_t m_q[3] = {0, 0, 0};
     MemRequest m_req;
     State m_state = State::Done;
