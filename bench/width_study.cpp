@@ -7,16 +7,31 @@
 // width can be chosen by what it costs and what it breaks.
 //
 //   width_study --scene SPEC [--label NAME] [--bits 10,12,...] [--grids 8,64,512]
-//               [--margins 1,8 | --margin M] [--rays N] [--seed S] --csv OUT.csv
+//               [--margins 1,8 | --margin M] [--rays N] [--seed S] [--examples K]
+//               [--threads T] --csv OUT.csv
 //
-// One CSV row per (bits, grid, margin) with bits >= log2(grid). Rays (tmin 0, tmax inf):
-// half random (origins in the scene box grown by 20 %, directions uniform on the sphere),
-// a quarter aimed at vertices, edge midpoints and edge points of random triangles (some
-// axis-aligned), and a quarter built on the grid of each point: in a cell plane (one
-// direction component exactly zero), along a cell edge line (two zero), or through a
-// cell corner. Only the grid-built quarter depends on the point, so the brute-force
-// hits of the rest are computed once. Mismatched rays are printed to stderr as
-// "mismatch:" lines in %.9g (at most --examples per point) so they can be replayed.
+// One CSV row per (bits, grid, margin) with bits >= log2(grid); columns are described in
+// docs/width-study.md. Rays (tmin 0, tmax inf), by class:
+//   random       1/2: origins in the scene box grown by 20 %, directions uniform on the sphere;
+//   adversarial  1/6: aimed at vertices, edge midpoints and edge points of random
+//                triangles, a quarter of them axis-aligned;
+//   plane/corner 1/6: built on each point's own grid: in a cell plane (one direction
+//                component exactly zero), along a cell edge line (two zero), or through
+//                a cell corner (class "corner");
+//   grazing      1/6: almost parallel to a face of the grid, towards a vertex within 2
+//                units of that face (grazingRays).
+// Only random and adversarial rays are the same for every point, so their brute-force
+// hits are computed once. Closest hits are compared with sameHit(); any-hit queries by
+// hit/miss. Mismatched rays are printed to stderr as "mismatch:" lines in %.9g (at most
+// --examples per point, and "dda-mismatch:", "dda-stray:", "dda-tail:" lines for the DDA)
+// so that they can be replayed.
+//
+// The DDA comparison walks both DDAs over the whole grid from the traversal's own start
+// point and reports, besides the count of rays whose cell sequences differ and the step
+// difference, two distances in grid units: the stray (how far a point of the real ray
+// in a skipped cell lies from every visited cell, while the quantised ray is inside the
+// grid: the group margin must cover it) and the tail (how far the real ray runs inside
+// the grid after the quantised ray has left it: nothing covers that).
 //
 // Not a Google Benchmark: it is linked with benchmark like every bench/ file, but
 // measures accuracy, not time, and has its own main().
@@ -73,6 +88,7 @@ struct Options {
     std::vector<int> grids{8, 64, 512};
     std::vector<int> margins{1, 8};
     uint64_t rays = 5000, seed = 1, examples = 3;
+    int threads = 1; // build threads: the study shares its cores, and the output does not depend on it
 };
 
 uint64_t parseUnsigned(const std::string& flag, const std::string& s)
@@ -98,7 +114,7 @@ void usage()
 {
     std::cerr << "usage: width_study --scene SPEC [--label NAME] [--bits 10,12,14,16,20,24,28,32]\n"
                  "                   [--grids 8,64,512] [--margins 1,8 | --margin M] [--rays N] [--seed S]\n"
-                 "                   [--examples K] --csv OUT.csv\n";
+                 "                   [--examples K] [--threads T] --csv OUT.csv\n";
 }
 
 Options parseArgs(int argc, char** argv)
@@ -122,6 +138,7 @@ Options parseArgs(int argc, char** argv)
         else if (a == "--rays") o.rays = parseUnsigned(a, v);
         else if (a == "--seed") o.seed = parseUnsigned(a, v);
         else if (a == "--examples") o.examples = parseUnsigned(a, v);
+        else if (a == "--threads") o.threads = int(parseUnsigned(a, v));
         else throw InputError("unknown flag '" + a + "'");
     }
     if (o.scene.empty()) throw InputError("--scene is required");
@@ -175,7 +192,7 @@ glm::vec3 grownOrigin(SplitMix64& r, const grug::Aabb& b)
 // their walks may differ by which corner-touching cell is visited, whatever N is.
 // Grazing rays run almost parallel to a face of the grid towards a vertex lying within a
 // few units of that face: where the walk leaves the grid, a start-point error of a unit
-// becomes an error of a unit divided by the slope along the ray (see planeRays).
+// becomes an error of a unit divided by the slope along the ray (see grazingRays).
 enum RayClass : uint8_t { kRandom, kAdversarial, kPlane, kCorner, kGrazing, kClassCount };
 const char* const kClassNames[kClassCount] = {"random", "adversarial", "plane", "corner", "grazing"};
 
@@ -495,6 +512,7 @@ std::string cellText(const std::vector<Cell>& cells, size_t k)
 
 struct DdaResult {
     uint64_t rays = 0, mismatchRays = 0, startMismatch = 0;
+    uint64_t startOutside = 0; // walks started from a point just outside the grid (no stray or tail)
     uint64_t mismatchByClass[kClassCount] = {};
     uint64_t intSteps = 0, floatSteps = 0;
     int64_t extraSteps = 0;
@@ -536,15 +554,20 @@ DdaResult compareDda(const grug::MemoryImage& img, const std::vector<grug::Ray>&
         walkFloat(g, p, d, cf, tExit);
         ++r.rays;
         const UnitRay u(g, p, d);
-        const double tq = quantisedExitT(g, q, d, ie);
-        const double tail = std::max(0.0, tExit.back() - tq) * u.speed();
+        // The float clip is widened, so a ray passing just outside the grid may start a
+        // walk from a point outside it; the real ray is in no cell, so it needs no margin.
+        bool outside = false;
+        for (int a = 0; a < 3; ++a) outside |= u.rel[a] < 0.0 || u.rel[a] > std::ldexp(1.0, g.bits);
+        if (outside) ++r.startOutside;
+        const double tq = outside ? std::numeric_limits<double>::infinity() : quantisedExitT(g, q, d, ie);
+        const double tail = outside ? 0.0 : std::max(0.0, tExit.back() - tq) * u.speed();
         if (tail > r.maxTail) {
             r.maxTail = tail;
             r.worstTailRay = i;
         }
         if (tail > double(grug::kDefaultMarginUnits)) ++r.tailOver8;
         if (ci != cf) {
-            const double stray = strayUnits(g, u, ci, cf, tExit, tq, scratch);
+            const double stray = outside ? 0.0 : strayUnits(g, u, ci, cf, tExit, tq, scratch);
             if (stray > r.maxStray) {
                 r.maxStray = stray;
                 r.worstStrayRay = i;
@@ -611,7 +634,7 @@ const char* const kCsvHeader =
     "anyhit_mismatches,"
     "kd_mismatches,dda_rays,dda_mismatch_rays,dda_mismatch_random,dda_mismatch_adversarial,dda_mismatch_plane,"
     "dda_mismatch_corner,dda_mismatch_grazing,"
-    "dda_start_disagree,dda_int_steps,dda_float_steps,"
+    "dda_start_disagree,dda_start_outside,dda_int_steps,dda_float_steps,"
     "dda_extra_steps,dda_extra_steps_mean,dda_extra_steps_max_abs,dda_max_stray_units,dda_stray_over_1,"
     "dda_max_tail_units,dda_tail_over_8,"
     "groups_per_ray,hash_lookups_per_ray,dda_steps_per_ray,trav_reads_per_ray,reads_per_ray,"
@@ -620,6 +643,9 @@ const char* const kCsvHeader =
     "pos_bits,dir_bits,acc_bits,cmp_count,cmp_bits,add_count,add_bits,index_bits,datapath_bits,"
     "build_s,run_s\n";
 
+constexpr size_t countColumns(const char* h) { return *h == '\0' ? 0 : (*h == ',' ? 1 : 0) + countColumns(h + 1); }
+const size_t kCsvColumns = countColumns(kCsvHeader) + 1;
+
 int run(const Options& o)
 {
     const grug::Scene scene = grug::loadSceneSpec(o.scene);
@@ -627,7 +653,7 @@ int run(const Options& o)
     const uint64_t tris = scene.triangleCount();
     std::cerr << "width_study: " << o.label << ": " << tris << " triangles, " << o.rays << " rays per point\n";
 
-    // The shared three quarters of every point's rays, and their oracle hits.
+    // The rays every point shares (random and adversarial), and their oracle hits.
     SplitMix64 rng(o.seed);
     const size_t nRandom = size_t(o.rays / 2), nAdv = size_t(o.rays / 6), nGrazing = size_t(o.rays / 6);
     const size_t nPlane = size_t(o.rays) - nRandom - nAdv - nGrazing;
@@ -645,6 +671,7 @@ int run(const Options& o)
     // The kd baseline is independent of the GrUG parameters: one image for every point.
     grug::ImageBuildParams kdParams;
     kdParams.buildGrug = false;
+    kdParams.kd.threads = o.threads;
     const grug::MemoryImage kdImage = grug::buildImage(scene, kdParams);
 
     std::string csv = kCsvHeader;
@@ -679,6 +706,7 @@ int run(const Options& o)
                 p.grug.log2Cells = k;
                 p.grug.fixedBits = bits;
                 p.grug.marginUnits = uint32_t(margin);
+                p.grug.subtree.threads = o.threads;
                 const double tb = nowSeconds();
                 const grug::MemoryImage img = grug::buildImage(scene, p);
                 const double buildS = nowSeconds() - tb;
@@ -727,32 +755,30 @@ int run(const Options& o)
                 const int pos = bits, dir = bits, acc = 3 * bits, cmpN = 2, addN = 3, idx = 3 * k;
                 const int datapath = 3 * pos + 3 * dir + 6 * acc + cmpN * acc + addN * acc;
                 const uint64_t mismatches = mism[0] + mism[1] + mism[2] + mism[3] + mism[4];
-                csv += o.label + "," + std::to_string(tris) + "," + std::to_string(bits) + "," + std::to_string(grid) +
-                       "," + std::to_string(k) + "," + std::to_string(margin) + "," +
-                       fmt(double(margin) / double(ig.unitsPerCell())) + "," + std::to_string(rays.size()) + "," +
-                       std::to_string(inGrid) + "," + std::to_string(mismatches) + "," + std::to_string(mism[0]) +
-                       "," + std::to_string(mism[1]) + "," + std::to_string(mism[2]) + "," +
-                       std::to_string(mism[3]) + "," + std::to_string(mism[4]) + "," + std::to_string(anyMism) +
-                       "," + std::to_string(kdMismatch) + "," + std::to_string(dda.rays) + "," +
-                       std::to_string(dda.mismatchRays) + "," + std::to_string(dda.mismatchByClass[0]) + "," +
-                       std::to_string(dda.mismatchByClass[1]) + "," + std::to_string(dda.mismatchByClass[2]) + "," + std::to_string(dda.mismatchByClass[3]) + "," +
-                       std::to_string(dda.mismatchByClass[4]) + "," +
-                       std::to_string(dda.startMismatch) + "," +
-                       std::to_string(dda.intSteps) + "," + std::to_string(dda.floatSteps) + "," +
-                       std::to_string(dda.extraSteps) + "," +
-                       fmt(dda.rays ? double(dda.extraSteps) / double(dda.rays) : 0.0) + "," +
-                       std::to_string(dda.maxAbsExtra) + "," + fmt(dda.maxStray) + "," +
-                       std::to_string(dda.strayOver1) + "," + fmt(dda.maxTail) + "," + std::to_string(dda.tailOver8) +
-                       "," + fmt(double(st.ops.groupsVisited) / nr) + "," +
-                       fmt(double(st.ops.hashLookups) / nr) + "," + fmt(double(st.ops.ddaSteps) / nr) + "," +
-                       fmt(double(st.traversalReads()) / nr) + "," + fmt(double(st.totalReads()) / nr) + "," +
-                       fmt(double(st.ops.triTests) / nr) + "," + fmt(double(kd.traversalReads()) / nr) + "," +
-                       fmt(double(kd.totalReads()) / nr) + "," + std::to_string(gb.value("groups", uint64_t(0))) +
-                       "," + fmt(gb.value("mean_triangles_per_group", 0.0)) + "," + std::to_string(tableBytes) + "," +
-                       std::to_string(grugBytes) + "," + std::to_string(pos) + "," + std::to_string(dir) + "," +
-                       std::to_string(acc) + "," + std::to_string(cmpN) + "," + std::to_string(cmpN * acc) + "," +
-                       std::to_string(addN) + "," + std::to_string(addN * acc) + "," + std::to_string(idx) + "," +
-                       std::to_string(datapath) + "," + fmt(buildS) + "," + fmt(runS) + "\n";
+                // One field per header column, in order (checked below).
+                auto u = [](uint64_t v) { return std::to_string(v); };
+                const std::vector<std::string> f = {
+                    o.label, u(tris), u(uint64_t(bits)), u(uint64_t(grid)), u(uint64_t(k)), u(uint64_t(margin)),
+                    fmt(double(margin) / double(ig.unitsPerCell())), u(rays.size()), u(inGrid),
+                    u(mismatches), u(mism[kRandom]), u(mism[kAdversarial]), u(mism[kPlane]), u(mism[kCorner]),
+                    u(mism[kGrazing]), u(anyMism), u(kdMismatch),
+                    u(dda.rays), u(dda.mismatchRays), u(dda.mismatchByClass[kRandom]),
+                    u(dda.mismatchByClass[kAdversarial]), u(dda.mismatchByClass[kPlane]),
+                    u(dda.mismatchByClass[kCorner]), u(dda.mismatchByClass[kGrazing]), u(dda.startMismatch),
+                    u(dda.startOutside), u(dda.intSteps), u(dda.floatSteps), std::to_string(dda.extraSteps),
+                    fmt(dda.rays ? double(dda.extraSteps) / double(dda.rays) : 0.0), u(dda.maxAbsExtra),
+                    fmt(dda.maxStray), u(dda.strayOver1), fmt(dda.maxTail), u(dda.tailOver8),
+                    fmt(double(st.ops.groupsVisited) / nr), fmt(double(st.ops.hashLookups) / nr),
+                    fmt(double(st.ops.ddaSteps) / nr), fmt(double(st.traversalReads()) / nr),
+                    fmt(double(st.totalReads()) / nr), fmt(double(st.ops.triTests) / nr),
+                    fmt(double(kd.traversalReads()) / nr), fmt(double(kd.totalReads()) / nr),
+                    u(gb.value("groups", uint64_t(0))), fmt(gb.value("mean_triangles_per_group", 0.0)), u(tableBytes),
+                    u(grugBytes), u(uint64_t(pos)), u(uint64_t(dir)), u(uint64_t(acc)), u(uint64_t(cmpN)),
+                    u(uint64_t(cmpN * acc)), u(uint64_t(addN)), u(uint64_t(addN * acc)), u(uint64_t(idx)),
+                    u(uint64_t(datapath)), fmt(buildS), fmt(runS)};
+                GRUG_CHECK(f.size() == kCsvColumns, "CSV row has " << f.size() << " fields for " << kCsvColumns
+                                                                   << " columns");
+                for (size_t i = 0; i < f.size(); ++i) csv += f[i] + (i + 1 < f.size() ? "," : "\n");
                 std::cerr << "width_study: " << o.label << " bits=" << bits << " grid=" << grid << " margin=" << margin
                           << ": mismatches " << mismatches << " (any-hit " << anyMism << "), dda "
                           << dda.mismatchRays << "/" << dda.rays << " (max stray " << fmt(dda.maxStray) << " units, tail "
