@@ -328,7 +328,7 @@ def report(rows, meta):
           "(`GrugTraversal::runDda`), and no grazing ray of this run loses its hit.")
     w("")
     w("Before that fix (measured at commit c6fbad2 with the same ray generator, margin 8) grazing rays lost hits "
-      "at every width up to 24 bits and on every grid, and none at 28 or 32, because a unit, and with it the "
+      "at most widths up to 24 bits, on every grid, and at none at 28 or 32, because a unit, and with it the "
       "tail in world units, shrinks as 2^-N for the slopes sampled (1e-7 .. 1e-1):")
     w("")
     w(md_table(["scene (rays per point)", "grid", "mismatched rays by N (margin 8; margin 1 within 2 of these)"],
@@ -485,6 +485,9 @@ def main():
     os.makedirs(a.out_dir, exist_ok=True)
     csv_path = os.path.join(a.out_dir, "width-study.csv")
     script_cmd = "scripts/width_study.py"
+    default_scenes_dir = os.path.join(REPO, "..", "shared", "scenes")
+    if os.path.abspath(a.scenes_dir) != os.path.abspath(default_scenes_dir):
+        script_cmd += " --scenes-dir %s" % shlex.quote(rel(os.path.abspath(a.scenes_dir)))
     for flag, val, dflt in [("--scenes", a.scenes, DEFAULT_SCENES), ("--bits", a.bits, DEFAULT_BITS),
                             ("--grids", a.grids, DEFAULT_GRIDS), ("--margins", a.margins, DEFAULT_MARGINS),
                             ("--proc-rays", a.proc_rays, 5000), ("--file-rays", a.file_rays, 1000),

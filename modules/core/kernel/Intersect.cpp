@@ -1,6 +1,7 @@
 #include "Intersect.h"
 
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace grug {
@@ -33,6 +34,16 @@ RayPre precompute(const Ray& r)
     return p;
 }
 
+namespace {
+// double -> float keeping the sign of values too small for a float: an edge
+// function of -1e-50 is a near miss, not an exact edge hit.
+inline float signedFloat(double x)
+{
+    const float f = float(x);
+    return (f == 0.0f && x != 0.0) ? std::copysign(std::numeric_limits<float>::denorm_min(), float(x > 0 ? 1 : -1)) : f;
+}
+} // namespace
+
 bool intersectTriangle(const RayPre& p, const glm::vec3& v0, const glm::vec3& v1,
                        const glm::vec3& v2, float tmin, float tmax, float& t, float& u, float& v)
 {
@@ -53,9 +64,9 @@ bool intersectTriangle(const RayPre& p, const glm::vec3& v0, const glm::vec3& v1
 
     if (eu == 0.0f || ev == 0.0f || ew == 0.0f) {
         // Exactly on an edge in float: decide in double so shared edges stay consistent.
-        eu = float(double(cx) * double(by) - double(cy) * double(bx));
-        ev = float(double(ax) * double(cy) - double(ay) * double(cx));
-        ew = float(double(bx) * double(ay) - double(by) * double(ax));
+        eu = signedFloat(double(cx) * double(by) - double(cy) * double(bx));
+        ev = signedFloat(double(ax) * double(cy) - double(ay) * double(cx));
+        ew = signedFloat(double(bx) * double(ay) - double(by) * double(ax));
         // A ray through a vertex of a zero-area triangle lands here with the third
         // edge function left as rounding noise: reject triangles whose exact cross
         // product (float inputs, double arithmetic) is zero.
