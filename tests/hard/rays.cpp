@@ -221,3 +221,37 @@ TEST(DegenerateRays, ParallelOneDenormalOutsideAFaceIsACleanMiss)
     }
     expectFreeMiss(allImages(s, standardGrids()), r, "case 14 one denormal outside x = 0");
 }
+
+// Case 7c (fuzzer finding F5): a direction whose minor components are normal floats
+// but whose ratio to the major one (8.9e-75) is below the smallest subnormal. The
+// triangle test's shear sees those components as zero, i.e. a ray at constant
+// y = 2.37e-38 that meets the triangle; the real ray reaches y = 0 at t = 1, 7.3e-40
+// below the scene box, where an exact box clip rejects it. Expected: every scheme
+// traces the canonical ray (canonicalRay: such components set to a signed zero) and
+// agrees with brute force bit for bit, and canonicalising changes no hit.
+TEST(DegenerateRays, MinorDirectionRatiosBelowTheSmallestSubnormal)
+{
+    Scene s = test::emptyScene("f5");
+    test::addTriangle(s, {0, 7.34683969e-40f, 0}, {0, 0.625f, 0.375f}, {0.875f, 0.5f, 14.375f});
+    const glm::vec3 o(-2.65894309e+36f, 2.36961728e-38f, 2.31425534e-38f);
+    std::vector<Ray> rays{makeRay(o, -o)};
+    // The same construction along every axis and with every sign.
+    for (int axis = 0; axis < 3; ++axis)
+        for (float sign : {1.0f, -1.0f}) {
+            glm::vec3 oo(2.36961728e-38f), dd(-2.36961728e-38f);
+            oo[axis] = -sign * 2.65894309e+36f;
+            dd[axis] = sign * 2.65894309e+36f;
+            rays.push_back(makeRay(oo + glm::vec3(0.1f, 0.3f, 0.2f) * glm::vec3(axis != 0, axis != 1, axis != 2), dd));
+        }
+    const Ray c = canonicalRay(rays[0]);
+    EXPECT_EQ(c.d.x, rays[0].d.x);
+    EXPECT_EQ(c.d.y, 0.0f);
+    EXPECT_TRUE(std::signbit(c.d.y)) << "the zero keeps the component's sign";
+    EXPECT_EQ(c.d.z, 0.0f);
+    for (const Ray& r : rays) {
+        const Hit a = bruteForce(s, r), b = bruteForce(s, canonicalRay(r));
+        EXPECT_TRUE(identicalHit(a, b)) << describeRay(r) << ": " << describeHit(a) << " vs " << describeHit(b);
+    }
+    ASSERT_TRUE(bruteForce(s, rays[0]).valid()) << "the reproducer hits in brute force";
+    expectAllMatch("7c sub-subnormal direction ratios", s, rays);
+}

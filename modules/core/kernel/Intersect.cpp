@@ -19,12 +19,28 @@ bool rayIsValid(const Ray& r)
     return r.tmin >= 0.0f && r.tmin <= r.tmax;
 }
 
+namespace {
+inline int majorAxis(const glm::vec3& d)
+{
+    const glm::vec3 ad = glm::abs(d);
+    return (ad.x >= ad.y && ad.x >= ad.z) ? 0 : (ad.y >= ad.z ? 1 : 2);
+}
+} // namespace
+
+Ray canonicalRay(const Ray& r)
+{
+    Ray c = r;
+    const int kz = majorAxis(r.d);
+    for (int a = 0; a < 3; ++a)
+        if (a != kz && r.d[a] != 0.0f && r.d[a] / r.d[kz] == 0.0f) c.d[a] = std::copysign(0.0f, r.d[a]);
+    return c;
+}
+
 RayPre precompute(const Ray& r)
 {
     RayPre p;
     p.o = r.o;
-    const glm::vec3 ad = glm::abs(r.d);
-    p.kz = (ad.x >= ad.y && ad.x >= ad.z) ? 0 : (ad.y >= ad.z ? 1 : 2);
+    p.kz = majorAxis(r.d);
     p.kx = (p.kz + 1) % 3;
     p.ky = (p.kx + 1) % 3;
     if (r.d[p.kz] < 0.0f) std::swap(p.kx, p.ky); // keep the winding

@@ -34,6 +34,14 @@ struct RayPre {
 // without touching memory.
 bool rayIsValid(const Ray& r);
 
+// The ray every scheme traces: a direction component whose ratio to the major one
+// underflows to zero in float (|d_minor / d_major| below the smallest subnormal) is set
+// to a zero of the same sign. The triangle test's shear already sees that component as
+// zero (sx or sy is 0), so box clips, split planes and the DDA must see the same ray,
+// or a scheme can reject by an exact box test what the triangle test hits (fuzzer
+// finding F5). Hits are unchanged: the test only uses the ratios and d_major.
+Ray canonicalRay(const Ray& r);
+
 RayPre precompute(const Ray& r);
 
 // Returns true and sets t, u, v (barycentrics of v1, v2) on a hit inside [tmin, tmax].

@@ -4,8 +4,9 @@
 
 namespace grug {
 
-void KdTraversal::start(const Ray& ray, Query q)
+void KdTraversal::start(const Ray& given, Query q)
 {
+    const Ray ray = canonicalRay(given); // the ray the triangle test sees
     m_best = Hit{};
     m_done = true;
     if (!rayIsValid(ray)) return;

@@ -19,8 +19,9 @@ const MemRequest& GrugTraversal::request() const
     return m_state == State::Walk ? m_walker.request() : m_req;
 }
 
-void GrugTraversal::start(const Ray& ray, Query q)
+void GrugTraversal::start(const Ray& given, Query q)
 {
+    const Ray ray = canonicalRay(given); // the ray the triangle test sees
     m_best = Hit{};
     m_state = State::Done;
     if (!rayIsValid(ray)) return;
