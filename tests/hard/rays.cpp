@@ -255,3 +255,23 @@ TEST(DegenerateRays, MinorDirectionRatiosBelowTheSmallestSubnormal)
     ASSERT_TRUE(bruteForce(s, rays[0]).valid()) << "the reproducer hits in brute force";
     expectAllMatch("7c sub-subnormal direction ratios", s, rays);
 }
+
+// Case 19' (fuzzer finding F7): a planar scene (y = 0) and a ray starting a subnormal
+// distance (4.6e-44) above it, moving away. The triangle test's t error is relative to
+// the coordinates (0.375 .. 15), so it reports a hit at t = 2.3e-42, i.e. at the origin;
+// a box clip widened only relative to t rejected the ray before any read. Expected:
+// box clips carry an absolute slack (kPlaneEps * tScale), so both schemes return the
+// hit brute force returns, bit for bit, and rays clearly off the plane still miss.
+TEST(DegenerateRays, SubnormalOffsetFromAFlatSceneMovingAway)
+{
+    Scene s = test::emptyScene("f7");
+    test::addTriangle(s, {0, 0, 0}, {0.375f, 0, 0}, {-4.375f, 0, 15.125f});
+    test::addTriangle(s, {0.375f, 0, 0}, {0.375f, 0, 2}, {-4.375f, 0, 15.125f});
+    std::vector<Ray> rays{makeRay({9.62965317e-35f, 4.62428493e-44f, 2.48965083e-35f}, {2, 2, 0})};
+    for (float y : {1.4e-45f, -1.4e-45f, 4.6e-44f, -4.6e-44f, 1e-38f, 0.01f, -0.01f})
+        for (const glm::vec3& d : {glm::vec3(2, 2, 0), glm::vec3(-1, -2, 1), glm::vec3(0.3f, 1, 0.2f)})
+            rays.push_back(makeRay({0.1f, y, 0.5f}, y > 0 ? d : -d));
+    ASSERT_TRUE(bruteForce(s, rays[0]).valid()) << "the reproducer hits in brute force";
+    EXPECT_FALSE(bruteForce(s, rays.back()).valid()) << "0.01 off the plane, moving away: a miss";
+    expectAllMatch("19' subnormal offset from a flat scene", s, rays);
+}

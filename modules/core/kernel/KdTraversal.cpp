@@ -12,7 +12,7 @@ void KdTraversal::start(const Ray& given, Query q)
     if (!rayIsValid(ray)) return;
     m_ray.init(ray, q, m_cfg.sceneBox);
     float t0 = ray.tmin, t1 = ray.tmax;
-    if (!clipToBox(ray.o, ray.d, m_ray.invD, m_cfg.sceneBox, t0, t1)) return;
+    if (!clipToBox(ray.o, ray.d, m_ray.invD, m_cfg.sceneBox, m_ray.boxSlack, t0, t1)) return;
     m_done = false;
     m_walker.begin(m_cfg.refs, 0, t0, t1);
 }

@@ -12,6 +12,7 @@ void RayCtx::init(const Ray& r, Query q, const Aabb& sceneBox)
     pre = precompute(r);
     invD = glm::vec3(1.0f) / r.d;
     tScale = rayTScale(r.o, r.d, sceneBox);
+    boxSlack = kPlaneEps * tScale;
 }
 
 void KdWalker::begin(const KdTreeRefs& refs, uint32_t root, float tn, float tf)

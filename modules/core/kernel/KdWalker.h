@@ -32,6 +32,7 @@ struct RayCtx {
     RayPre pre;
     glm::vec3 invD{0.0f};
     float tScale = 0.0f;
+    float boxSlack = 0.0f; // absolute slack of box clips: kPlaneEps * tScale
     Query query = Query::Closest;
 
     void init(const Ray& r, Query q, const Aabb& sceneBox);

@@ -35,10 +35,15 @@ inline float planeT(float p, float o, float d, float invD)
 inline float widenDown(float t) { return t >= 0.0f ? t * (1.0f - kPlaneEps) : t * (1.0f + kPlaneEps); }
 inline float widenUp(float t) { return t >= 0.0f ? t * (1.0f + kPlaneEps) : t * (1.0f - kPlaneEps); }
 
-// Clips the ray to a closed box, widened by kPlaneEps. Returns false on a miss.
-// Axes with a zero direction component constrain only by the origin's position.
+// Clips the ray to a closed box, widened by kPlaneEps relative and by `slack`
+// absolute (kPlaneEps * the ray's tScale, see rayTScale). The absolute part matters
+// for a distance near 0: the triangle test's t error is relative to the coordinates'
+// magnitude, not to t, so a ray starting a sub-ulp distance outside a flat box and
+// moving away can still hit a triangle in it at t ~ 1e-42 (fuzzer finding F7).
+// Returns false on a miss. Axes with a zero direction component constrain only by the
+// origin's position.
 inline bool clipToBox(const glm::vec3& o, const glm::vec3& d, const glm::vec3& invD, const Aabb& b,
-                      float& t0, float& t1)
+                      float slack, float& t0, float& t1)
 {
     for (int a = 0; a < 3; ++a) {
         if (d[a] == 0.0f) {
@@ -48,8 +53,8 @@ inline bool clipToBox(const glm::vec3& o, const glm::vec3& d, const glm::vec3& i
         float tn = planeT(b.lo[a], o[a], d[a], invD[a]);
         float tf = planeT(b.hi[a], o[a], d[a], invD[a]);
         if (tn > tf) std::swap(tn, tf);
-        t0 = std::max(t0, widenDown(tn));
-        t1 = std::min(t1, widenUp(tf));
+        t0 = std::max(t0, widenDown(tn) - slack);
+        t1 = std::min(t1, widenUp(tf) + slack);
     }
     return t0 <= t1;
 }

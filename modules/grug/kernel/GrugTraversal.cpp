@@ -27,7 +27,7 @@ void GrugTraversal::start(const Ray& given, Query q)
     if (!rayIsValid(ray)) return;
     m_ray.init(ray, q, m_cfg.sceneBox);
     float t0 = ray.tmin, t1 = ray.tmax;
-    if (!clipToBox(ray.o, ray.d, m_ray.invD, m_gridBox, t0, t1)) return; // a miss costs no lookup
+    if (!clipToBox(ray.o, ray.d, m_ray.invD, m_gridBox, m_ray.boxSlack, t0, t1)) return; // a miss costs no lookup
     m_tGridExit = t1;
 
     // Hash init: the start point, in double so that it lies on the ray. Outside the
@@ -86,7 +86,7 @@ void GrugTraversal::supply(const uint8_t* data)
         if (root != kNoSubtree) {
             const Aabb box = roundOut(m_cfg.grid.cellBox(lo, hi, int64_t(m_cfg.marginUnits)));
             float tn = r.tmin, tf = r.tmax;
-            if (clipToBox(r.o, r.d, m_ray.invD, box, tn, tf)) {
+            if (clipToBox(r.o, r.d, m_ray.invD, box, m_ray.boxSlack, tn, tf)) {
                 m_walker.begin(m_cfg.refs, root, tn, tf);
                 m_state = State::Walk;
                 return;
