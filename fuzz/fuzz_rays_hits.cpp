@@ -24,14 +24,14 @@
 //              to infinity in the box and plane distances);
 //   tail       a GrUG mismatch whose brute-force hit lies within 2 grid units of the
 //              grid's boundary (the quantised ray left the grid before the real ray).
-// Open at 1b3c6be:
+// Fixed in this session's commits (F5: canonical ray; F6: signed sub-float edge
+// functions; F7: absolute slack in box clips), kept for older trees:
+//   tiny       a mismatch when the ray origin or any vertex has a subnormal coordinate.
+// Outside the contract (fuzz/README.md, "Far origins"):
 //   far        a mismatch on a ray whose origin is more than 2^20 times the scene's
-//              coordinate scale away, or whose direction has a component below 2^-126 of
-//              its largest (the triangle test's shear d_minor / d_major underflows, so
-//              it tests a slightly different ray);
-//   tiny       a mismatch when the ray origin or any vertex has a subnormal coordinate
-//              (the triangle test's edge functions underflow to zero and a near miss
-//              becomes an edge hit).
+//              coordinate scale away: the triangle test's own error (an ulp of |o|)
+//              is then larger than the grid's margin, and brute force reports hits
+//              the real ray misses.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -135,11 +135,7 @@ bool farOrigin(const grug::Scene& s, const grug::Ray& r)
         scale = std::max(scale, std::max(std::abs(b.lo[a]), std::abs(b.hi[a])));
         o = std::max(o, std::abs(r.o[a]));
     }
-    if (double(o) > std::ldexp(double(scale), 20)) return true;
-    const float dmax = std::max(std::abs(r.d.x), std::max(std::abs(r.d.y), std::abs(r.d.z)));
-    for (int a = 0; a < 3; ++a)
-        if (r.d[a] != 0.0f && double(std::abs(r.d[a])) < std::ldexp(double(dmax), -126)) return true;
-    return false;
+    return double(o) > std::ldexp(double(scale), 20);
 }
 
 bool tinyCoordinates(const grug::Scene& s, const grug::Ray& r)

@@ -9,5 +9,6 @@ target_link_libraries(grug_core_kernel PUBLIC grug::workloads PRIVATE grug_warni
 # The core's timing as data (also the GrUG unit's hash, DDA and done-buffer timing).
 add_library(grug_core_engine STATIC engine/CoreEngine.cpp)
 add_library(grug::core_engine ALIAS grug_core_engine)
-target_include_directories(grug_core_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+target_include_directories(grug_core_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine
+                                                 ${CMAKE_CURRENT_SOURCE_DIR}/../common) # Calendar.h (no SystemC)
 target_link_libraries(grug_core_engine PUBLIC grug::core_kernel PRIVATE grug_warnings)

@@ -33,6 +33,7 @@ Core::~Core() = default;
 void Core::issueMethod()
 {
     const uint64_t now = nowPs();
+    m_engine.prune(now);
     CoreEngine::Issue is;
     while (m_engine.peek(is) && is.timePs <= now) {
         tlm::tlm_generic_payload* p = m_pool.get(is.req.addr, is.req.bytes);
@@ -85,6 +86,7 @@ void Core::ltThread()
         }
         // The core's local time is the issue time; it may run ahead of the kernel by a quantum.
         const uint64_t now = nowPs();
+        m_engine.prune(now);
         const uint64_t issue = std::max(is.timePs, now);
         tlm::tlm_generic_payload* p = m_pool.get(is.req.addr, is.req.bytes);
         TxnInfo& t = info(*p);

@@ -82,6 +82,7 @@ void Dram::bTransport(tlm::tlm_generic_payload& p, sc_time& d)
 {
     const uint64_t arrive = nowPs() + uint64_t(d.value());
     info(p).arrivePs = arrive;
+    m_reservation.prune(nowPs()); // no core's local time is behind the kernel's
     const uint64_t finish = m_reservation.reserve(p.get_address(), p.get_data_length(), arrive);
     serve(p);
     account(p, finish);

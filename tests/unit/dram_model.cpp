@@ -3,6 +3,7 @@
 // serialisation and overlap, peak bandwidth, scheduler order, page policy, the
 // fixed and loosely-timed models, determinism, the address map and the config.
 #include <algorithm>
+#include <map>
 #include <random>
 #include <tuple>
 #include <vector>
@@ -427,30 +428,94 @@ TEST(DramReservation, WithoutContentionLoadIsIgnored)
         EXPECT_EQ(free.reserve((i % 3) * 4096 * 64, 32, 0), clocks(c, idleClocks(c))); // same banks, other rows
 }
 
-TEST(DramReservation, LatencyNeverFallsAsLoadRises)
+// More load, more latency on average (a single request may gain: a row another
+// request opened can turn its miss into a hit, as under FR-FCFS).
+TEST(DramReservation, MeanLatencyNeverFallsAsLoadRises)
 {
     DramConfig c = DramConfig::preset("gddr3");
     c.refresh = false;
     std::mt19937_64 rng(11);
     std::vector<uint64_t> addrs;
     for (int i = 0; i < 300; ++i) addrs.push_back(rng() % (1u << 22));
-    std::vector<uint64_t> prev;
     double prevMean = -1;
     for (uint64_t gap : {64, 32, 16, 8, 4, 2, 1, 0}) { // clocks between requests
         DramReservation lt(c, true);
-        std::vector<uint64_t> lat;
         double sum = 0;
         for (size_t i = 0; i < addrs.size(); ++i) {
             const uint64_t now = clocks(c, i * gap);
-            lat.push_back(lt.reserve(addrs[i], 32, now) - now);
-            sum += double(lat.back());
+            const uint64_t lat = lt.reserve(addrs[i], 32, now) - now;
+            EXPECT_GE(lat, clocks(c, idleClocks(c)) - clocks(c, c.tRcd)) << "never faster than a row hit";
+            sum += double(lat);
         }
-        for (size_t i = 0; i < prev.size(); ++i) EXPECT_GE(lat[i], prev[i]) << "gap " << gap << " request " << i;
-        EXPECT_GE(sum / double(lat.size()), prevMean);
-        prev = lat;
-        prevMean = sum / double(lat.size());
+        EXPECT_GE(sum / double(addrs.size()), prevMean) << "gap " << gap;
+        prevMean = sum / double(addrs.size());
     }
     EXPECT_GT(prevMean, double(clocks(c, idleClocks(c))) * 2);
+}
+
+// Loosely-timed cores book out of time order. A request booked after a later one
+// must not queue behind it: on another bank it sees an idle channel, and on the same
+// bank it takes the gap before the later booking when that gap is long enough.
+TEST(DramReservation, EarlierRequestsBookedLaterFillTheGaps)
+{
+    const DramConfig c = oneChannel();
+    DramModel m(c); // for the decoder
+    const uint64_t idle = clocks(c, idleClocks(c));
+    const uint64_t late = clocks(c, 1000);
+    DramReservation lt(c, true);
+    EXPECT_EQ(lt.reserve(at(m, 0, 1), 32, late), late + idle);
+    EXPECT_EQ(lt.reserve(at(m, 1, 1), 32, 0), idle) << "other bank, earlier: no head-of-line blocking";
+    EXPECT_EQ(lt.reserve(at(m, 0, 2), 32, clocks(c, 10)), clocks(c, 10) + idle) << "same bank, long gap before";
+    // Too close before the later booking to fit ACT..PRE..tRP: it goes after it
+    // (a miss behind row 1), and the later booking keeps its time.
+    const uint64_t close = late - clocks(c, 2);
+    EXPECT_GT(lt.reserve(at(m, 0, 3), 32, close), late + idle);
+    EXPECT_EQ(lt.stats().reads, 4u);
+}
+
+// FR-FCFS serves a row hit before an older miss to another row: a burst that arrives
+// while its row is open is a hit even when a later request to another row of the
+// bank was booked first.
+TEST(DramReservation, RowHitWhileTheRowIsOpenEvenIfBookedLate)
+{
+    const DramConfig c = oneChannel();
+    DramModel m(c);
+    DramReservation lt(c, true);
+    const uint64_t t0 = 0, tMiss = clocks(c, 3), tHit = clocks(c, 2);
+    lt.reserve(at(m, 0, 1, 0), 32, t0);
+    lt.reserve(at(m, 0, 2, 0), 32, tMiss);
+    const uint64_t hit = lt.reserve(at(m, 0, 1, 1), 32, tHit);
+    EXPECT_EQ(lt.stats().rowHits, 1u);
+    EXPECT_LE(hit, clocks(c, idleClocks(c) + c.tBurst)) << "right behind the first read";
+}
+
+// Random bookings in random order (cores a quantum apart): every completion is at
+// least an unloaded row hit after its arrival, and no two bursts of a channel share
+// the data bus.
+TEST(DramReservation, OutOfOrderBookingsNeverOverlapOnTheDataBus)
+{
+    DramConfig c = DramConfig::preset("gddr6");
+    c.channels = 2;
+    DramModel m(c);
+    std::mt19937_64 rng(17);
+    for (int round = 0; round < 4; ++round) {
+        DramReservation lt(c, true);
+        std::map<uint32_t, std::vector<uint64_t>> finishes;
+        for (int i = 0; i < 2000; ++i) {
+            const uint64_t now = clocks(c, uint64_t(i) * 2 + rng() % 400); // up to 400 clocks out of order
+            const uint64_t addr = at(m, uint32_t(rng() % c.banks), rng() % 4, uint32_t(rng() % 8), uint32_t(rng() % 2));
+            const uint64_t f = lt.reserve(addr, 32, now);
+            EXPECT_GE(f, now + clocks(c, c.tCl + c.tBurst));
+            finishes[m.decoder().decode(addr).channel].push_back(f);
+            if (i % 100 == 99) lt.prune(clocks(c, uint64_t(i) * 2)); // the kernel's time moves on
+        }
+        for (auto& [ch, f] : finishes) {
+            std::sort(f.begin(), f.end());
+            for (size_t i = 1; i < f.size(); ++i) ASSERT_GE(f[i] - f[i - 1], clocks(c, c.tBurst)) << "channel " << ch;
+        }
+        EXPECT_GT(lt.stats().rowHits, 0u);
+        EXPECT_GT(lt.stats().refreshes, 0u) << "gddr6 refreshes";
+    }
 }
 
 TEST(DramModel, SameStreamSameCompletions)

@@ -18,11 +18,16 @@ CoreEngine::CoreEngine(const CoreTiming& t, const KernelFactory& make, RaySource
 uint64_t CoreEngine::alu(uint64_t readyPs, uint64_t cycles)
 {
     if (cycles == 0) return readyPs;
-    const uint64_t start = std::max(readyPs, m_aluFreePs);
     const uint64_t busy = cycles * m_t.corePeriodPs;
-    m_aluFreePs = start + busy;
+    const uint64_t start = m_aluCal.reserve(readyPs, busy);
     m_stats.aluBusyPs += busy;
-    return m_aluFreePs;
+    return start + busy;
+}
+
+void CoreEngine::prune(uint64_t nowPs)
+{
+    m_aluCal.prune(nowPs);
+    m_ddaCal.prune(nowPs);
 }
 
 void CoreEngine::begin()
@@ -142,9 +147,9 @@ void CoreEngine::respond(uint32_t slot, uint64_t timePs, const uint8_t* data)
     if (m_t.grug && d.groupsVisited > 0) {
         // The record arrived: the DDA starts on the unit's DDA, the walk on the core.
         const uint64_t steps = (d.ddaSteps + m_t.ddaStepsPerCycle - 1) / m_t.ddaStepsPerCycle;
-        s.ddaStartPs = std::max(timePs, m_ddaFreePs);
-        s.ddaEndPs = s.ddaStartPs + (m_t.ddaInitCycles + steps) * period;
-        m_ddaFreePs = s.ddaEndPs;
+        const uint64_t busy = (m_t.ddaInitCycles + steps) * period;
+        s.ddaStartPs = m_ddaCal.reserve(timePs, busy);
+        s.ddaEndPs = s.ddaStartPs + busy;
         m_stats.ddaBusyPs += s.ddaEndPs - s.ddaStartPs;
         if (m_sink) m_sink->dda(m_coreId, s.ray, s.ddaStartPs, s.ddaEndPs);
         s.walkStartPs = timePs;

@@ -28,6 +28,7 @@
 #include <array>
 #include <vector>
 
+#include "Calendar.h"
 #include "Kernel.h"
 #include "rays/RayJobs.h"
 
@@ -141,6 +142,8 @@ public:
     // A response for `slot` arrived at timePs with the requested bytes.
     void respond(uint32_t slot, uint64_t timePs, const uint8_t* data);
     bool finished() const { return m_active == 0; }
+    // Nothing will start before nowPs any more: forget older ALU and DDA bookings.
+    void prune(uint64_t nowPs);
     // New jobs arrived: idle slots take them, from timePs on.
     void wake(uint64_t timePs);
     void setSink(EngineSink* sink, uint32_t coreId)
@@ -174,7 +177,10 @@ private:
     KernelFactory m_make;
     RaySource& m_rays;
     std::vector<Slot> m_slots;
-    uint64_t m_aluFreePs = 0, m_ddaFreePs = 0;
+    // The ALU and the DDA serve one thing at a time. Calendars, not "busy until": in
+    // LT, responses (and so the compute they start) reach the engine in issue order,
+    // not in time order; booked in time order (AT) a calendar is exactly busy-until.
+    Calendar m_aluCal, m_ddaCal;
     uint32_t m_active = 0;
     EngineStats m_stats;
     EngineSink* m_sink = nullptr;

@@ -1,4 +1,4 @@
-// Booking DRAM resources in call order; see DramReservation.h.
+// Loosely-timed DRAM reservations; see DramReservation.h.
 #include "DramReservation.h"
 
 #include <algorithm>
@@ -9,14 +9,17 @@
 namespace grug {
 
 DramReservation::DramReservation(const DramConfig& cfg, bool contention)
-    : m_cfg(cfg.validated()), m_t(cfg.timing()), m_contention(contention), m_decoder(cfg), m_fresh(cfg, false)
+    : m_cfg(cfg.validated()), m_t(cfg.timing()), m_contention(contention), m_decoder(cfg), m_calendar(cfg),
+      m_fresh(cfg, false)
 {
     const uint32_t n = m_cfg.model == DramModelKind::Fixed ? 1 : m_cfg.channels;
-    for (uint32_t c = 0; c < n; ++c) {
-        m_channels.push_back({TimingChecker(m_cfg, false), m_cfg.refresh ? m_t.tRefi : kNeverPs});
-    }
     m_stats.resize(n);
     if (!m_contention) m_idle.assign(n, m_fresh);
+}
+
+void DramReservation::prune(uint64_t t)
+{
+    if (m_contention && m_cfg.model == DramModelKind::Banked) m_calendar.prune(t);
 }
 
 DramStats DramReservation::stats() const
@@ -42,25 +45,8 @@ uint64_t DramReservation::reserveFixed(uint32_t bytes, uint64_t nowPs)
     return finish;
 }
 
-// Refreshes due by t, as the banked channel runs them: PREA once the open banks
-// allow, REF tRP later, then tRFC without ACT. Only bookings made so far count.
-void DramReservation::catchUpRefresh(uint32_t channel, uint64_t t)
-{
-    ChannelState& ch = m_channels[channel];
-    while (ch.nextRefreshPs <= t) {
-        uint64_t at = ch.nextRefreshPs;
-        if (ch.checker.anyOpen()) {
-            at = ch.checker.earliest(DramCommand::PreAll, 0, at);
-            ch.checker.insert(DramCommand::PreAll, 0, at);
-        }
-        at = ch.checker.earliest(DramCommand::Ref, 0, at);
-        ch.checker.insert(DramCommand::Ref, 0, at);
-        ++m_stats[channel].refreshes;
-        ch.nextRefreshPs += m_t.tRefi;
-    }
-}
-
-uint64_t DramReservation::reserveBurst(TimingChecker& ck, DramStats& st, const DramAddress& a, bool autoPre, uint64_t t)
+// Contention off: the request's own idle copy of the channel, in call order.
+uint64_t DramReservation::reserveIdleBurst(TimingChecker& ck, DramStats& st, const DramAddress& a, bool autoPre, uint64_t t)
 {
     const BankState& bank = ck.bank(a.bank);
     if (bank.hits(a.row)) {
@@ -90,7 +76,8 @@ uint64_t DramReservation::reserve(uint64_t addr, uint32_t bytes, uint64_t nowPs)
     GRUG_CHECK(bytes > 0, "empty DRAM reservation at " << addr);
     if (m_cfg.model == DramModelKind::Fixed) return reserveFixed(bytes, nowPs);
 
-    const uint64_t t = m_channels[0].checker.alignUp(nowPs);
+    const uint64_t t = m_fresh.alignUp(nowPs);
+    const uint64_t request = m_requests++;
     const uint64_t base = m_decoder.burstBase(addr);
     const uint64_t n = m_decoder.burstCount(addr, bytes);
     std::vector<DramAddress> bursts;
@@ -102,16 +89,16 @@ uint64_t DramReservation::reserve(uint64_t addr, uint32_t bytes, uint64_t nowPs)
         const DramAddress& a = bursts[i];
         if (!touched[a.channel]) {
             // Without contention each request books a private, idle copy of its channels.
-            if (m_contention) catchUpRefresh(a.channel, t);
-            else m_idle[a.channel] = m_fresh;
+            if (!m_contention) m_idle[a.channel] = m_fresh;
             touched[a.channel] = true;
         }
         // Closed page: one access per row of the request, as in DramChannel.
         bool autoPre = m_cfg.pagePolicy == DramPagePolicy::Closed;
         for (size_t j = i + 1; j < bursts.size() && autoPre; ++j)
             if (bursts[j].channel == a.channel && bursts[j].bank == a.bank && bursts[j].row == a.row) autoPre = false;
-        TimingChecker& ck = m_contention ? m_channels[a.channel].checker : m_idle[a.channel];
-        finish = std::max(finish, reserveBurst(ck, m_stats[a.channel], a, autoPre, t));
+        const uint64_t done = m_contention ? m_calendar.book(a, request, autoPre, t, m_stats[a.channel])
+                                           : reserveIdleBurst(m_idle[a.channel], m_stats[a.channel], a, autoPre, t);
+        finish = std::max(finish, done);
     }
     for (uint32_t c = 0; c < m_cfg.channels; ++c) {
         if (!touched[c]) continue;

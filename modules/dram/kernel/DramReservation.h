@@ -1,17 +1,17 @@
 // The loosely-timed DRAM: no queues and no events. reserve() answers at once
-// when a request would finish, by booking the resources it needs in call order:
-// per bank the open row and its ACT/RD/PRE windows, per channel the data bus
-// ("busy until" times in a TimingChecker without a command bus). Later calls
-// queue behind earlier bookings but never reorder, so contention is
-// approximate; an unloaded request costs exactly what the banked model charges.
-// With contention off every request sees an idle, precharged DRAM, whatever
-// the load. The fixed model books its one pipe the same way. No SystemC.
+// when a request would finish. With contention, the banked model books on
+// calendars in any call order (DramCalendar: row epochs per bank, data-bus slots
+// per channel, row hits served in an open row as FR-FCFS would); an unloaded
+// request costs exactly what the banked model charges. With contention off every
+// request sees an idle, precharged DRAM, whatever the load. The fixed model books
+// its one pipe on a busy-until time. No SystemC.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "AddressDecoder.h"
+#include "DramCalendar.h"
 #include "DramConfig.h"
 #include "DramStats.h"
 #include "TimingChecker.h"
@@ -25,26 +25,26 @@ public:
     // Completion time of a read of `bytes` at addr issued at nowPs.
     uint64_t reserve(uint64_t addr, uint32_t bytes, uint64_t nowPs);
 
+    // Nothing will be reserved before t any more (the kernel's time): bookings that
+    // cannot matter are forgotten.
+    void prune(uint64_t t);
+
     // Per channel; queueing and occupancy figures stay zero (there is no queue).
     const DramStats& stats(uint32_t channel) const { return m_stats.at(channel); }
     DramStats stats() const;
     bool contention() const { return m_contention; }
 
 private:
-    struct ChannelState {
-        TimingChecker checker;
-        uint64_t nextRefreshPs = kNeverPs;
-    };
     uint64_t reserveFixed(uint32_t bytes, uint64_t nowPs);
-    void catchUpRefresh(uint32_t channel, uint64_t t);
-    // Books one burst; returns when its data has been transferred.
-    uint64_t reserveBurst(TimingChecker& ck, DramStats& st, const DramAddress& a, bool autoPre, uint64_t t);
+    // Books one burst on an idle channel copy; returns when its data has been transferred.
+    uint64_t reserveIdleBurst(TimingChecker& ck, DramStats& st, const DramAddress& a, bool autoPre, uint64_t t);
 
     DramConfig m_cfg;
     DramTimingPs m_t;
     bool m_contention;
     AddressDecoder m_decoder;
-    std::vector<ChannelState> m_channels;
+    DramCalendar m_calendar; // contention on
+    uint64_t m_requests = 0;
     std::vector<DramStats> m_stats;
     TimingChecker m_fresh;             // an idle, precharged channel
     std::vector<TimingChecker> m_idle; // contention off: scratch channels, reset per request

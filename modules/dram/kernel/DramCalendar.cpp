@@ -1,0 +1,173 @@
+// Calendar bookings of the loosely-timed banked DRAM; see DramCalendar.h.
+#include "DramCalendar.h"
+
+#include <algorithm>
+
+#include "geometry/Error.h"
+
+namespace grug {
+
+DramCalendar::DramCalendar(const DramConfig& cfg)
+    : m_cfg(cfg.validated()), m_t(cfg.timing()), m_openPage(cfg.pagePolicy == DramPagePolicy::Open)
+{
+    m_channels.resize(m_cfg.channels);
+    for (Channel& ch : m_channels) {
+        ch.banks.resize(m_cfg.banks);
+        ch.nextRefresh = m_cfg.refresh ? m_t.tRefi : kNeverPs;
+    }
+}
+
+size_t DramCalendar::epochs() const
+{
+    size_t n = 0;
+    for (const Channel& ch : m_channels)
+        for (const auto& b : ch.banks) n += b.size();
+    return n;
+}
+
+void DramCalendar::prune(uint64_t t)
+{
+    // An epoch can go once its successor has activated by t: every gap before that
+    // successor lies in the past. Each bank keeps at least its last epoch (its row
+    // state for whatever comes next).
+    for (Channel& ch : m_channels) {
+        for (auto& b : ch.banks) {
+            size_t drop = 0;
+            while (drop + 1 < b.size() && b[drop + 1].act <= t) ++drop;
+            if (drop) b.erase(b.begin(), b.begin() + long(drop));
+        }
+        ch.bus.prune(t);
+    }
+}
+
+// Refreshes due up to `upTo`, appended after everything booked in the channel: the
+// REF waits until every bank may precharge (open rows close tRP before it), then
+// blocks the banks for tRFC.
+void DramCalendar::ensureRefresh(Channel& ch, uint64_t upTo, DramStats& st)
+{
+    while (ch.nextRefresh <= upTo) {
+        const uint64_t nominal = ch.nextRefresh;
+        uint64_t ref = nominal;
+        for (const auto& b : ch.banks) {
+            if (b.empty()) continue;
+            const Epoch& e = b.back();
+            ref = std::max(ref, (e.pre == kOpen ? e.minPre : e.pre) + m_t.tRp);
+        }
+        for (auto& b : ch.banks) {
+            if (!b.empty() && b.back().pre == kOpen) {
+                Epoch& e = b.back();
+                e.pre = std::max(e.minPre, nominal >= m_t.tRp ? nominal - m_t.tRp : 0);
+                e.pre = std::min(e.pre, ref - m_t.tRp);
+                e.pre = std::max(e.pre, e.minPre);
+            }
+            Epoch r;
+            r.refresh = true;
+            r.arrival = nominal;
+            r.act = ref;
+            r.minPre = r.pre = ref + m_t.tRfc - m_t.tRp; // the next ACT no earlier than ref + tRFC
+            b.push_back(r);
+        }
+        ++st.refreshes;
+        ch.nextRefresh += m_t.tRefi;
+    }
+}
+
+uint64_t DramCalendar::book(const DramAddress& a, uint64_t request, bool autoPre, uint64_t t, DramStats& st)
+{
+    GRUG_CHECK(t % m_t.tCk == 0, "DRAM booking off the clock grid at " << t);
+    Channel& ch = m_channels.at(a.channel);
+    std::vector<Epoch>& ep = ch.banks.at(a.bank);
+    {
+        uint64_t last = t;
+        if (!ep.empty()) last = std::max(last, ep.back().pre == kOpen ? ep.back().minPre : ep.back().pre);
+        ensureRefresh(ch, last + m_t.tRefi, st);
+    }
+    const size_t n = ep.size();
+
+    struct Option {
+        bool valid = false, hit = false, miss = false, conflict = false;
+        long k = -1; // hit: the epoch; new epoch: inserted after epoch k (-1: before all)
+        uint64_t preK = 0, act = 0, rd = 0, minPre = 0;
+    } best;
+    auto consider = [&](const Option& o) {
+        if (!o.valid) return;
+        if (!best.valid || o.rd < best.rd || (o.rd == best.rd && o.hit && !best.hit)) best = o;
+    };
+
+    // (a) Row hits.
+    for (size_t k = 0; k < n; ++k) {
+        const Epoch& e = ep[k];
+        if (e.refresh || e.row != a.row) continue;
+        if (!m_openPage && e.owner != request) continue;
+        if (e.pre != kOpen && t > e.pre) continue; // closed before the burst arrived
+        Option o;
+        o.hit = true;
+        o.k = long(k);
+        o.rd = ch.bus.earliest(std::max(t, e.act + m_t.tRcd), m_t.tBurst);
+        o.minPre = std::max(e.minPre, o.rd + m_t.tBurst);
+        const uint64_t pre = e.pre == kOpen ? o.minPre : std::max(e.pre, o.minPre);
+        o.valid = k + 1 == n || pre + m_t.tRp <= ep[k + 1].act;
+        consider(o);
+    }
+    // (b) A new epoch after epoch k (k = -1: before the first, on a bank never used before it).
+    for (long k = -1; k < long(n); ++k) {
+        Option o;
+        o.k = k;
+        if (k < 0) {
+            o.act = t;
+        } else {
+            const Epoch& e = ep[size_t(k)];
+            if (e.refresh) {
+                o.preK = e.pre;
+            } else if (e.pre == kOpen) {
+                o.preK = std::max(e.minPre, t);
+                o.miss = true;
+            } else {
+                // The row closes when this burst needs the bank, if that is earlier.
+                o.preK = std::max(e.minPre, std::min(e.pre, t));
+                o.miss = e.pre > t;
+            }
+            o.act = std::max(t, o.preK + m_t.tRp);
+        }
+        o.conflict = o.act > t + (o.miss ? m_t.tRp : 0);
+        o.rd = ch.bus.earliest(o.act + m_t.tRcd, m_t.tBurst);
+        o.minPre = std::max(o.act + m_t.tRas, o.rd + m_t.tBurst);
+        o.valid = size_t(k + 1) == n || o.minPre + m_t.tRp <= ep[size_t(k + 1)].act;
+        consider(o);
+    }
+    GRUG_CHECK(best.valid, "no DRAM booking found (appending after the last epoch always fits)");
+
+    ch.bus.book(best.rd, m_t.tBurst);
+    ++st.bursts;
+    st.bytes += m_cfg.burstBytes;
+    st.dataBusBusyPs += m_t.tBurst;
+    if (best.hit) {
+        ++st.rowHits;
+        Epoch& e = ep[size_t(best.k)];
+        e.minPre = best.minPre;
+        if (e.pre != kOpen) e.pre = std::max(e.pre, e.minPre);
+        else if (autoPre) e.pre = e.minPre;
+    } else {
+        if (best.miss) ++st.rowMisses;
+        else ++st.rowEmpties;
+        if (best.conflict) ++st.bankConflicts;
+        if (best.k >= 0 && !ep[size_t(best.k)].refresh) ep[size_t(best.k)].pre = best.preK;
+        Epoch e;
+        e.row = a.row;
+        e.arrival = t;
+        e.act = best.act;
+        e.minPre = best.minPre;
+        e.owner = request;
+        const size_t at = size_t(best.k + 1);
+        if (autoPre) {
+            e.pre = e.minPre;
+        } else if (at < n) {
+            // Open page: the row stays open until the next epoch's request needs the bank.
+            e.pre = std::clamp(ep[at].arrival, e.minPre, ep[at].act - m_t.tRp);
+        }
+        ep.insert(ep.begin() + long(at), e);
+    }
+    return best.rd + m_t.tCl + m_t.tBurst;
+}
+
+} // namespace grug

@@ -1,0 +1,68 @@
+// The loosely-timed banked DRAM with contention: bookings on calendars, in any call
+// order. Loosely-timed cores run up to a quantum apart, so a request with an earlier
+// time is often booked after a later one. A "busy until" per bank and per data bus
+// (the first reservation model) queued it behind every later booking: the whole
+// channel behaved as a strict in-order controller, and the error grew with the
+// quantum. Here each bank keeps a timeline of row epochs and each channel a calendar
+// of data-bus slots, and a burst takes the best of
+//   (a) a row hit in an epoch of its row that is open when it arrives (or opens after
+//       it arrives: it would be queued then, and FR-FCFS serves row hits first), as
+//       long as the epoch's precharge still fits before the next epoch;
+//   (b) a new epoch (PRE of the row before if it is open, ACT, RD) in a gap of the
+//       bank's timeline that is long enough, or after its last epoch;
+// with its RD on the earliest free data-bus slot. Already-booked bursts never move.
+// Same rules as BankState: ACT->RD tRCD, ACT->PRE tRAS, RD->PRE tBurst, PRE->ACT tRP;
+// RD->data tCL, data tBurst per burst. All-bank refresh is an epoch in every bank
+// every tREFI (after the banks close, tRFC long). No command bus. No SystemC.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "Calendar.h"
+#include "DramConfig.h"
+#include "DramStats.h"
+#include "DramTypes.h"
+
+namespace grug {
+
+class DramCalendar {
+public:
+    DramCalendar(const DramConfig& cfg);
+
+    // Books one burst arriving at t (on the clock grid) of request `request`. Closed
+    // page: bursts of one request to one row share an epoch, and the last of them
+    // (autoPre) closes it. Returns when its data has been transferred.
+    uint64_t book(const DramAddress& a, uint64_t request, bool autoPre, uint64_t t, DramStats& st);
+
+    // Nothing will be booked before t any more: forget what cannot matter.
+    void prune(uint64_t t);
+
+    // Epochs currently kept, over all banks (bounded by about a quantum's bookings).
+    size_t epochs() const;
+
+private:
+    static constexpr uint64_t kOpen = ~uint64_t(0);
+    struct Epoch {
+        uint64_t row = 0;
+        uint64_t arrival = 0; // of the request that opened it
+        uint64_t act = 0;
+        uint64_t minPre = 0;  // max(act + tRAS, last RD + tBurst)
+        uint64_t pre = kOpen; // booked PRE, or kOpen for a bank's last epoch left open
+        uint64_t owner = 0;   // request that opened it (closed page: hits only from it)
+        bool refresh = false;
+    };
+    struct Channel {
+        std::vector<std::vector<Epoch>> banks; // per bank, sorted by act
+        Calendar bus;                          // data-bus slots, [rd, rd + tBurst)
+        uint64_t nextRefresh = 0;
+    };
+    void ensureRefresh(Channel& ch, uint64_t upTo, DramStats& st);
+
+    DramConfig m_cfg;
+    DramTimingPs m_t;
+    bool m_openPage;
+    std::vector<Channel> m_channels;
+};
+
+} // namespace grug

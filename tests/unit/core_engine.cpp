@@ -1,0 +1,101 @@
+// CoreEngine's shared units under the two call orders the timed modes produce: AT
+// delivers responses in time order, LT in issue order (a later response first).
+// Both must give the same schedule: the ALU and the DDA are booked on calendars.
+#include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "CoreEngine.h"
+
+using namespace grug;
+
+namespace {
+
+// A kernel that reads `reads` times; each response costs `work` triangle tests.
+class FakeKernel : public Kernel {
+public:
+    FakeKernel(uint32_t reads, uint32_t work) : m_reads(reads), m_work(work) {}
+    void start(const Ray&, Query) override
+    {
+        m_left = m_reads;
+        m_req = {0x1000, 4, Region::KdNodes};
+    }
+    bool done() const override { return m_left == 0; }
+    const MemRequest& request() const override { return m_req; }
+    void supply(const uint8_t*) override
+    {
+        m_ops.triTests += m_work;
+        --m_left;
+    }
+    const Hit& hit() const override { return m_hit; }
+
+private:
+    uint32_t m_reads, m_work, m_left = 0;
+    MemRequest m_req;
+    Hit m_hit;
+};
+
+struct Rig {
+    CoreTiming t;
+    std::unique_ptr<RaySource> rays;
+    std::unique_ptr<CoreEngine> engine;
+    explicit Rig(uint32_t slots)
+    {
+        t.raysInFlight = slots;
+        t.cyclesRaySetup = 0;
+        t.cyclesTriangle = 1;
+        std::vector<RayJob> jobs(slots);
+        for (RayJob& j : jobs) j.ray.d = {1, 0, 0};
+        rays = std::make_unique<RaySource>(jobs, nullptr);
+        engine = std::make_unique<CoreEngine>(t, [] { return std::make_unique<FakeKernel>(2, 10); }, *rays);
+        engine->begin();
+    }
+    CoreEngine::Issue issueNext()
+    {
+        CoreEngine::Issue is;
+        EXPECT_TRUE(engine->peek(is));
+        engine->issued(is.slot);
+        return is;
+    }
+};
+
+const uint8_t kData[4] = {};
+
+} // namespace
+
+TEST(CoreEngine, LateResponseDeliveredFirstDoesNotDelayAnEarlierOne)
+{
+    for (bool ltOrder : {false, true}) {
+        Rig r(2);
+        const CoreEngine::Issue a = r.issueNext(), b = r.issueNext();
+        ASSERT_EQ(a.timePs, 0u);
+        ASSERT_EQ(b.timePs, 0u);
+        // a's response arrives at 60 ns, b's at 30 ns; each starts 10 cycles of work.
+        if (ltOrder) {
+            r.engine->respond(a.slot, 60000, kData);
+            r.engine->respond(b.slot, 30000, kData);
+        } else {
+            r.engine->respond(b.slot, 30000, kData);
+            r.engine->respond(a.slot, 60000, kData);
+        }
+        const CoreEngine::Issue first = r.issueNext(), second = r.issueNext();
+        EXPECT_EQ(first.slot, b.slot) << (ltOrder ? "LT order" : "AT order");
+        EXPECT_EQ(first.timePs, 40000u) << "b's work runs 30..40 ns on the idle ALU";
+        EXPECT_EQ(second.slot, a.slot);
+        EXPECT_EQ(second.timePs, 70000u);
+    }
+}
+
+TEST(CoreEngine, OverlappingWorkStillSerialisesOnTheAlu)
+{
+    Rig r(2);
+    const CoreEngine::Issue a = r.issueNext(), b = r.issueNext();
+    r.engine->respond(a.slot, 35000, kData); // 35..45 ns
+    r.engine->respond(b.slot, 30000, kData); // would be 30..40: overlaps, so it waits
+    const CoreEngine::Issue first = r.issueNext(), second = r.issueNext();
+    EXPECT_EQ(first.slot, a.slot);
+    EXPECT_EQ(first.timePs, 45000u);
+    EXPECT_EQ(second.slot, b.slot);
+    EXPECT_EQ(second.timePs, 55000u) << "one ALU: b's 10 cycles follow a's";
+}
