@@ -6,22 +6,23 @@
 // forgotten, so the calendar stays small (about a quantum's worth of bookings).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
-#include <iterator>
-#include <map>
+#include <utility>
+#include <vector>
 
 namespace grug {
 
+// Intervals live in a sorted vector (bookings mostly land at or near its end, and
+// prune() drops a prefix), which costs no allocation per booking.
 class Calendar {
 public:
     // The earliest start >= t at which [start, start + duration) is free.
     uint64_t earliest(uint64_t t, uint64_t duration) const
     {
-        auto it = m_busy.upper_bound(t);
-        if (it != m_busy.begin()) {
-            auto prev = std::prev(it);
-            if (prev->second > t) t = prev->second;
-        }
+        // First interval that ends after t (ends are sorted, as the intervals are disjoint).
+        auto it = std::upper_bound(m_busy.begin() + long(m_head), m_busy.end(), t,
+                                   [](uint64_t v, const Interval& i) { return v < i.second; });
         while (it != m_busy.end() && it->first < t + duration) {
             if (it->second > t) t = it->second;
             ++it;
@@ -40,32 +41,40 @@ public:
     void book(uint64_t t, uint64_t duration)
     {
         if (duration == 0) return;
-        // Insert [t, t + duration) and merge with touching neighbours.
-        uint64_t start = t, end = t + duration;
-        auto next = m_busy.lower_bound(start);
-        if (next != m_busy.begin()) {
-            auto prev = std::prev(next);
-            if (prev->second == start) {
-                start = prev->first;
-                m_busy.erase(prev);
-            }
-        }
-        next = m_busy.find(end);
-        if (next != m_busy.end()) {
-            end = next->second;
+        const uint64_t end = t + duration;
+        // First interval starting at or after t; merge with touching neighbours.
+        auto next = std::lower_bound(m_busy.begin() + long(m_head), m_busy.end(), t,
+                                     [](const Interval& i, uint64_t v) { return i.first < v; });
+        const bool joinPrev = next != m_busy.begin() + long(m_head) && std::prev(next)->second == t;
+        const bool joinNext = next != m_busy.end() && next->first == end;
+        if (joinPrev && joinNext) {
+            std::prev(next)->second = next->second;
             m_busy.erase(next);
+        } else if (joinPrev) {
+            std::prev(next)->second = end;
+        } else if (joinNext) {
+            next->first = t;
+        } else {
+            m_busy.insert(next, {t, end});
         }
-        m_busy[start] = end;
     }
     // Forgets intervals that end at or before t (nothing can be booked before t any more).
     void prune(uint64_t t)
     {
-        while (!m_busy.empty() && m_busy.begin()->second <= t) m_busy.erase(m_busy.begin());
+        while (m_head < m_busy.size() && m_busy[m_head].second <= t) ++m_head;
+        if (m_head > 64 && m_head * 2 > m_busy.size()) {
+            m_busy.erase(m_busy.begin(), m_busy.begin() + long(m_head));
+            m_head = 0;
+        }
     }
-    size_t intervals() const { return m_busy.size(); }
+    size_t intervals() const { return m_busy.size() - m_head; }
+    // End of the last booking (0 when empty).
+    uint64_t lastEnd() const { return intervals() ? m_busy.back().second : 0; }
 
 private:
-    std::map<uint64_t, uint64_t> m_busy; // start -> end, disjoint
+    using Interval = std::pair<uint64_t, uint64_t>; // [start, end), disjoint, sorted
+    std::vector<Interval> m_busy;
+    size_t m_head = 0; // m_busy[0, m_head) are pruned
 };
 
 } // namespace grug

@@ -42,7 +42,9 @@ inline TxnInfo& info(tlm::tlm_generic_payload& p)
 }
 
 inline uint64_t nowPs() { return uint64_t(sc_core::sc_time_stamp().value()); }
-inline sc_core::sc_time ps(uint64_t v) { return sc_core::sc_time(double(v), sc_core::SC_PS); }
+// Time values are picoseconds: the kernel's resolution is 1 ps (SystemC's default,
+// checked at elaboration), so a value converts without floating point.
+inline sc_core::sc_time ps(uint64_t v) { return sc_core::sc_time::from_value(v); }
 
 // The time window traced variables change in (VCD): outside it they hold still,
 // so the trace stays small.

@@ -27,6 +27,10 @@ size_t DramCalendar::epochs() const
 
 void DramCalendar::prune(uint64_t t)
 {
+    // Cheap to skip: pruning only bounds memory and search lengths, and every bank
+    // is looked at, so do it once per 64 clocks of the kernel's time.
+    if (t < m_nextPrune) return;
+    m_nextPrune = t + 64 * m_t.tCk;
     // An epoch can go once its successor has activated by t: every gap before that
     // successor lies in the past. Each bank keeps at least its last epoch (its row
     // state for whatever comes next).
@@ -90,12 +94,16 @@ uint64_t DramCalendar::book(const DramAddress& a, uint64_t request, bool autoPre
         uint64_t preK = 0, act = 0, rd = 0, minPre = 0;
     } best;
     auto consider = [&](const Option& o) {
-        if (!o.valid) return;
-        if (!best.valid || o.rd < best.rd || (o.rd == best.rd && o.hit && !best.hit)) best = o;
+        if (o.valid) best = o;
     };
 
-    // (a) Row hits.
-    for (size_t k = 0; k < n; ++k) {
+    // Epochs closed before t can offer neither a hit nor a gap after t. PRE times
+    // grow with the epoch index (the last epoch may be open: kOpen is the largest).
+    const size_t first = size_t(std::partition_point(ep.begin(), ep.end(), [&](const Epoch& e) { return e.pre < t; }) -
+                                ep.begin());
+    // (a) Row hits. Later epochs activate later, so the first one that serves is the
+    // best hit.
+    for (size_t k = first; k < n && !best.valid; ++k) {
         const Epoch& e = ep[k];
         if (e.refresh || e.row != a.row) continue;
         if (!m_openPage && e.owner != request) continue;
@@ -105,12 +113,19 @@ uint64_t DramCalendar::book(const DramAddress& a, uint64_t request, bool autoPre
         o.k = long(k);
         o.rd = ch.bus.earliest(std::max(t, e.act + m_t.tRcd), m_t.tBurst);
         o.minPre = std::max(e.minPre, o.rd + m_t.tBurst);
-        const uint64_t pre = e.pre == kOpen ? o.minPre : std::max(e.pre, o.minPre);
-        o.valid = k + 1 == n || pre + m_t.tRp <= ep[k + 1].act;
+        // FR-FCFS serves this hit before the next row's PRE. That row was booked
+        // first and its times are already answered, so they stay: when the hit's RD
+        // ends after the booked PRE the bank is over-committed by a few bursts (an
+        // approximation that keeps the row-hit rate of the reference scheduler;
+        // without it LT is 5-12 % slow in DRAM latency).
+        o.valid = true;
         consider(o);
     }
-    // (b) A new epoch after epoch k (k = -1: before the first, on a bank never used before it).
-    for (long k = -1; k < long(n); ++k) {
+    // (b) A new epoch after epoch k (k = -1: before the first, on a bank never used
+    // before it). ACT times grow with k, so the first gap that fits is the best.
+    const Option hit = best;
+    best = Option{};
+    for (long k = long(first) - 1; k < long(n) && !best.valid; ++k) {
         Option o;
         o.k = k;
         if (k < 0) {
@@ -136,6 +151,7 @@ uint64_t DramCalendar::book(const DramAddress& a, uint64_t request, bool autoPre
         consider(o);
     }
     GRUG_CHECK(best.valid, "no DRAM booking found (appending after the last epoch always fits)");
+    if (hit.valid && hit.rd <= best.rd) best = hit;
 
     ch.bus.book(best.rd, m_t.tBurst);
     ++st.bursts;
@@ -145,7 +161,11 @@ uint64_t DramCalendar::book(const DramAddress& a, uint64_t request, bool autoPre
         ++st.rowHits;
         Epoch& e = ep[size_t(best.k)];
         e.minPre = best.minPre;
-        if (e.pre != kOpen) e.pre = std::max(e.pre, e.minPre);
+        if (e.pre != kOpen) {
+            // Never past what the next epoch's booked ACT allows (see above).
+            e.pre = std::max(e.pre, e.minPre);
+            if (size_t(best.k) + 1 < ep.size()) e.pre = std::min(e.pre, ep[size_t(best.k) + 1].act - m_t.tRp);
+        }
         else if (autoPre) e.pre = e.minPre;
     } else {
         if (best.miss) ++st.rowMisses;

@@ -6,11 +6,13 @@
 // quantum. Here each bank keeps a timeline of row epochs and each channel a calendar
 // of data-bus slots, and a burst takes the best of
 //   (a) a row hit in an epoch of its row that is open when it arrives (or opens after
-//       it arrives: it would be queued then, and FR-FCFS serves row hits first), as
-//       long as the epoch's precharge still fits before the next epoch;
+//       it arrives: it would be queued then, and FR-FCFS serves row hits first);
+//       the next epoch's bookings are not moved for it (they are answered already),
+//       so the bank may be over-committed by a few bursts there;
 //   (b) a new epoch (PRE of the row before if it is open, ACT, RD) in a gap of the
 //       bank's timeline that is long enough, or after its last epoch;
-// with its RD on the earliest free data-bus slot. Already-booked bursts never move.
+// with its RD on the earliest free data-bus slot (the data bus is never
+// over-committed). Already-booked bursts never move.
 // Same rules as BankState: ACT->RD tRCD, ACT->PRE tRAS, RD->PRE tBurst, PRE->ACT tRP;
 // RD->data tCL, data tBurst per burst. All-bank refresh is an epoch in every bank
 // every tREFI (after the banks close, tRFC long). No command bus. No SystemC.
@@ -63,6 +65,7 @@ private:
     DramTimingPs m_t;
     bool m_openPage;
     std::vector<Channel> m_channels;
+    uint64_t m_nextPrune = 0;
 };
 
 } // namespace grug

@@ -80,17 +80,19 @@ uint64_t DramReservation::reserve(uint64_t addr, uint32_t bytes, uint64_t nowPs)
     const uint64_t request = m_requests++;
     const uint64_t base = m_decoder.burstBase(addr);
     const uint64_t n = m_decoder.burstCount(addr, bytes);
-    std::vector<DramAddress> bursts;
+    std::vector<DramAddress>& bursts = m_bursts;
+    bursts.clear();
     for (uint64_t i = 0; i < n; ++i) bursts.push_back(m_decoder.decode(base + i * m_decoder.burstBytes()));
 
     uint64_t finish = 0;
-    std::vector<bool> touched(m_cfg.channels, false);
+    std::vector<uint8_t>& touched = m_touched;
+    touched.assign(m_cfg.channels, 0);
     for (size_t i = 0; i < bursts.size(); ++i) {
         const DramAddress& a = bursts[i];
         if (!touched[a.channel]) {
             // Without contention each request books a private, idle copy of its channels.
             if (!m_contention) m_idle[a.channel] = m_fresh;
-            touched[a.channel] = true;
+            touched[a.channel] = 1;
         }
         // Closed page: one access per row of the request, as in DramChannel.
         bool autoPre = m_cfg.pagePolicy == DramPagePolicy::Closed;

@@ -45,6 +45,8 @@ private:
     AddressDecoder m_decoder;
     DramCalendar m_calendar; // contention on
     uint64_t m_requests = 0;
+    std::vector<DramAddress> m_bursts; // scratch, per request
+    std::vector<uint8_t> m_touched;    // scratch: channels of the request
     std::vector<DramStats> m_stats;
     TimingChecker m_fresh;             // an idle, precharged channel
     std::vector<TimingChecker> m_idle; // contention off: scratch channels, reset per request

@@ -22,6 +22,8 @@ std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vecto
     static bool used = false;
     GRUG_CHECK(!used, "SystemC allows one simulation per process");
     used = true;
+    GRUG_CHECK(sc_core::sc_get_time_resolution() == sc_core::sc_time(1.0, sc_core::SC_PS),
+               "the models count time in picoseconds: the SystemC time resolution must be 1 ps");
     sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
     sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
     std::vector<std::unique_ptr<SchemeMachine>> machines;
