@@ -2,7 +2,7 @@
 // table lives in DRAM) and DRAM: a request channel that grants one request per
 // cycle by arbitration (round robin or fixed priority), a fixed latency each way,
 // and a response channel of bytesPerCycle that returns data in FIFO order.
-// AT: real queues; LT: the same rules as resource reservations ("busy until").
+// AT: real queues; LT: the same rules as reservations on gap-filling calendars.
 #pragma once
 
 #include <deque>
