@@ -89,12 +89,29 @@ int sc_main(int argc, char** argv)
     grug::SweepOptions sweep;
     sweep.self = argc > 0 ? argv[0] : "grugsim";
     CLI::App* sweepCmd = app.add_subcommand(
-        "sweep", "Run a design-space sweep (configs/sweeps/README.md): one `run` per point, resumable, "
-                 "aggregated into DIR/results.csv");
+        "sweep", "Run a design-space sweep (configs/sweeps/README.md): one `run` per point, locally or as one "
+                 "Slurm job array (docs/sweeps/README.md), resumable, aggregated into DIR/results.csv");
     sweepCmd->add_option("spec", sweep.specFile, "Sweep spec (TOML)")->required();
     sweepCmd->add_option("--out,-o", sweep.outDir, "Output folder: points/<id>/, cache/, results.csv");
-    sweepCmd->add_option("-j,--jobs", sweep.jobs, "Points run at once")->check(CLI::Range(1, 1024));
+    CLI::Option* sweepJobs = sweepCmd->add_option("-j,--jobs", sweep.jobs,
+                                                   "Points run at once (slurm: at most N array tasks at once, %N)")
+                                 ->check(CLI::Range(1, 1024));
     sweepCmd->add_flag("--dry-run", sweep.dryRun, "List the points (id and overrides) and exit");
+    sweepCmd->add_option("--backend", sweep.backend,
+                         "Where points run: local (default; this machine) or slurm (one sbatch job array, then "
+                         "wait and aggregate; re-running resubmits only unfinished points)");
+    sweepCmd->add_option("--slurm-partition", sweep.slurmPartition, "slurm: sbatch --partition");
+    sweepCmd->add_option("--slurm-time", sweep.slurmTime, "slurm: sbatch --time per point (e.g. 00:30:00)");
+    sweepCmd->add_option("--sbatch-arg", sweep.sbatchArgs,
+                         "slurm: extra sbatch argument, repeatable (e.g. --sbatch-arg=--mem=4G)")
+        ->allow_extra_args(false);
+    sweepCmd->add_flag("--no-wait", sweep.noWait,
+                       "slurm: submit, print the job id and exit 0; re-run the same command to wait and aggregate");
+    sweepCmd->add_option("--slurm-poll", sweep.slurmPollSeconds, "slurm: seconds between squeue polls (default 5)")
+        ->check(CLI::Range(0.1, 3600.0));
+    // What a Slurm array task runs: one point, written like a local one.
+    sweepCmd->add_option("--run-point", sweep.runPoint, "Run only the point with this id (used by the slurm backend)")
+        ->group("");
 
     CLI::App* sceneCmd = app.add_subcommand("scene", "Inspect a scene without simulating it");
     sceneCmd->require_subcommand(1);
@@ -121,7 +138,10 @@ int sc_main(int argc, char** argv)
         if (*runCmd) return grug::runCommand(run);
         if (*sceneInfoCmd) return grug::sceneInfoCommand(info);
         if (*ladderCmd) return grug::ladderCommand(ladder);
-        if (*sweepCmd) return grug::sweepCommand(sweep);
+        if (*sweepCmd) {
+            sweep.jobsSet = sweepJobs->count() > 0;
+            return grug::sweepCommand(sweep);
+        }
     } catch (const grug::InputError& e) {
         std::cerr << "grugsim: error: " << e.what() << "\n";
         return 2;

@@ -49,5 +49,23 @@ expect "unknown key 'core.clok_mhz'" -- --set core.clok_mhz=5
 expect "badrays.csv:1" -- --rays "$work/badrays.csv"
 expect "proc:nope" -- --scene proc:nope
 expect "missing.toml" -- --config "$work/missing.toml"
+# sweep usage errors: exit 2, a message naming the value, nothing run.
+expect_sweep() {
+  local phrase=$1; shift; shift
+  rm -rf "$work/sweep"
+  "$@" > "$work/stdout" 2> "$work/stderr"
+  local rc=$?
+  if [ $rc -ne 2 ]; then echo "FAIL ($rc, want 2): sweep $*"; cat "$work/stderr"; fails=$((fails+1)); return; fi
+  if ! grep -qF -- "$phrase" "$work/stderr"; then
+    echo "FAIL (message lacks '$phrase'): sweep $*"; cat "$work/stderr"; fails=$((fails+1)); return; fi
+  if [ -e "$work/sweep/points" ]; then echo "FAIL (points/ created): sweep $*"; fails=$((fails+1)); return; fi
+  echo "ok: $phrase"
+}
+src=$(cd "$(dirname "$0")/../.." && pwd)
+printf 'base = "%s/configs/baseline.toml"\n[[axis]]\nkey = "core.count"\nvalues = [1, 2]\n' "$src" > "$work/sweep.toml"
+expect_sweep "unknown --backend 'slurmx'" -- "$grugsim" sweep "$work/sweep.toml" --out "$work/sweep" --backend slurmx
+expect_sweep "\`sbatch\`, which is not on PATH" -- env PATH=/nonexistent "$grugsim" sweep "$work/sweep.toml" \
+  --out "$work/sweep" --backend slurm
+expect_sweep "need --backend slurm" -- "$grugsim" sweep "$work/sweep.toml" --out "$work/sweep" --slurm-time 1:00
 [ $fails -eq 0 ] || { echo "cli_errors: $fails failures"; exit 1; }
 echo "cli_errors: all bad inputs rejected with exit code 2"

@@ -50,3 +50,23 @@ set_tests_properties(golden_cli_errors PROPERTIES LABELS "golden" TIMEOUT 300 WO
 add_test(NAME golden_sweep_resume COMMAND bash ${_golden_src}/sweep_resume.sh $<TARGET_FILE:grugsim>
   ${PROJECT_SOURCE_DIR} ${_golden_bin}/work/sweep_resume)
 set_tests_properties(golden_sweep_resume PROPERTIES LABELS "golden" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
+
+# The Slurm backend of `grugsim sweep` on a single-node cluster the test starts itself
+# (installs Slurm with apt-get when missing; skipped, 77, when it cannot). Label slow:
+# not part of `ctest --preset release`; run it with `ctest --preset slow`.
+add_test(NAME golden_slurm_sweep COMMAND bash ${_golden_src}/slurm_sweep.sh $<TARGET_FILE:grugsim>
+  ${PROJECT_SOURCE_DIR} ${_golden_bin}/work/slurm_sweep)
+set_tests_properties(golden_slurm_sweep PROPERTIES
+  LABELS "slow;golden" SKIP_RETURN_CODE 77 TIMEOUT 1800 RUN_SERIAL TRUE WORKING_DIRECTORY ${_golden_bin})
+
+# Determinism across -j: a timed (lt and at) sweep gives byte-identical results.csv and
+# stats.json at -j 1 and -j 3.
+add_test(NAME golden_sweep_determinism COMMAND bash ${_golden_src}/sweep_determinism.sh $<TARGET_FILE:grugsim>
+  ${PROJECT_SOURCE_DIR} ${_golden_bin}/work/sweep_determinism)
+set_tests_properties(golden_sweep_determinism PROPERTIES LABELS "golden" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
+
+# The fidelity ladder end to end: identical functional figures on every rung, and LT at
+# q = 10 and 100 ns within 6 % of the AT reference's cycles (docs/LADDER.md).
+add_test(NAME golden_ladder COMMAND bash ${_golden_src}/ladder_accuracy.sh $<TARGET_FILE:grugsim>
+  ${_golden_bin}/work/ladder)
+set_tests_properties(golden_ladder PROPERTIES LABELS "golden;integration" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})

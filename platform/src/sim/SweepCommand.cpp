@@ -1,7 +1,11 @@
 #include "SweepCommand.h"
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -9,8 +13,10 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -27,12 +33,6 @@ namespace fs = std::filesystem;
 namespace grug {
 
 namespace {
-
-struct Job {
-    size_t point = 0;
-    fs::path tmp;
-    pid_t pid = -1;
-};
 
 std::string tail(const fs::path& p, size_t maxBytes)
 {
@@ -139,59 +139,314 @@ std::string fmtSeconds(double s)
     return b;
 }
 
-} // namespace
+// --- One point: the code path every backend runs a point through ------------
 
-int sweepCommand(const SweepOptions& opt)
+bool pointFinished(const fs::path& pointsDir, const std::string& id)
 {
-    const SweepSpec spec = SweepSpec::fromFile(opt.specFile);
-    const std::vector<SweepPoint> points = spec.expand(); // throws for invalid points: exit 2 before any run
-    std::printf("sweep: %zu points\n", points.size());
-    if (opt.dryRun) {
-        for (const SweepPoint& p : points) {
-            std::printf("%s", p.id.c_str());
-            for (const auto& [k, v] : p.overrides) std::printf(" %s=%s", k.c_str(), v.c_str());
-            std::printf("\n");
-        }
-        return 0;
-    }
-    std::fflush(stdout);
-    if (opt.outDir.empty()) throw InputError("sweep: --out DIR is required (except with --dry-run)");
-    const fs::path dir = opt.outDir;
-    const fs::path pointsDir = dir / "points";
-    const fs::path cacheDir = dir / "cache";
-    fs::create_directories(pointsDir);
-    fs::create_directories(cacheDir);
-    // A killed sweep leaves half-written point folders behind; their runs are
-    // gone (children die with the sweep), so they are only garbage.
-    for (const auto& e : fs::directory_iterator(pointsDir))
-        if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove_all(e.path());
+    return fs::exists(pointsDir / id / "stats.json");
+}
 
-    // The child runs need a path that works from any cwd.
+// This executable by a path that works from any cwd (the point runs, the batch script).
+std::string selfPath(const std::string& fallback)
+{
     std::error_code ec;
     std::string self = fs::read_symlink("/proc/self/exe", ec).string();
-    if (ec || self.empty()) self = fs::absolute(opt.self).string();
+    if (ec || self.empty()) self = fs::absolute(fallback).string();
+    return self;
+}
 
+// A killed sweep leaves half-written point folders behind; their runs are gone
+// (children die with the process that started them), so they are only garbage.
+// Only called when no run can be writing into DIR (no live Slurm array either).
+void removeStaleTemps(const fs::path& pointsDir)
+{
+    for (const auto& e : fs::directory_iterator(pointsDir))
+        if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove_all(e.path());
+}
+
+// Points whose memory image no finished point has cached yet come in two
+// waves: one point per distinct image first, so no two processes build the
+// same image at once, then everything else, which loads it.
+std::pair<std::vector<size_t>, std::vector<size_t>> imageWaves(const std::vector<SweepPoint>& points,
+                                                               const std::vector<size_t>& pending)
+{
+    std::vector<bool> isPending(points.size(), false);
+    for (size_t i : pending) isPending[i] = true;
+    std::set<std::string> leaders; // build keys whose image a finished point already cached
+    for (size_t i = 0; i < points.size(); ++i)
+        if (!isPending[i]) leaders.insert(points[i].buildKey);
+    std::vector<size_t> first, rest;
+    for (size_t i : pending) (leaders.insert(points[i].buildKey).second ? first : rest).push_back(i);
+    return {first, rest};
+}
+
+struct PointRun {
+    size_t point = 0;
+    fs::path tmp; // DIR/points/<id>.tmp.<pid of the process that started the run>
+    pid_t pid = -1;
+};
+
+// Starts `grugsim run` for one point in its temp folder: stdout discarded,
+// stderr kept in the folder for the failure record. The run dies with the
+// process that started it (kill -9 included), so a resumed sweep never races a
+// leftover run for the same point folder.
+PointRun startPoint(const std::string& self, const SweepSpec& spec, const std::vector<SweepPoint>& points, size_t i,
+                    const fs::path& pointsDir, const fs::path& cacheDir)
+{
+    const SweepPoint& p = points[i];
+    const pid_t parent = getpid();
+    PointRun r;
+    r.point = i;
+    r.tmp = pointsDir / (p.id + ".tmp." + std::to_string(parent));
+    fs::remove(pointsDir / (p.id + ".failed"));
+    fs::remove_all(r.tmp);
+    fs::create_directories(r.tmp);
+    std::vector<std::string> args = {self, "run", "--config", spec.baseFile};
+    for (const auto& [k, v] : p.overrides) {
+        args.push_back("--set");
+        args.push_back(k + "=" + v);
+    }
+    for (const std::string& a :
+         {std::string("--out"), r.tmp.string(), std::string("-q"), std::string("--cache-dir"), cacheDir.string()})
+        args.push_back(a);
+    const std::string errFile = (r.tmp / "stderr.txt").string();
+    std::fflush(nullptr);
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error(std::string("sweep: fork failed: ") + std::strerror(errno));
+    if (pid == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() != parent) _exit(127);
+        const int devnull = open("/dev/null", O_WRONLY);
+        const int err = open(errFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (devnull >= 0) dup2(devnull, 1);
+        if (err >= 0) dup2(err, 2);
+        std::vector<char*> argv;
+        for (auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        execv(self.c_str(), argv.data());
+        _exit(127);
+    }
+    r.pid = pid;
+    return r;
+}
+
+int exitCodeOf(int status)
+{
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// Moves a finished run into DIR/points/<id>/ (atomic: the point is either
+// absent or complete) or records its failure in DIR/points/<id>.failed.
+// Returns whether the point succeeded.
+bool finishPoint(const PointRun& r, const SweepPoint& p, int code, const fs::path& pointsDir)
+{
+    const fs::path final = pointsDir / p.id;
+    if (code == 0 && fs::exists(r.tmp / "stats.json")) {
+        fs::remove(r.tmp / "stderr.txt");
+        fs::remove_all(final); // a partial folder cannot exist, but a stale empty one might
+        fs::rename(r.tmp, final);
+        return true;
+    }
+    nlohmann::json f = {{"id", p.id}, {"exit_code", code}, {"stderr_tail", tail(r.tmp / "stderr.txt", 4000)}};
+    for (const auto& [k, v] : p.overrides) f["overrides"][k] = v;
+    writeFileAtomic((pointsDir / (p.id + ".failed")).string(), f.dump(2) + "\n");
+    fs::remove_all(r.tmp);
+    return false;
+}
+
+struct Layout {
+    fs::path dir, points, cache, slurm;
+    explicit Layout(const std::string& out)
+        : dir(out), points(dir / "points"), cache(dir / "cache"), slurm(dir / "slurm")
+    {
+    }
+};
+
+// The points without a finished result, in expansion order.
+std::vector<size_t> pendingPoints(const std::vector<SweepPoint>& points, const fs::path& pointsDir)
+{
     std::vector<size_t> pending;
-    size_t done = 0, failed = 0;
-    std::set<std::string> builtKeys; // build keys whose image a finished point already cached
-    for (size_t i = 0; i < points.size(); ++i) {
-        if (fs::exists(pointsDir / points[i].id / "stats.json")) {
-            ++done;
-            builtKeys.insert(points[i].buildKey);
-        } else {
-            pending.push_back(i);
+    for (size_t i = 0; i < points.size(); ++i)
+        if (!pointFinished(pointsDir, points[i].id)) pending.push_back(i);
+    return pending;
+}
+
+// --- External commands (sbatch, squeue) ---------------------------------------
+
+bool onPath(const std::string& name)
+{
+    const char* path = std::getenv("PATH");
+    std::stringstream ss(path ? path : "");
+    std::string d;
+    while (std::getline(ss, d, ':')) {
+        const fs::path f = fs::path(d.empty() ? "." : d) / name;
+        std::error_code ec;
+        if (fs::is_regular_file(f, ec) && access(f.c_str(), X_OK) == 0) return true;
+    }
+    return false;
+}
+
+struct Captured {
+    int code = 0;
+    std::string out, err;
+};
+
+// Runs a command found on PATH and returns its exit code, stdout and stderr.
+Captured capture(const std::vector<std::string>& args)
+{
+    int o[2], e[2];
+    if (pipe(o) != 0) throw std::runtime_error(std::string("sweep: pipe failed: ") + std::strerror(errno));
+    if (pipe(e) != 0) {
+        close(o[0]);
+        close(o[1]);
+        throw std::runtime_error(std::string("sweep: pipe failed: ") + std::strerror(errno));
+    }
+    std::fflush(nullptr);
+    const pid_t parent = getpid();
+    const pid_t pid = fork();
+    if (pid < 0) {
+        const int err = errno;
+        for (int fd : {o[0], o[1], e[0], e[1]}) close(fd);
+        throw std::runtime_error(std::string("sweep: fork failed: ") + std::strerror(err));
+    }
+    if (pid == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() != parent) _exit(127);
+        dup2(o[1], 1);
+        dup2(e[1], 2);
+        close(o[0]);
+        close(o[1]);
+        close(e[0]);
+        close(e[1]);
+        std::vector<char*> argv;
+        for (auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        execvp(argv[0], argv.data());
+        std::fprintf(stderr, "cannot run %s: %s\n", argv[0], std::strerror(errno));
+        _exit(127);
+    }
+    close(o[1]);
+    close(e[1]);
+    Captured c;
+    pollfd fds[2] = {{o[0], POLLIN, 0}, {e[0], POLLIN, 0}};
+    std::string* sinks[2] = {&c.out, &c.err};
+    int nOpen = 2;
+    while (nOpen > 0) {
+        if (poll(fds, 2, -1) < 0) {
+            if (errno == EINTR) continue;
+            break;
+        }
+        for (int k = 0; k < 2; ++k) {
+            if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+            char buf[4096];
+            const ssize_t n = read(fds[k].fd, buf, sizeof buf);
+            if (n > 0) {
+                sinks[k]->append(buf, size_t(n));
+            } else if (n == 0 || errno != EINTR) {
+                close(fds[k].fd);
+                fds[k].fd = -1;
+                --nOpen;
+            }
         }
     }
+    for (auto& f : fds)
+        if (f.fd >= 0) close(f.fd);
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    c.code = exitCodeOf(status);
+    return c;
+}
+
+std::string trim(std::string s)
+{
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+    size_t b = 0;
+    while (b < s.size() && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+    return s.substr(b);
+}
+
+// Single quotes for a bash script.
+std::string shellQuote(const std::string& s)
+{
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+enum class JobState { Active, Gone, Unknown };
+
+// Whether a Slurm job (every task of an array) is still queued or running.
+JobState querySlurmJob(const std::string& job, std::string* why)
+{
+    const Captured c = capture({"squeue", "-h", "-j", job, "-o", "%i"});
+    if (c.code == 0) return trim(c.out).empty() ? JobState::Gone : JobState::Active;
+    // Purged from the controller's memory (MinJobAge after it ended).
+    if (c.err.find("Invalid job id") != std::string::npos) return JobState::Gone;
+    if (why) *why = trim(c.err.empty() ? c.out : c.err);
+    return JobState::Unknown;
+}
+
+std::string readFirstLine(const fs::path& p)
+{
+    std::ifstream f(p);
+    std::string s;
+    std::getline(f, s);
+    return trim(s);
+}
+
+// A Slurm job recorded in DIR/slurm/job that is still queued or running, or "".
+// When squeue cannot answer, strict throws; otherwise the job is taken as over.
+std::string liveSlurmJob(const Layout& L, bool strict)
+{
+    const std::string job = readFirstLine(L.slurm / "job");
+    if (job.empty() || !onPath("squeue")) return "";
+    std::string why;
+    const JobState s = querySlurmJob(job, &why);
+    if (s == JobState::Unknown) {
+        const std::string msg = "sweep: cannot ask Slurm about job " + job + " (recorded in " +
+                                (L.slurm / "job").string() + "): " + why;
+        if (strict) throw std::runtime_error(msg);
+        std::fprintf(stderr, "%s; assuming it is over\n", msg.c_str());
+    }
+    return s == JobState::Active ? job : "";
+}
+
+std::string nPoints(size_t n)
+{
+    return std::to_string(n) + (n == 1 ? " point" : " points");
+}
+
+// --- Backends -------------------------------------------------------------------
+
+struct Tally {
+    size_t done = 0, failed = 0, total = 0;
+};
+
+Tally tally(const std::vector<SweepPoint>& points, const fs::path& pointsDir)
+{
+    Tally t;
+    t.total = points.size();
+    for (const SweepPoint& p : points) {
+        if (pointFinished(pointsDir, p.id)) ++t.done;
+        else if (fs::exists(pointsDir / (p.id + ".failed"))) ++t.failed;
+    }
+    return t;
+}
+
+int localSweep(const SweepOptions& opt, const SweepSpec& spec, const std::vector<SweepPoint>& points, const Layout& L)
+{
+    if (const std::string job = liveSlurmJob(L, false); !job.empty())
+        throw InputError("sweep: " + L.dir.string() + " has Slurm job " + job +
+                         " queued or running; wait for it (re-run with --backend slurm) or scancel it first");
+    removeStaleTemps(L.points);
+    const std::string self = selfPath(opt.self);
+
+    const std::vector<size_t> pending = pendingPoints(points, L.points);
+    size_t done = points.size() - pending.size(), failed = 0;
     if (done) std::printf("sweep: %zu already finished, %zu to run\n", done, pending.size());
     std::fflush(stdout);
-
-    // Two waves: one point per distinct image first, so no two processes build
-    // the same memory image at once; then everything else, which loads it.
-    std::vector<size_t> first, rest;
-    {
-        std::set<std::string> leaders = builtKeys;
-        for (size_t i : pending) (leaders.insert(points[i].buildKey).second ? first : rest).push_back(i);
-    }
+    const auto [first, rest] = imageWaves(points, pending);
 
     const bool tty = isatty(2) != 0;
     const auto start = std::chrono::steady_clock::now();
@@ -207,46 +462,7 @@ int sweepCommand(const SweepOptions& opt)
     };
 
     const int jobs = std::max(1, opt.jobs);
-    std::map<pid_t, Job> running;
-    const pid_t parent = getpid();
-
-    auto launch = [&](size_t i) {
-        const SweepPoint& p = points[i];
-        Job j;
-        j.point = i;
-        j.tmp = pointsDir / (p.id + ".tmp." + std::to_string(parent));
-        fs::remove(pointsDir / (p.id + ".failed"));
-        fs::create_directories(j.tmp);
-        std::vector<std::string> args = {self, "run", "--config", spec.baseFile};
-        for (const auto& [k, v] : p.overrides) {
-            args.push_back("--set");
-            args.push_back(k + "=" + v);
-        }
-        for (const std::string& a : {std::string("--out"), j.tmp.string(), std::string("-q"), std::string("--cache-dir"),
-                                     cacheDir.string()})
-            args.push_back(a);
-        const std::string errFile = (j.tmp / "stderr.txt").string();
-        std::fflush(nullptr);
-        const pid_t pid = fork();
-        if (pid < 0) throw std::runtime_error(std::string("sweep: fork failed: ") + std::strerror(errno));
-        if (pid == 0) {
-            // The run dies with the sweep (kill -9 included), so a resumed sweep
-            // never races a leftover run for the same point folder.
-            prctl(PR_SET_PDEATHSIG, SIGKILL);
-            if (getppid() != parent) _exit(127);
-            const int devnull = open("/dev/null", O_WRONLY);
-            const int err = open(errFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            if (devnull >= 0) dup2(devnull, 1);
-            if (err >= 0) dup2(err, 2);
-            std::vector<char*> argv;
-            for (auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-            argv.push_back(nullptr);
-            execv(self.c_str(), argv.data());
-            _exit(127);
-        }
-        j.pid = pid;
-        running[pid] = j;
-    };
+    std::map<pid_t, PointRun> running;
 
     auto reap = [&] {
         int status = 0;
@@ -254,22 +470,14 @@ int sweepCommand(const SweepOptions& opt)
         if (pid < 0) return;
         auto it = running.find(pid);
         if (it == running.end()) return;
-        const Job j = it->second;
+        const PointRun r = it->second;
         running.erase(it);
         ++ranNow;
-        const SweepPoint& p = points[j.point];
-        const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        const fs::path final = pointsDir / p.id;
-        if (code == 0 && fs::exists(j.tmp / "stats.json")) {
-            fs::remove(j.tmp / "stderr.txt");
-            fs::remove_all(final); // a partial folder cannot exist, but a stale empty one might
-            fs::rename(j.tmp, final); // atomic: the point is either absent or complete
+        const SweepPoint& p = points[r.point];
+        const int code = exitCodeOf(status);
+        if (finishPoint(r, p, code, L.points)) {
             ++done;
         } else {
-            nlohmann::json f = {{"id", p.id}, {"exit_code", code}, {"stderr_tail", tail(j.tmp / "stderr.txt", 4000)}};
-            for (const auto& [k, v] : p.overrides) f["overrides"][k] = v;
-            writeFileAtomic((pointsDir / (p.id + ".failed")).string(), f.dump(2) + "\n");
-            fs::remove_all(j.tmp);
             ++failed;
             if (tty) std::fprintf(stderr, "\n");
             std::fprintf(stderr, "sweep: point %s failed (exit %d)\n", p.id.c_str(), code);
@@ -281,15 +489,233 @@ int sweepCommand(const SweepOptions& opt)
     for (const std::vector<size_t>* wave : {&first, &rest}) {
         for (size_t i : *wave) {
             while (int(running.size()) >= jobs) reap();
-            launch(i);
+            const PointRun r = startPoint(self, spec, points, i, L.points, L.cache);
+            running[r.pid] = r;
         }
         while (!running.empty()) reap(); // images of this wave are cached before the next starts
     }
     if (tty) std::fprintf(stderr, "\n");
 
-    writeResults(spec, points, dir);
-    std::printf("sweep: %zu done, %zu failed of %zu; results: %s\n", done, failed, total, (dir / "results.csv").c_str());
+    writeResults(spec, points, L.dir);
+    std::printf("sweep: %zu done, %zu failed of %zu; results: %s\n", done, failed, total,
+                (L.dir / "results.csv").c_str());
     return failed ? 1 : 0;
+}
+
+// `--run-point ID`: one point through the same path as a local run (what a
+// Slurm array task executes). Exit 0 when the point is finished, 1 when it failed.
+int runOnePoint(const SweepOptions& opt, const SweepSpec& spec, const std::vector<SweepPoint>& points, const Layout& L)
+{
+    size_t i = 0;
+    while (i < points.size() && points[i].id != opt.runPoint) ++i;
+    if (i == points.size())
+        throw InputError("sweep: --run-point " + opt.runPoint + ": no such point in " + opt.specFile +
+                         " (see --dry-run)");
+    const SweepPoint& p = points[i];
+    if (pointFinished(L.points, p.id)) {
+        std::printf("sweep: point %s already finished\n", p.id.c_str());
+        return 0;
+    }
+    const PointRun r = startPoint(selfPath(opt.self), spec, points, i, L.points, L.cache);
+    int status = 0;
+    while (waitpid(r.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    const int code = exitCodeOf(status);
+    if (finishPoint(r, p, code, L.points)) {
+        std::printf("sweep: point %s done\n", p.id.c_str());
+        return 0;
+    }
+    std::fprintf(stderr, "sweep: point %s failed (exit %d); see %s\n", p.id.c_str(), code,
+                 (L.points / (p.id + ".failed")).c_str());
+    return 1;
+}
+
+// Polls squeue until the job has left the queue, showing the points of `ids`
+// done and failed. Transient squeue errors are retried for a while.
+void waitForSlurmJob(const SweepOptions& opt, const std::string& job, const std::vector<SweepPoint>& points,
+                     const std::set<std::string>& ids, const Layout& L)
+{
+    const bool tty = isatty(2) != 0;
+    const auto start = std::chrono::steady_clock::now();
+    std::string last;
+    auto lastContact = std::chrono::steady_clock::now();
+    bool warned = false;
+    for (;;) {
+        std::string why;
+        const JobState s = querySlurmJob(job, &why);
+        const auto now = std::chrono::steady_clock::now();
+        if (s == JobState::Unknown) {
+            if (!warned) std::fprintf(stderr, "%ssweep: squeue failed (%s); retrying\n", tty ? "\n" : "", why.c_str());
+            warned = true;
+            if (std::chrono::duration<double>(now - lastContact).count() > 600)
+                throw std::runtime_error("sweep: lost contact with Slurm for 10 minutes (" + why + "); job " + job +
+                                         " may still be running: re-run the same command to wait for it again");
+        } else {
+            lastContact = now;
+            warned = false;
+        }
+        size_t done = 0, failed = 0;
+        for (const SweepPoint& p : points) {
+            if (!ids.count(p.id)) continue;
+            if (pointFinished(L.points, p.id)) ++done;
+            else if (fs::exists(L.points / (p.id + ".failed"))) ++failed;
+        }
+        const double el = std::chrono::duration<double>(now - start).count();
+        char line[160];
+        std::snprintf(line, sizeof line, "sweep: job %s: %zu done, %zu failed, %zu submitted", job.c_str(), done,
+                      failed, ids.size());
+        if (tty) {
+            std::fprintf(stderr, "\r%s, %s   ", line, fmtSeconds(el).c_str());
+            std::fflush(stderr);
+        } else if (line != last) {
+            std::fprintf(stderr, "%s\n", line); // logs get a line per change, not per poll
+        }
+        last = line;
+        if (s == JobState::Gone) break;
+        std::this_thread::sleep_for(std::chrono::duration<double>(std::max(0.1, opt.slurmPollSeconds)));
+    }
+    if (tty) std::fprintf(stderr, "\n");
+}
+
+int slurmSweep(const SweepOptions& opt, const SweepSpec& spec, const std::vector<SweepPoint>& points, const Layout& L)
+{
+    fs::create_directories(L.slurm / "logs");
+    const fs::path jobFile = L.slurm / "job", listFile = L.slurm / "points.txt";
+    std::string job = liveSlurmJob(L, true);
+    std::set<std::string> ids;
+    if (!job.empty()) {
+        // An earlier submission (a crashed, killed or --no-wait runner) is still
+        // queued or running: wait for it instead of submitting its points twice.
+        std::ifstream f(listFile);
+        for (std::string id; std::getline(f, id);)
+            if (!trim(id).empty()) ids.insert(trim(id));
+        std::printf("sweep: Slurm job %s from an earlier submission is still queued or running (%s); %s\n",
+                    job.c_str(), nPoints(ids.size()).c_str(), opt.noWait ? "not waiting" : "waiting for it");
+        if (opt.noWait) return 0;
+    } else {
+        removeStaleTemps(L.points); // no run can be writing: the recorded job is over
+        const std::vector<size_t> pending = pendingPoints(points, L.points);
+        const size_t done = points.size() - pending.size();
+        if (done) std::printf("sweep: %zu already finished, %zu to run\n", done, pending.size());
+        std::fflush(stdout);
+        if (!pending.empty()) {
+            // One task per point, the first point of each new memory image at the
+            // front of the array so it tends to start (and cache the image) first.
+            const auto [first, rest] = imageWaves(points, pending);
+            std::string list;
+            for (const std::vector<size_t>* wave : {&first, &rest})
+                for (size_t i : *wave) {
+                    list += points[i].id + "\n";
+                    ids.insert(points[i].id);
+                    fs::remove(L.points / (points[i].id + ".failed")); // progress counts this submission's failures
+                }
+            writeFileAtomic(listFile.string(), list);
+            const std::string self = selfPath(opt.self);
+            const std::string script =
+                "#!/bin/bash\n"
+                "# Written by `grugsim sweep --backend slurm`: array task N runs the point on line N+1 of\n"
+                "# points.txt through `grugsim sweep --run-point`, which writes DIR/points/<id>/ atomically.\n"
+                "set -eu\n"
+                "id=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
+                shellQuote(fs::absolute(listFile).string()) +
+                ")\n"
+                "if [ -z \"$id\" ]; then echo \"no point for array index $SLURM_ARRAY_TASK_ID\" >&2; exit 2; fi\n"
+                "exec " +
+                shellQuote(self) + " sweep " + shellQuote(fs::absolute(opt.specFile).string()) + " --out " +
+                shellQuote(fs::absolute(L.dir).string()) + " --run-point \"$id\"\n";
+            const fs::path scriptFile = L.slurm / "sweep.sbatch";
+            writeFileAtomic(scriptFile.string(), script);
+
+            std::string array = "--array=0-" + std::to_string(pending.size() - 1);
+            if (opt.jobsSet) array += "%" + std::to_string(std::max(1, opt.jobs));
+            std::vector<std::string> args = {"sbatch", "--parsable", array, "--job-name=grugsim-sweep",
+                                             "--output=" + fs::absolute(L.slurm / "logs" / "%A_%a.out").string()};
+            if (!opt.slurmPartition.empty()) args.push_back("--partition=" + opt.slurmPartition);
+            if (!opt.slurmTime.empty()) args.push_back("--time=" + opt.slurmTime);
+            for (const std::string& a : opt.sbatchArgs) args.push_back(a);
+            args.push_back(fs::absolute(scriptFile).string());
+            const Captured c = capture(args);
+            job = trim(c.out.substr(0, c.out.find(';'))); // --parsable: "jobid[;cluster]"
+            if (c.code != 0 || job.empty() || job.find_first_not_of("0123456789") != std::string::npos)
+                throw InputError("sweep: sbatch failed (exit " + std::to_string(c.code) +
+                                 "): " + trim(c.err.empty() ? c.out : c.err));
+            writeFileAtomic(jobFile.string(), job + "\n");
+            std::printf("sweep: submitted Slurm job array %s (%s); logs: %s\n", job.c_str(),
+                        nPoints(pending.size()).c_str(), (L.slurm / "logs").c_str());
+            if (opt.noWait) {
+                std::printf("sweep: not waiting; re-run the same command to wait for job %s and aggregate "
+                            "results.csv\n",
+                            job.c_str());
+                return 0;
+            }
+        }
+    }
+    std::fflush(stdout);
+    if (!job.empty()) {
+        waitForSlurmJob(opt, job, points, ids, L);
+        // A shared filesystem may show a task's last rename a little late (NFS
+        // attribute caches): give points neither finished nor failed a moment.
+        auto unaccounted = [&] {
+            size_t n = 0;
+            for (const SweepPoint& p : points)
+                n += ids.count(p.id) && !pointFinished(L.points, p.id) && !fs::exists(L.points / (p.id + ".failed"));
+            return n;
+        };
+        for (int k = 0; k < 10 && unaccounted() > 0; ++k) std::this_thread::sleep_for(std::chrono::seconds(1));
+    }
+
+    writeResults(spec, points, L.dir);
+    const Tally t = tally(points, L.points);
+    const size_t missing = t.total - t.done - t.failed;
+    for (const SweepPoint& p : points)
+        if (ids.count(p.id) && !pointFinished(L.points, p.id) && fs::exists(L.points / (p.id + ".failed")))
+            std::fprintf(stderr, "sweep: point %s failed; see %s\n", p.id.c_str(),
+                         (L.points / (p.id + ".failed")).c_str());
+    if (missing)
+        std::fprintf(stderr,
+                     "sweep: %s did not finish (cancelled, timed out or lost; see %s); re-run the same command "
+                     "to resubmit\n",
+                     nPoints(missing).c_str(), (L.slurm / "logs").c_str());
+    std::printf("sweep: %zu done, %zu failed of %zu; results: %s\n", t.done, t.failed, t.total,
+                (L.dir / "results.csv").c_str());
+    return t.failed || missing ? 1 : 0;
+}
+
+} // namespace
+
+int sweepCommand(const SweepOptions& opt)
+{
+    const bool slurm = opt.backend == "slurm";
+    if (!slurm && opt.backend != "local")
+        throw InputError("sweep: unknown --backend '" + opt.backend + "' (expected local or slurm)");
+    if (!slurm && (!opt.slurmPartition.empty() || !opt.slurmTime.empty() || !opt.sbatchArgs.empty() || opt.noWait))
+        throw InputError("sweep: --slurm-partition, --slurm-time, --sbatch-arg and --no-wait need --backend slurm");
+    const SweepSpec spec = SweepSpec::fromFile(opt.specFile);
+    const std::vector<SweepPoint> points = spec.expand(); // throws for invalid points: exit 2 before any run
+    if (!opt.runPoint.empty()) {
+        if (opt.outDir.empty()) throw InputError("sweep: --run-point needs --out DIR");
+        const Layout L(opt.outDir);
+        fs::create_directories(L.points);
+        fs::create_directories(L.cache);
+        return runOnePoint(opt, spec, points, L);
+    }
+    std::printf("sweep: %zu points\n", points.size());
+    if (opt.dryRun) {
+        for (const SweepPoint& p : points) {
+            std::printf("%s", p.id.c_str());
+            for (const auto& [k, v] : p.overrides) std::printf(" %s=%s", k.c_str(), v.c_str());
+            std::printf("\n");
+        }
+        return 0;
+    }
+    std::fflush(stdout);
+    if (opt.outDir.empty()) throw InputError("sweep: --out DIR is required (except with --dry-run)");
+    if (slurm && !onPath("sbatch"))
+        throw InputError("sweep: --backend slurm needs the Slurm command `sbatch`, which is not on PATH");
+    const Layout L(opt.outDir);
+    fs::create_directories(L.points);
+    fs::create_directories(L.cache);
+    return slurm ? slurmSweep(opt, spec, points, L) : localSweep(opt, spec, points, L);
 }
 
 } // namespace grug

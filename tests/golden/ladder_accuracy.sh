@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The fidelity ladder end to end on the embedded default scene: every rung runs (each
+# in its own process), the ladder reports identical functional figures on every rung,
+# writes ladder.csv/json/png, and LT at q = 10 and 100 ns stays within 6 % of the
+# reference's total cycles for both schemes (docs/LADDER.md; measured 1-3.4 % at
+# 64x48). Speed is not asserted here (bench, not tests): see docs/LADDER.md.
+# Usage: ladder_accuracy.sh GRUGSIM WORK_DIR
+set -euo pipefail
+grugsim=$1 work=$2
+rm -rf "$work" && mkdir -p "$work"
+"$grugsim" ladder --scene proc:default --width 48 --height 32 --quanta 10 100 --out "$work/ladder" \
+  --cache-dir "$work/cache" -q > "$work/stdout.txt"
+grep -q "functional figures identical on every rung: yes" "$work/stdout.txt" ||
+  { echo "ladder_accuracy: functional figures differ between rungs"; cat "$work/stdout.txt"; exit 1; }
+for f in ladder.csv ladder.json ladder.png; do
+  [ -s "$work/ladder/$f" ] || { echo "ladder_accuracy: $f missing"; exit 1; }
+done
+/usr/bin/python3 - "$work/ladder/ladder.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+seen = 0
+for r in rows:
+    if r["rung"] in ("lt q=10ns", "lt q=100ns"):
+        seen += 1
+        err = abs(float(r["err_cycles"]))
+        print(f"{r['rung']:12s} {r['scheme']:5s} cycles error {100 * err:.2f} %")
+        if err > 0.06:
+            sys.exit(f"ladder_accuracy: {r['rung']} {r['scheme']}: cycles error {100 * err:.1f} % > 6 %")
+if seen != 4:
+    sys.exit(f"ladder_accuracy: expected 4 LT rows with contention, found {seen}")
+if not any(r["rung"] == "at (reference)" for r in rows):
+    sys.exit("ladder_accuracy: no reference rung")
+PY
