@@ -70,6 +70,9 @@ const std::vector<Column>& schemeColumns()
         {"noc_request_wait_mean_ns", {"timed", "interconnect", "request_wait", "mean_ns"}, true},
         {"table_memory_wait_mean_ns", {"timed", "table_memory", "wait", "mean_ns"}, true},
         {"overlap_hidden_fraction", {"timed", "overlap", "hidden_fraction"}, true},
+        {"dram_latency_mean_ns", {"timed", "dram", "latency", "mean_ns"}, true},
+        {"dram_data_bus_utilisation", {"timed", "dram", "controller", "data_bus_utilisation"}, true},
+        {"dram_row_hit_rate", {"timed", "dram", "controller", "row_hit_rate"}, true},
     };
     return c;
 }
