@@ -162,6 +162,22 @@ bool nearGridFace(const grug::GridSpace& g, const grug::Ray& r, const grug::Hit&
 
 } // namespace
 
+// ASan's defaults for this target (ASAN_OPTIONS, parsed after these, still overrides
+// them). ASan records the allocation and the free stack of every heap block, up to
+// malloc_context_size frames (default 30), in its stack depot, which is append-only: it
+// is never freed during the process. The builders recurse through two call sites per
+// node (KdSubtree.cpp Builder::build: below/above; GrugBuilder.cpp node: left/right, and
+// every GrUG group runs a kd build), so a 30-frame stack of an allocation inside the
+// recursion encodes the node's path from the root, and nearly every new tree shape adds
+// new stacks: one pass over a 1096-input corpus left 1.37 M stacks (325 MB) in the depot,
+// and a libFuzzer run grew ~150-200 KB per execution until the 2 GB RSS limit. 12 frames
+// still show the allocating function and its callers a few levels up (the stack of the
+// bad access itself is always complete) and keep the depot at a few MB.
+extern "C" const char* __asan_default_options()
+{
+    return "malloc_context_size=12";
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
 {
     Decoder in(data, size);
