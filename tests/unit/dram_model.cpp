@@ -419,6 +419,48 @@ TEST(DramReservation, IdleLatencyEqualsBankedModel)
     EXPECT_GT(lt.stats().rowHits, 0u);
 }
 
+// Both page policies and refresh: a sparse stream (every request finds the DRAM
+// idle) costs the same in the loosely-timed calendar as in the banked model, request
+// for request, with the same row hits, misses and empties.
+TEST(DramReservation, SparseStreamMatchesBankedModelUnderEveryPagePolicy)
+{
+    for (const char* preset : {"gddr3", "ddr4"})
+        for (DramPagePolicy page : {DramPagePolicy::Open, DramPagePolicy::Closed}) {
+            DramConfig c = DramConfig::preset(preset);
+            c.refresh = false;
+            c.pagePolicy = page;
+            DramModel m(c);
+            DramReservation lt(c, true);
+            std::mt19937_64 rng(29);
+            std::vector<DramRequest> reqs;
+            for (uint64_t i = 0; i < 300; ++i)
+                reqs.push_back(req(i, (rng() % (1u << 18)) & ~uint64_t(31), i * clocks(c, 400), uint32_t(32 + rng() % 97)));
+            const auto done = drive(m, reqs);
+            for (uint64_t i = 0; i < reqs.size(); ++i) {
+                // LT has no command bus: a request of several bursts may get its ACTs
+                // and RDs a clock earlier each than the banked model's one command per
+                // clock allows; one burst is exact.
+                const uint64_t bursts = m.decoder().burstCount(reqs[i].addr, reqs[i].bytes);
+                const uint64_t got = lt.reserve(reqs[i].addr, reqs[i].bytes, reqs[i].arrivalPs);
+                const uint64_t want = done[i].finishPs;
+                const std::string what = std::string(preset) + (page == DramPagePolicy::Open ? " open" : " closed") +
+                                         " request " + std::to_string(i);
+                if (bursts == 1) {
+                    ASSERT_EQ(got, want) << what;
+                } else {
+                    ASSERT_LE(got, want) << what;
+                    ASSERT_LE(want - got, 2 * bursts * ck(c)) << what;
+                }
+            }
+            EXPECT_EQ(lt.stats().rowHits, m.stats().rowHits);
+            EXPECT_EQ(lt.stats().rowMisses, m.stats().rowMisses);
+            EXPECT_EQ(lt.stats().rowEmpties, m.stats().rowEmpties);
+            if (page == DramPagePolicy::Closed) {
+                EXPECT_EQ(lt.stats().rowMisses, 0u) << "closed page never finds a row open";
+            }
+        }
+}
+
 TEST(DramReservation, WithoutContentionLoadIsIgnored)
 {
     DramConfig c = DramConfig::preset("gddr3");

@@ -85,8 +85,11 @@ TEST(SecondaryRays, OneShadowRayPerHitAndLight)
     EXPECT_EQ(count(r, RayType::Primary), 64u);
     EXPECT_EQ(count(r, RayType::Shadow), 64u) << "every primary ray hits the floor, one light";
     EXPECT_EQ(r.stats.byType[int(RayType::Shadow)].hits, 0u) << "nothing between the floor and the light";
-    for (const RayJob& j : r.jobs)
-        if (j.type == RayType::Shadow) EXPECT_EQ(j.query, Query::Any) << "shadow rays stop at their first hit";
+    for (const RayJob& j : r.jobs) {
+        if (j.type == RayType::Shadow) {
+            EXPECT_EQ(j.query, Query::Any) << "shadow rays stop at their first hit";
+        }
+    }
 }
 
 TEST(SecondaryRays, MirrorsSpawnReflectionsUpToMaxDepth)
@@ -114,8 +117,11 @@ TEST(SecondaryRays, AmbientOcclusionOnlyWhenAsked)
 TEST(SecondaryRays, NoSelfIntersection)
 {
     const TraceRun r = traceAll(floorScene(true, true), downRays(), Scheme::Kd, EffectPolicy{});
-    for (size_t i = 0; i < r.jobs.size(); ++i)
-        if (r.jobs[i].type != RayType::Primary) EXPECT_FALSE(r.hits[i].valid()) << "ray " << i << " hit its own floor";
+    for (size_t i = 0; i < r.jobs.size(); ++i) {
+        if (r.jobs[i].type != RayType::Primary) {
+            EXPECT_FALSE(r.hits[i].valid()) << "ray " << i << " hit its own floor";
+        }
+    }
 }
 
 TEST(SecondaryRays, LitRoomWithMirrorIsIdenticalAcrossSchemes)
