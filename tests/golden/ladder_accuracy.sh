@@ -3,7 +3,7 @@
 # in its own process), the ladder reports identical functional figures on every rung,
 # writes ladder.csv/json/png, and LT at q = 10 and 100 ns stays within 6 % of the
 # reference's total cycles for both schemes (docs/LADDER.md; measured 1-3.4 % at
-# 64x48). Speed is not asserted here (bench, not tests): see docs/LADDER.md.
+# 64x48), and the calibrated fixed-DRAM rung beats the default one. Speed is not asserted here (bench, not tests): see docs/LADDER.md.
 # Usage: ladder_accuracy.sh GRUGSIM WORK_DIR
 set -euo pipefail
 grugsim=$1 work=$2
@@ -30,4 +30,13 @@ if seen != 4:
     sys.exit(f"ladder_accuracy: expected 4 LT rows with contention, found {seen}")
 if not any(r["rung"] == "at (reference)" for r in rows):
     sys.exit("ladder_accuracy: no reference rung")
+# The fixed-latency DRAM set from the reference's mean latency is closer than the
+# default 100 ns one, for both schemes (banks and rows are then the only difference).
+for scheme in ("kd", "grug"):
+    err = {r["rung"]: abs(float(r["err_cycles"])) for r in rows if r["scheme"] == scheme and r["err_cycles"]}
+    if "at fixed-dram (cal.)" not in err:
+        sys.exit("ladder_accuracy: no calibrated fixed-DRAM rung")
+    print(f"fixed dram {scheme:5s}: {100 * err['at fixed-dram']:.1f} % -> calibrated {100 * err['at fixed-dram (cal.)']:.1f} %")
+    if not err["at fixed-dram (cal.)"] < err["at fixed-dram"]:
+        sys.exit(f"ladder_accuracy: calibrating the fixed DRAM did not reduce the error ({scheme})")
 PY

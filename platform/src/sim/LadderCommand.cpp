@@ -78,6 +78,12 @@ int ladderCommand(const LadderOptions& opt)
     }
     rungs.push_back({"at fixed-dram", {"--mode", "at", "--set", "dram.model=fixed"}});
     rungs.push_back({"at (reference)", {"--mode", "at"}});
+    const size_t ref = rungs.size() - 1;
+    // The fixed-latency DRAM set from the reference run: its mean DRAM latency and the
+    // banked model's peak bandwidth (what banks, rows and scheduling add beyond a mean).
+    // It runs after the reference, whose figures it needs.
+    const size_t calibrated = rungs.size();
+    rungs.push_back({"at fixed-dram (cal.)", {}});
 
     fs::create_directories(opt.outDir);
     std::string common = quote(opt.self) + " run -q";
@@ -89,6 +95,20 @@ int ladderCommand(const LadderOptions& opt)
     std::vector<nlohmann::json> stats, timing;
     for (size_t i = 0; i < rungs.size(); ++i) {
         const fs::path dir = fs::path(opt.outDir) / ("rung" + std::to_string(i));
+        if (i == calibrated) {
+            double totalNs = 0, count = 0, peak = 0;
+            for (const auto& [_, sc] : stats[ref]["schemes"].items()) {
+                const auto& d = sc["timed"]["dram"];
+                totalNs += d["latency"]["total_ns"].get<double>();
+                count += d["latency"]["count"].get<double>();
+                peak = std::max(peak, d["peak_gbps"].get<double>());
+            }
+            char lat[32], bw[32];
+            std::snprintf(lat, sizeof lat, "%.3f", count > 0 ? totalNs / count : 0.0);
+            std::snprintf(bw, sizeof bw, "%.3f", peak);
+            rungs[i].args = {"--mode", "at", "--set", "dram.model=fixed", "--set", std::string("dram.fixed_latency_ns=") + lat,
+                             "--set", std::string("dram.fixed_gbps=") + bw};
+        }
         std::string cmd = common + " --out " + quote(dir.string());
         for (const auto& a : rungs[i].args) cmd += " " + quote(a);
         if (!opt.quiet) std::cerr << "ladder: " << rungs[i].name << " ...\n";
@@ -121,7 +141,6 @@ int ladderCommand(const LadderOptions& opt)
             }
         }
 
-    const size_t ref = rungs.size() - 1;
     auto wall = [&](size_t i) {
         const auto& t = timing[i];
         if (t.contains("simulation_wall_seconds")) return t["simulation_wall_seconds"].get<double>();
