@@ -27,7 +27,8 @@ struct TxnInfo : tlm::tlm_extension<TxnInfo> {
     uint32_t slot = 0;      // ray slot of the core
     Region region = Region::KdNodes;
     uint64_t issuePs = 0;   // when the initiator sent it
-    uint64_t arrivePs = 0;  // when the current target accepted it
+    uint64_t arrivePs = 0;  // when the current target accepted it (each target overwrites it)
+    uint64_t tableArrivePs = 0; // when the table memory accepted it (kept across the interconnect)
     uint32_t poolIndex = 0; // owner's pool entry
 
     tlm::tlm_extension_base* clone() const override { return new TxnInfo(*this); }

@@ -80,7 +80,9 @@ tlm::tlm_sync_enum TableMemory::nbFw(int id, tlm::tlm_generic_payload& p, tlm::t
     const uint64_t arrive = nowPs() + uint64_t(d.value());
     if (m_cfg.inDram) {
         // Forward to the interconnect as one more requester; the response returns via nbBw.
-        t.arrivePs = arrive;
+        // arrivePs belongs to whichever target holds the payload (the interconnect and
+        // the DRAM overwrite it): the lookup's own arrival is kept apart.
+        t.tableArrivePs = arrive;
         tlm::tlm_phase fph = tlm::BEGIN_REQ;
         sc_time fd = d;
         (*iSocket)->nb_transport_fw(p, fph, fd);
@@ -100,8 +102,8 @@ tlm::tlm_sync_enum TableMemory::nbBw(tlm::tlm_generic_payload& p, tlm::tlm_phase
     if (ph != tlm::BEGIN_RESP) return tlm::TLM_ACCEPTED;
     TxnInfo& t = info(p);
     ++m_accesses;
-    m_wait.add(nowPs() - t.arrivePs, m_cfg.periodPs);
-    m_waitPerUnit[t.unit].add(nowPs() - t.arrivePs, m_cfg.periodPs);
+    m_wait.add(nowPs() - t.tableArrivePs, m_cfg.periodPs);
+    m_waitPerUnit[t.unit].add(nowPs() - t.tableArrivePs, m_cfg.periodPs);
     m_respPeq.notify(p, tlm::BEGIN_RESP, SC_ZERO_TIME);
     return tlm::TLM_COMPLETED;
 }

@@ -70,3 +70,9 @@ set_tests_properties(golden_sweep_determinism PROPERTIES LABELS "golden" TIMEOUT
 add_test(NAME golden_ladder COMMAND bash ${_golden_src}/ladder_accuracy.sh $<TARGET_FILE:grugsim>
   ${_golden_bin}/work/ladder)
 set_tests_properties(golden_ladder PROPERTIES LABELS "golden;integration" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
+
+# The hash table in DRAM: a lookup's wait is its whole round trip, the same in AT and LT
+# on an unloaded machine.
+add_test(NAME golden_table_in_dram COMMAND bash ${_golden_src}/table_in_dram.sh $<TARGET_FILE:grugsim>
+  ${_golden_bin}/work/table_in_dram)
+set_tests_properties(golden_table_in_dram PROPERTIES LABELS "golden;integration" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
