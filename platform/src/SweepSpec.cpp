@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <regex>
 #include <set>
@@ -136,7 +137,10 @@ SweepAxis parseAxis(const toml::table& t, const toml::node& self, const Where& w
         if (r->get("step")) throw InputError(w.at(*r->get("step")) + ": axis " + a.key + ": range.step: only for linear");
         if (!from->as_integer() || !to->as_integer() || f < 1 || (int64_t(f) & (int64_t(f) - 1)) != 0)
             throw InputError(w.at(*from) + ": axis " + a.key + ": range.from: pow2 needs an integer power of two and an integer to");
-        for (int64_t v = int64_t(f); double(v) <= e; v *= 2) push(double(v), true);
+        for (int64_t v = int64_t(f); double(v) <= e; v *= 2) {
+            push(double(v), true);
+            if (a.toml.size() > 62 || v > std::numeric_limits<int64_t>::max() / 2) break; // 2^62 is the largest
+        }
         return a;
     }
     const toml::node* step = r->get("step");
@@ -353,7 +357,7 @@ std::vector<SweepPoint> SweepSpec::expand() const
     };
     std::vector<SweepPoint> points;
     std::vector<std::string> errors;
-    std::map<std::string, size_t> ids;
+    std::map<std::string, size_t> ids, sameOverrides;
     for (const auto& t : tuples) {
         SweepPoint p;
         for (size_t a = 0; a < axes.size(); ++a) {
@@ -387,18 +391,21 @@ std::vector<SweepPoint> SweepSpec::expand() const
         }
         if (!keep) continue;
 
-        Fnv1a h;
-        h.add(canonicalOverrides(p.overrides));
-        h.add(baseContent);
-        p.id = hex64(h.value());
-
         std::string shown;
         for (const auto& [k, v] : p.overrides) shown += " " + k + "=" + v;
-        if (auto it = ids.find(p.id); it != ids.end()) {
+        const std::string canon = canonicalOverrides(p.overrides);
+        if (auto it = sameOverrides.find(canon); it != sameOverrides.end()) {
             errors.push_back("point" + shown + ": same overrides as point " + std::to_string(it->second + 1));
             continue;
         }
-        ids[p.id] = points.size();
+        sameOverrides[canon] = points.size();
+        {
+            // Until validated below: an id from the overrides and the base file.
+            Fnv1a h;
+            h.add(canon);
+            h.add(baseContent);
+            p.id = hex64(h.value());
+        }
 
         // The validation a run does, so a bad value fails here for every point at once.
         try {
@@ -407,10 +414,25 @@ std::vector<SweepPoint> SweepSpec::expand() const
             for (const auto& [k, v] : p.overrides) c.set(k, v);
             (void)Params::fromConfig(c);
             c.checkAllRead();
-            std::string bk;
-            for (const Config::KeyInfo& k : c.registeredKeys())
-                if (k.key.rfind("build.", 0) == 0 || k.key == "workload.scene") bk += k.key + "=" + k.effective.toml() + ";";
+            std::string bk, resolved;
+            for (const Config::KeyInfo& k : c.registeredKeys()) {
+                const std::string kv = k.key + "=" + k.effective.toml() + ";";
+                resolved += kv;
+                if (k.key.rfind("build.", 0) == 0 || k.key == "workload.scene") bk += kv;
+            }
             p.buildKey = bk;
+            // The id is the hash of the resolved config (every key, after includes and
+            // overrides), so editing an included file makes the points new, not stale.
+            Fnv1a h;
+            h.add(std::string("grugsim sweep point v2"));
+            h.add(resolved);
+            p.id = hex64(h.value());
+            if (auto it = ids.find(p.id); it != ids.end()) {
+                errors.push_back("point" + shown + ": resolves to the same config as point " +
+                                 std::to_string(it->second + 1));
+                continue;
+            }
+            ids[p.id] = points.size();
         } catch (const InputError& e) {
             errors.push_back("point " + p.id + shown + ": " + specOrigin(e.what()));
         }

@@ -67,5 +67,17 @@ expect_sweep "unknown --backend 'slurmx'" -- "$grugsim" sweep "$work/sweep.toml"
 expect_sweep "\`sbatch\`, which is not on PATH" -- env PATH=/nonexistent "$grugsim" sweep "$work/sweep.toml" \
   --out "$work/sweep" --backend slurm
 expect_sweep "need --backend slurm" -- "$grugsim" sweep "$work/sweep.toml" --out "$work/sweep" --slurm-time 1:00
+# A second runner on a folder another runner holds: exit 2, nothing of the first touched.
+rm -rf "$work/locked" && mkdir -p "$work/locked/points/keepme.tmp.1"
+exec 9> "$work/locked/.lock"
+flock -n 9 || { echo "FAIL: cannot take the test's own lock"; exit 1; }
+"$grugsim" sweep "$work/sweep.toml" --out "$work/locked" 9>&- > "$work/stdout" 2> "$work/stderr"
+rc=$?
+exec 9>&-
+if [ $rc -ne 2 ] || ! grep -qF "is in use by another" "$work/stderr" || [ ! -d "$work/locked/points/keepme.tmp.1" ]; then
+  echo "FAIL ($rc): a second sweep runner on a locked folder"; cat "$work/stderr"; fails=$((fails+1))
+else
+  echo "ok: is in use by another"
+fi
 [ $fails -eq 0 ] || { echo "cli_errors: $fails failures"; exit 1; }
 echo "cli_errors: all bad inputs rejected with exit code 2"

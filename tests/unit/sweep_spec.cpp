@@ -204,6 +204,37 @@ values = [1, 2, 4]
     EXPECT_NE(SweepSpec::fromFile(d.spec(text)).expand()[0].id, a[0].id);
 }
 
+// Ids hash the resolved config: a change in a file the base includes makes new
+// points (no stale result is reused).
+TEST(SweepSpec, IdsFollowIncludedFilesAndResolvedValues)
+{
+    SpecDir d;
+    std::ofstream(d.dir / "inner.toml") << "[build.grug]\ngrid_cells = 64\n";
+    std::ofstream(d.dir / "outer.toml") << "include = [\"inner.toml\"]\n[workload]\nwidth = 16\nheight = 16\n";
+    const std::string text = R"(base = "outer.toml"
+[[axis]]
+key = "core.count"
+values = [1, 2]
+)";
+    const auto a = SweepSpec::fromFile(d.spec(text)).expand();
+    ASSERT_EQ(a.size(), 2u);
+    std::ofstream(d.dir / "inner.toml") << "[build.grug]\ngrid_cells = 16\n";
+    const auto b = SweepSpec::fromFile(d.spec(text)).expand();
+    EXPECT_NE(a[0].id, b[0].id) << "an edit in an included file must change the point";
+    std::ofstream(d.dir / "inner.toml") << "[build.grug]\ngrid_cells = 64\n";
+    EXPECT_EQ(SweepSpec::fromFile(d.spec(text)).expand()[0].id, a[0].id) << "and restoring it restores the id";
+    // A point that sets a key to its default value is still a valid, distinct point.
+    const std::string err = errorOf(d.spec(R"(base = "outer.toml"
+[[axis]]
+key = "core.count"
+values = [4, 3]
+[[axis]]
+key = "core.rays_in_flight"
+values = [8]
+)", "dup.toml"), true);
+    EXPECT_EQ(err, "") << "distinct configs";
+}
+
 TEST(SweepSpec, BadAxisValuesAreReportedForEveryPoint)
 {
     SpecDir d;

@@ -18,6 +18,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -403,14 +404,20 @@ std::string readFirstLine(const fs::path& p)
 std::string liveSlurmJob(const Layout& L, bool strict)
 {
     const std::string job = readFirstLine(L.slurm / "job");
-    if (job.empty() || !onPath("squeue")) return "";
+    if (job.empty()) return "";
+    // Never guess: a job taken as over while it runs would have its temp folders
+    // deleted and its points run twice.
+    const std::string advice = "; if no such job runs any more, remove " + (L.slurm / "job").string();
+    if (!onPath("squeue"))
+        throw InputError("sweep: " + L.dir.string() + " records Slurm job " + job +
+                         " but `squeue` is not on PATH to ask about it" + advice);
     std::string why;
     const JobState s = querySlurmJob(job, &why);
     if (s == JobState::Unknown) {
         const std::string msg = "sweep: cannot ask Slurm about job " + job + " (recorded in " +
                                 (L.slurm / "job").string() + "): " + why;
         if (strict) throw std::runtime_error(msg);
-        std::fprintf(stderr, "%s; assuming it is over\n", msg.c_str());
+        throw InputError(msg + advice);
     }
     return s == JobState::Active ? job : "";
 }
@@ -688,6 +695,9 @@ int slurmSweep(const SweepOptions& opt, const SweepSpec& spec, const std::vector
 
 int sweepCommand(const SweepOptions& opt)
 {
+    // The runner waits for its own children: an inherited SIG_IGN for SIGCHLD would
+    // make the kernel reap them first (waitpid fails with ECHILD and looks like success).
+    ::signal(SIGCHLD, SIG_DFL);
     const bool slurm = opt.backend == "slurm";
     if (!slurm && opt.backend != "local")
         throw InputError("sweep: unknown --backend '" + opt.backend + "' (expected local or slurm)");
@@ -696,6 +706,7 @@ int sweepCommand(const SweepOptions& opt)
     const SweepSpec spec = SweepSpec::fromFile(opt.specFile);
     const std::vector<SweepPoint> points = spec.expand(); // throws for invalid points: exit 2 before any run
     if (!opt.runPoint.empty()) {
+        if (opt.dryRun) throw InputError("sweep: --run-point runs a point; it does not go with --dry-run");
         if (opt.outDir.empty()) throw InputError("sweep: --run-point needs --out DIR");
         const Layout L(opt.outDir);
         fs::create_directories(L.points);
@@ -713,11 +724,24 @@ int sweepCommand(const SweepOptions& opt)
     }
     std::fflush(stdout);
     if (opt.outDir.empty()) throw InputError("sweep: --out DIR is required (except with --dry-run)");
-    if (slurm && !onPath("sbatch"))
-        throw InputError("sweep: --backend slurm needs the Slurm command `sbatch`, which is not on PATH");
+    for (const char* tool : {"sbatch", "squeue"})
+        if (slurm && !onPath(tool))
+            throw InputError(std::string("sweep: --backend slurm needs the Slurm command `") + tool +
+                             "`, which is not on PATH");
+    if (slurm && opt.outDir.find('%') != std::string::npos)
+        throw InputError("sweep: --out " + opt.outDir + ": '%' in the folder name would be expanded by Slurm in the "
+                         "task log paths; choose another name");
     const Layout L(opt.outDir);
     fs::create_directories(L.points);
     fs::create_directories(L.cache);
+    // One runner per folder: a second one would delete the first one's temp folders.
+    // (Slurm array tasks, --run-point, do not take the lock.) Held until exit.
+    const fs::path lockFile = L.dir / ".lock";
+    const int lockFd = ::open(lockFile.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (lockFd < 0) throw InputError("sweep: cannot create " + lockFile.string() + ": " + std::strerror(errno));
+    if (::flock(lockFd, LOCK_EX | LOCK_NB) != 0)
+        throw InputError("sweep: " + L.dir.string() + " is in use by another `grugsim sweep` (it holds " +
+                         lockFile.string() + "); wait for it or stop it first");
     return slurm ? slurmSweep(opt, spec, points, L) : localSweep(opt, spec, points, L);
 }
 
