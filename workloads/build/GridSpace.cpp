@@ -47,11 +47,11 @@ GridSpace GridSpace::fit(const Aabb& box, int log2Cells, int bits)
 
 uint32_t GridSpace::quantize(int a, double x) const
 {
-    const double xs = std::floor(std::ldexp(x, bits - exp[a])); // exact scaling, exact floor
+    const double xs = std::floor(scale2(x, bits - exp[a])); // exact scaling, exact floor
     const double o = double(originUnits[a]);
     if (!(xs > o)) return 0; // also NaN
     const double rel = xs - o; // exact: both are integers below 2^53
-    if (rel >= std::ldexp(1.0, bits)) return uint32_t(maxUnit());
+    if (rel >= scale2(1.0, bits)) return uint32_t(maxUnit());
     return uint32_t(rel);
 }
 

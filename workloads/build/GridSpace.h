@@ -18,10 +18,22 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "geometry/Aabb.h"
 
 namespace grug {
+
+// x * 2^k, exactly as std::ldexp(x, k) (one correctly rounded multiplication by an
+// exact power of two) but without the library call, which the per-ray paths felt.
+inline double scale2(double x, int k)
+{
+    if (k < -1022 || k > 1023) return std::ldexp(x, k); // 2^k not a normal double
+    const uint64_t bits = uint64_t(k + 1023) << 52;
+    double p;
+    std::memcpy(&p, &bits, sizeof p);
+    return x * p;
+}
 
 constexpr int kMaxGridLog2 = 10; // 1024^3 cells; the table would be 4 GiB
 constexpr int kMinFixedBits = 8;
@@ -43,10 +55,10 @@ struct GridSpace {
     uint64_t unitsPerCell() const { return uint64_t(1) << cellShift(); }
     uint64_t maxUnit() const { return (uint64_t(1) << bits) - 1; }
 
-    double unit(int a) const { return std::ldexp(1.0, exp[a] - bits); }
-    double cellSize(int a) const { return std::ldexp(1.0, exp[a] - log2Cells); }
+    double unit(int a) const { return scale2(1.0, exp[a] - bits); }
+    double cellSize(int a) const { return scale2(1.0, exp[a] - log2Cells); }
     // World position of integer coordinate u (may lie outside [0, 2^bits]). Exact.
-    double worldOfUnits(int a, int64_t u) const { return std::ldexp(double(originUnits[a] + u), exp[a] - bits); }
+    double worldOfUnits(int a, int64_t u) const { return scale2(double(originUnits[a] + u), exp[a] - bits); }
     double cellPlane(int a, int64_t c) const { return worldOfUnits(a, c << cellShift()); }
 
     // Exact floor conversion of a world coordinate; NaN maps to 0.

@@ -151,7 +151,13 @@ MemoryImage MemoryImage::load(const std::string& path)
 {
     std::ifstream f(path, std::ios::binary);
     if (!f) throw InputError(path + ": cannot open memory image");
-    std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    // One read of the whole file (an istreambuf_iterator copy costs ~15 instructions a byte).
+    f.seekg(0, std::ios::end);
+    const std::streamoff fileSize = f.tellg();
+    if (fileSize < 0) throw InputError(path + ": cannot read memory image");
+    f.seekg(0, std::ios::beg);
+    std::string data(size_t(fileSize), '\0');
+    if (!f.read(data.data(), fileSize)) throw InputError(path + ": cannot read memory image (short read)");
     if (data.size() < 8 + 8 || std::memcmp(data.data(), kMagic, 8) != 0)
         throw InputError(path + ": not a grugsim memory image (bad magic)");
     Reader rd(data, path);
@@ -189,7 +195,8 @@ MemoryImage MemoryImage::load(const std::string& path)
         auto& r = img.m_regions[id];
         r.base = base;
         r.elementBytes = uint32_t(elem);
-        r.bytes.assign(data.begin() + std::ptrdiff_t(off), data.begin() + std::ptrdiff_t(off + size));
+        r.bytes.resize(size);
+        if (size) std::memcpy(r.bytes.data(), data.data() + off, size);
         rd.seek(here);
     }
     uint64_t end = 0;

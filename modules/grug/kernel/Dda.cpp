@@ -12,10 +12,10 @@ void quantiseDirection(const GridSpace& g, const float d[3], int64_t out[3])
     double v[3];
     double maxAbs = 0.0;
     for (int a = 0; a < 3; ++a) {
-        v[a] = std::ldexp(double(d[a]), -g.exp[a]);
+        v[a] = scale2(double(d[a]), -g.exp[a]);
         maxAbs = std::max(maxAbs, std::abs(v[a]));
     }
-    const double full = std::ldexp(1.0, g.bits) - 1.0;
+    const double full = scale2(1.0, g.bits) - 1.0;
     for (int a = 0; a < 3; ++a) out[a] = maxAbs > 0.0 ? int64_t(std::llround(v[a] / maxAbs * full)) : 0;
 }
 

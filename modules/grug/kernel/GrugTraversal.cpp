@@ -11,6 +11,7 @@ namespace grug {
 GrugTraversal::GrugTraversal(const GrugKernelConfig& cfg) : m_cfg(cfg)
 {
     m_gridBox = cfg.grid.worldBoxFloat();
+    m_worldBox = cfg.grid.worldBox();
     for (int a = 0; a < 3; ++a) m_marginWorld = std::max(m_marginWorld, double(cfg.marginUnits) * cfg.grid.unit(a));
 }
 
@@ -33,7 +34,7 @@ void GrugTraversal::start(const Ray& given, Query q)
     // Hash init: the start point, in double so that it lies on the ray. Outside the
     // grid it is the entry point, with the entry axis set exactly to the grid face.
     const GridSpace& g = m_cfg.grid;
-    const AabbD wb = g.worldBox();
+    const AabbD& wb = m_worldBox;
     double p[3];
     int entryAxis = -1;
     double entryT = double(ray.tmin);

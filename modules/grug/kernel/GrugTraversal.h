@@ -42,6 +42,7 @@ private:
 
     GrugKernelConfig m_cfg;
     Aabb m_gridBox;
+    AabbD m_worldBox; // the grid's exact box (GridSpace::worldBox), once
     double m_marginWorld = 0;
     RayCtx m_ray;
     KdWalker m_walker;
