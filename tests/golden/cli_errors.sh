@@ -66,6 +66,8 @@ printf 'base = "%s/configs/baseline.toml"\n[[axis]]\nkey = "core.count"\nvalues 
 expect_sweep "unknown --backend 'slurmx'" -- "$grugsim" sweep "$work/sweep.toml" --out "$work/sweep" --backend slurmx
 expect_sweep "\`sbatch\`, which is not on PATH" -- env PATH=/nonexistent "$grugsim" sweep "$work/sweep.toml" \
   --out "$work/sweep" --backend slurm
+expect_sweep "--sbatch-arg --clusters=other: --clusters is set by the slurm backend" -- "$grugsim" sweep \
+  "$work/sweep.toml" --out "$work/sweep" --backend slurm --sbatch-arg=--clusters=other
 expect_sweep "need --backend slurm" -- "$grugsim" sweep "$work/sweep.toml" --out "$work/sweep" --slurm-time 1:00
 # A second runner on a folder another runner holds: exit 2, nothing of the first touched.
 rm -rf "$work/locked" && mkdir -p "$work/locked/points/keepme.tmp.1"

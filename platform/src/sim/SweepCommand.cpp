@@ -701,6 +701,17 @@ int sweepCommand(const SweepOptions& opt)
     const bool slurm = opt.backend == "slurm";
     if (!slurm && opt.backend != "local")
         throw InputError("sweep: unknown --backend '" + opt.backend + "' (expected local or slurm)");
+    // sbatch options the backend sets itself, or that would make its job untrackable
+    // (another cluster's job ids are not visible to a plain squeue).
+    for (const std::string& a : opt.sbatchArgs)
+        for (const char* own : {"--array", "-a", "--output", "-o", "--error", "-e", "--parsable", "--clusters", "-M",
+                                "--wrap", "--job-name", "-J"}) {
+            const std::string o = own;
+            const bool isLong = o.size() > 2;
+            if (a == o || (isLong && a.rfind(o + "=", 0) == 0) || (!isLong && a.size() > 2 && a.rfind(o, 0) == 0))
+                throw InputError("sweep: --sbatch-arg " + a + ": " + o +
+                                 " is set by the slurm backend (or would hide the job from it); not allowed");
+        }
     if (!slurm && (!opt.slurmPartition.empty() || !opt.slurmTime.empty() || !opt.sbatchArgs.empty() || opt.noWait))
         throw InputError("sweep: --slurm-partition, --slurm-time, --sbatch-arg and --no-wait need --backend slurm");
     const SweepSpec spec = SweepSpec::fromFile(opt.specFile);
