@@ -145,9 +145,16 @@ std::string fmtSeconds(double s)
 
 // --- One point: the code path every backend runs a point through ------------
 
+// A point is finished when its folder holds a stats.json that parses (folders are
+// renamed into place complete; one damaged afterwards is run again, not reported
+// as "missing" forever).
 bool pointFinished(const fs::path& pointsDir, const std::string& id)
 {
-    return fs::exists(pointsDir / id / "stats.json");
+    const fs::path f = pointsDir / id / "stats.json";
+    std::error_code ec;
+    if (!fs::exists(f, ec)) return false;
+    std::ifstream in(f, std::ios::binary);
+    return nlohmann::json::accept(in);
 }
 
 // This executable by a path that works from any cwd (the point runs, the batch script).
@@ -228,6 +235,8 @@ PointRun startPoint(const std::string& self, const SweepSpec& spec, const std::v
         for (auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
         argv.push_back(nullptr);
         execv(self.c_str(), argv.data());
+        // stderr is the point's stderr.txt here: the .failed record then says why.
+        std::fprintf(stderr, "cannot run %s: %s\n", self.c_str(), std::strerror(errno));
         _exit(127);
     }
     r.pid = pid;
