@@ -461,6 +461,30 @@ TEST(DramReservation, SparseStreamMatchesBankedModelUnderEveryPagePolicy)
         }
 }
 
+// Back-pressure, as the banked model's bounded controller queue applies it: with room
+// for two requests, a third arriving with them enters only when one has had its last
+// burst read, so it finishes an idle latency after that; with room for three it runs
+// alongside (other banks).
+TEST(DramReservation, AFullControllerQueueHoldsRequestsBack)
+{
+    DramConfig c = oneChannel();
+    DramModel m(c);
+    const uint64_t idle = clocks(c, idleClocks(c));
+    for (uint32_t depth : {2u, 3u}) {
+        c.queueDepth = depth;
+        DramReservation lt(c, true);
+        std::vector<uint64_t> f;
+        for (uint32_t b = 0; b < 3; ++b) f.push_back(lt.reserve(at(m, b, 1), 32, 0));
+        EXPECT_EQ(f[0], idle);
+        if (depth == 3) {
+            EXPECT_LT(f[2], 2 * idle) << "room for all three: they overlap";
+        } else {
+            const uint64_t firstRd = f[0] - clocks(c, c.tCl + c.tBurst);
+            EXPECT_GE(f[2], firstRd + idle) << "the third waits for a queue slot";
+        }
+    }
+}
+
 TEST(DramReservation, WithoutContentionLoadIsIgnored)
 {
     DramConfig c = DramConfig::preset("gddr3");

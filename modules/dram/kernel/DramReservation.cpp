@@ -15,11 +15,29 @@ DramReservation::DramReservation(const DramConfig& cfg, bool contention)
     const uint32_t n = m_cfg.model == DramModelKind::Fixed ? 1 : m_cfg.channels;
     m_stats.resize(n);
     if (!m_contention) m_idle.assign(n, m_fresh);
+    m_queued.resize(n);
+}
+
+uint64_t DramReservation::admission(uint32_t channel, uint64_t t) const
+{
+    m_exits.clear();
+    for (const Queued& q : m_queued[channel])
+        if (q.entry <= t && t < q.exit) m_exits.push_back(q.exit);
+    if (m_exits.size() < m_cfg.queueDepth) return t;
+    // Room appears when (in queue - depth + 1) of them have left.
+    const size_t k = m_exits.size() - m_cfg.queueDepth;
+    std::nth_element(m_exits.begin(), m_exits.begin() + long(k), m_exits.end());
+    return m_exits[k];
 }
 
 void DramReservation::prune(uint64_t t)
 {
-    if (m_contention && m_cfg.model == DramModelKind::Banked) m_calendar.prune(t);
+    if (!m_contention || m_cfg.model != DramModelKind::Banked) return;
+    m_calendar.prune(t);
+    if (t < m_nextQueuePrune) return;
+    m_nextQueuePrune = t + 64 * m_t.tCk;
+    for (auto& q : m_queued)
+        q.erase(std::remove_if(q.begin(), q.end(), [t](const Queued& e) { return e.exit <= t; }), q.end());
 }
 
 DramStats DramReservation::stats() const
@@ -87,6 +105,14 @@ uint64_t DramReservation::reserve(uint64_t addr, uint32_t bytes, uint64_t nowPs)
     uint64_t finish = 0;
     std::vector<uint8_t>& touched = m_touched;
     touched.assign(m_cfg.channels, 0);
+    // Back-pressure: the request enters once every channel it needs has room.
+    uint64_t entry = t;
+    if (m_contention) {
+        for (const DramAddress& a : bursts) entry = std::max(entry, admission(a.channel, t));
+        entry = m_fresh.alignUp(entry);
+    }
+    std::vector<uint64_t>& lastRd = m_lastRd;
+    lastRd.assign(m_cfg.channels, 0);
     for (size_t i = 0; i < bursts.size(); ++i) {
         const DramAddress& a = bursts[i];
         if (!touched[a.channel]) {
@@ -98,12 +124,14 @@ uint64_t DramReservation::reserve(uint64_t addr, uint32_t bytes, uint64_t nowPs)
         bool autoPre = m_cfg.pagePolicy == DramPagePolicy::Closed;
         for (size_t j = i + 1; j < bursts.size() && autoPre; ++j)
             if (bursts[j].channel == a.channel && bursts[j].bank == a.bank && bursts[j].row == a.row) autoPre = false;
-        const uint64_t done = m_contention ? m_calendar.book(a, request, autoPre, t, m_stats[a.channel])
+        const uint64_t done = m_contention ? m_calendar.book(a, request, autoPre, entry, m_stats[a.channel])
                                            : reserveIdleBurst(m_idle[a.channel], m_stats[a.channel], a, autoPre, t);
         finish = std::max(finish, done);
+        lastRd[a.channel] = std::max(lastRd[a.channel], done - m_t.tCl - m_t.tBurst);
     }
     for (uint32_t c = 0; c < m_cfg.channels; ++c) {
         if (!touched[c]) continue;
+        if (m_contention) m_queued[c].push_back({entry, lastRd[c]});
         ++m_stats[c].reads;
         m_stats[c].addLatency(finish - nowPs);
     }

@@ -1,8 +1,9 @@
 // The loosely-timed DRAM: no queues and no events. reserve() answers at once
 // when a request would finish. With contention, the banked model books on
 // calendars in any call order (DramCalendar: row epochs per bank, data-bus slots
-// per channel, row hits served in an open row as FR-FCFS would); an unloaded
-// request costs exactly what the banked model charges. With contention off every
+// per channel, row hits served in an open row as FR-FCFS would) behind a bounded
+// controller queue per channel (back-pressure, as the banked model's queueDepth); an
+// unloaded request costs exactly what the banked model charges. With contention off every
 // request sees an idle, precharged DRAM, whatever the load. The fixed model books
 // its one pipe on a busy-until time. No SystemC.
 #pragma once
@@ -45,8 +46,20 @@ private:
     AddressDecoder m_decoder;
     DramCalendar m_calendar; // contention on
     uint64_t m_requests = 0;
+    // Contention on: the controller queue of each channel, as the banked model bounds it
+    // (queueDepth requests whose last burst has not been read yet). A request that finds
+    // it full enters when enough of the requests in it at its arrival have left: the
+    // back-pressure AT applies. Entries are [entry, last RD issue).
+    struct Queued {
+        uint64_t entry, exit;
+    };
+    std::vector<std::vector<Queued>> m_queued;
+    mutable std::vector<uint64_t> m_exits; // scratch
+    uint64_t m_nextQueuePrune = 0;
+    uint64_t admission(uint32_t channel, uint64_t t) const;
     std::vector<DramAddress> m_bursts; // scratch, per request
     std::vector<uint8_t> m_touched;    // scratch: channels of the request
+    std::vector<uint64_t> m_lastRd;    // scratch: per channel, the request's last RD
     std::vector<DramStats> m_stats;
     TimingChecker m_fresh;             // an idle, precharged channel
     std::vector<TimingChecker> m_idle; // contention off: scratch channels, reset per request
