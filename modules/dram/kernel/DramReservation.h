@@ -1,4 +1,4 @@
-// The loosely-timed DRAM: no queues and no events. reserve() answers at once
+// The loosely-timed DRAM: no events and no scheduler queue. reserve() answers at once
 // when a request would finish. With contention, the banked model books on
 // calendars in any call order (DramCalendar: row epochs per bank, data-bus slots
 // per channel, row hits served in an open row as FR-FCFS would) behind a bounded
