@@ -107,6 +107,10 @@ int sc_main(int argc, char** argv)
         ->allow_extra_args(false);
     sweepCmd->add_flag("--no-wait", sweep.noWait,
                        "slurm: submit, print the job id and exit 0; re-run the same command to wait and aggregate");
+    sweepCmd->add_option("--slurm-max-array", sweep.slurmMaxArray,
+                         "slurm: tasks per job array (default 1000, under Slurm's default MaxArraySize); more "
+                         "points go in successive arrays")
+        ->check(CLI::Range(size_t(1), size_t(1000000)));
     sweepCmd->add_option("--slurm-poll", sweep.slurmPollSeconds, "slurm: seconds between squeue polls (default 5)")
         ->check(CLI::Range(0.1, 3600.0));
     // What a Slurm array task runs: one point, written like a local one.

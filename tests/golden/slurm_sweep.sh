@@ -7,7 +7,8 @@
 #   2. one point folder deleted: a re-run resubmits only that point;
 #   3. --no-wait on a held array, scancel: a re-run resubmits only the unfinished points;
 #   4. --no-wait on a held array, then a re-run: it waits for that job (no second
-#      submission) and aggregates once the job is released.
+#      submission) and aggregates once the job is released;
+#   5. --slurm-max-array 2: the points go in successive arrays, same results.
 # Installs Slurm with apt-get when missing; prints "SKIP: slurm not installable:
 # <reason>" and exits 77 when that is impossible.
 # Usage: slurm_sweep.sh GRUGSIM SOURCE_DIR [WORK_DIR]
@@ -250,6 +251,15 @@ rc=0; wait "$runner" || rc=$?
 grep -q "submitted Slurm job array" "$work/slurm4b.log" && fail "the waiting re-run submitted again"
 check_complete "run 4"
 echo "4. re-run while job $job4 was held: waited for it, no second submission; results.csv identical"
+
+# 5. More points than one array may hold (--slurm-max-array 2): successive arrays,
+#    the same result.
+rm -rf "${work:?}/s"
+run "$work/slurm5.log" slurm_sweep --slurm-max-array 2
+n=$(grep -c "submitted Slurm job array" "$work/slurm5.log" || true)
+[ "$n" -eq $(( (total + 1) / 2 )) ] || { cat "$work/slurm5.log"; fail "expected $(( (total + 1) / 2 )) arrays, got $n"; }
+check_complete "run 5"
+echo "5. --slurm-max-array 2: $n arrays one after another; results.csv identical"
 
 echo "slurm_sweep: $((SECONDS - t0)) s in all"
 echo PASS

@@ -600,88 +600,109 @@ int slurmSweep(const SweepOptions& opt, const SweepSpec& spec, const std::vector
 {
     fs::create_directories(L.slurm / "logs");
     const fs::path jobFile = L.slurm / "job", listFile = L.slurm / "points.txt";
-    std::string job = liveSlurmJob(L, true);
-    std::set<std::string> ids;
-    if (!job.empty()) {
-        // An earlier submission (a crashed, killed or --no-wait runner) is still
-        // queued or running: wait for it instead of submitting its points twice.
-        std::ifstream f(listFile);
-        for (std::string id; std::getline(f, id);)
-            if (!trim(id).empty()) ids.insert(trim(id));
-        std::printf("sweep: Slurm job %s from an earlier submission is still queued or running (%s); %s\n",
-                    job.c_str(), nPoints(ids.size()).c_str(), opt.noWait ? "not waiting" : "waiting for it");
-        if (opt.noWait) return 0;
-    } else {
-        removeStaleTemps(L.points); // no run can be writing: the recorded job is over
-        const std::vector<size_t> pending = pendingPoints(points, L.points);
-        const size_t done = points.size() - pending.size();
-        if (done) std::printf("sweep: %zu already finished, %zu to run\n", done, pending.size());
-        std::fflush(stdout);
-        if (!pending.empty()) {
-            // One task per point, the first point of each new memory image at the
-            // front of the array so it tends to start (and cache the image) first.
-            const auto [first, rest] = imageWaves(points, pending);
-            std::string list;
-            for (const std::vector<size_t>* wave : {&first, &rest})
-                for (size_t i : *wave) {
-                    list += points[i].id + "\n";
-                    ids.insert(points[i].id);
-                    fs::remove(L.points / (points[i].id + ".failed")); // progress counts this submission's failures
-                }
-            writeFileAtomic(listFile.string(), list);
-            const std::string self = selfPath(opt.self);
-            const std::string script =
-                "#!/bin/bash\n"
-                "# Written by `grugsim sweep --backend slurm`: array task N runs the point on line N+1 of\n"
-                "# points.txt through `grugsim sweep --run-point`, which writes DIR/points/<id>/ atomically.\n"
-                "set -eu\n"
-                "id=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
-                shellQuote(fs::absolute(listFile).string()) +
-                ")\n"
-                "if [ -z \"$id\" ]; then echo \"no point for array index $SLURM_ARRAY_TASK_ID\" >&2; exit 2; fi\n"
-                "exec " +
-                shellQuote(self) + " sweep " + shellQuote(fs::absolute(opt.specFile).string()) + " --out " +
-                shellQuote(fs::absolute(L.dir).string()) + " --run-point \"$id\"\n";
-            const fs::path scriptFile = L.slurm / "sweep.sbatch";
-            writeFileAtomic(scriptFile.string(), script);
-
-            std::string array = "--array=0-" + std::to_string(pending.size() - 1);
-            if (opt.jobsSet) array += "%" + std::to_string(std::max(1, opt.jobs));
-            std::vector<std::string> args = {"sbatch", "--parsable", array, "--job-name=grugsim-sweep",
-                                             "--output=" + fs::absolute(L.slurm / "logs" / "%A_%a.out").string()};
-            if (!opt.slurmPartition.empty()) args.push_back("--partition=" + opt.slurmPartition);
-            if (!opt.slurmTime.empty()) args.push_back("--time=" + opt.slurmTime);
-            for (const std::string& a : opt.sbatchArgs) args.push_back(a);
-            args.push_back(fs::absolute(scriptFile).string());
-            const Captured c = capture(args);
-            job = trim(c.out.substr(0, c.out.find(';'))); // --parsable: "jobid[;cluster]"
-            if (c.code != 0 || job.empty() || job.find_first_not_of("0123456789") != std::string::npos)
-                throw InputError("sweep: sbatch failed (exit " + std::to_string(c.code) +
-                                 "): " + trim(c.err.empty() ? c.out : c.err));
-            writeFileAtomic(jobFile.string(), job + "\n");
-            std::printf("sweep: submitted Slurm job array %s (%s); logs: %s\n", job.c_str(),
-                        nPoints(pending.size()).c_str(), (L.slurm / "logs").c_str());
-            if (opt.noWait) {
-                std::printf("sweep: not waiting; re-run the same command to wait for job %s and aggregate "
-                            "results.csv\n",
-                            job.c_str());
-                return 0;
-            }
-        }
-    }
-    std::fflush(stdout);
-    if (!job.empty()) {
-        waitForSlurmJob(opt, job, points, ids, L);
-        // A shared filesystem may show a task's last rename a little late (NFS
-        // attribute caches): give points neither finished nor failed a moment.
+    std::set<std::string> ids; // every point this invocation waited for
+    // Waits for a job array, then gives a shared filesystem (NFS attribute caches) a
+    // moment to show the last renames of points neither finished nor failed.
+    auto waitFor = [&](const std::string& job, const std::set<std::string>& jobIds) {
+        waitForSlurmJob(opt, job, points, jobIds, L);
         auto unaccounted = [&] {
             size_t n = 0;
             for (const SweepPoint& p : points)
-                n += ids.count(p.id) && !pointFinished(L.points, p.id) && !fs::exists(L.points / (p.id + ".failed"));
+                n += jobIds.count(p.id) && !pointFinished(L.points, p.id) && !fs::exists(L.points / (p.id + ".failed"));
             return n;
         };
         for (int k = 0; k < 10 && unaccounted() > 0; ++k) std::this_thread::sleep_for(std::chrono::seconds(1));
+    };
+    std::set<std::string> waitedFailed; // failed in a job waited for here: not resubmitted by this invocation
+    if (const std::string job = liveSlurmJob(L, true); !job.empty()) {
+        // An earlier submission (a crashed, killed or --no-wait runner) is still
+        // queued or running: wait for it instead of submitting its points twice.
+        std::set<std::string> earlier;
+        std::ifstream f(listFile);
+        for (std::string id; std::getline(f, id);)
+            if (!trim(id).empty()) earlier.insert(trim(id));
+        std::printf("sweep: Slurm job %s from an earlier submission is still queued or running (%s); %s\n",
+                    job.c_str(), nPoints(earlier.size()).c_str(), opt.noWait ? "not waiting" : "waiting for it");
+        if (opt.noWait) return 0;
+        std::fflush(stdout);
+        waitFor(job, earlier);
+        ids.insert(earlier.begin(), earlier.end());
+        for (const std::string& id : earlier)
+            if (!pointFinished(L.points, id) && fs::exists(L.points / (id + ".failed"))) waitedFailed.insert(id);
     }
+    removeStaleTemps(L.points); // no run can be writing: no recorded job is live
+    std::vector<size_t> pending;
+    for (size_t i : pendingPoints(points, L.points))
+        if (!waitedFailed.count(points[i].id)) pending.push_back(i);
+    const size_t done = points.size() - pendingPoints(points, L.points).size();
+    if (done && !pending.empty()) std::printf("sweep: %zu already finished, %zu to run\n", done, pending.size());
+    std::fflush(stdout);
+    // One task per point, the first point of each new memory image at the front so it
+    // tends to start (and cache the image) first; at most slurmMaxArray tasks per array,
+    // the arrays one after another.
+    std::vector<size_t> order;
+    {
+        const auto [first, rest] = imageWaves(points, pending);
+        order = first;
+        order.insert(order.end(), rest.begin(), rest.end());
+    }
+    const size_t chunk = std::max<size_t>(1, opt.slurmMaxArray);
+    for (size_t from = 0; from < order.size(); from += chunk) {
+        const size_t to = std::min(order.size(), from + chunk);
+        std::set<std::string> chunkIds;
+        std::string list;
+        for (size_t k = from; k < to; ++k) {
+            const SweepPoint& p = points[order[k]];
+            list += p.id + "\n";
+            chunkIds.insert(p.id);
+            fs::remove(L.points / (p.id + ".failed")); // progress counts this submission's failures
+        }
+        writeFileAtomic(listFile.string(), list);
+        const std::string self = selfPath(opt.self);
+        const std::string script =
+            "#!/bin/bash\n"
+            "# Written by `grugsim sweep --backend slurm`: array task N runs the point on line N+1 of\n"
+            "# points.txt through `grugsim sweep --run-point`, which writes DIR/points/<id>/ atomically.\n"
+            "set -eu\n"
+            "id=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
+            shellQuote(fs::absolute(listFile).string()) +
+            ")\n"
+            "if [ -z \"$id\" ]; then echo \"no point for array index $SLURM_ARRAY_TASK_ID\" >&2; exit 2; fi\n"
+            "exec " +
+            shellQuote(self) + " sweep " + shellQuote(fs::absolute(opt.specFile).string()) + " --out " +
+            shellQuote(fs::absolute(L.dir).string()) + " --run-point \"$id\"\n";
+        const fs::path scriptFile = L.slurm / "sweep.sbatch";
+        writeFileAtomic(scriptFile.string(), script);
+
+        std::string array = "--array=0-" + std::to_string(to - from - 1);
+        if (opt.jobsSet) array += "%" + std::to_string(std::max(1, opt.jobs));
+        std::vector<std::string> args = {"sbatch", "--parsable", array, "--job-name=grugsim-sweep",
+                                         "--output=" + fs::absolute(L.slurm / "logs" / "%A_%a.out").string()};
+        if (!opt.slurmPartition.empty()) args.push_back("--partition=" + opt.slurmPartition);
+        if (!opt.slurmTime.empty()) args.push_back("--time=" + opt.slurmTime);
+        for (const std::string& a : opt.sbatchArgs) args.push_back(a);
+        args.push_back(fs::absolute(scriptFile).string());
+        const Captured c = capture(args);
+        const std::string job = trim(c.out.substr(0, c.out.find(';'))); // --parsable: "jobid[;cluster]"
+        if (c.code != 0 || job.empty() || job.find_first_not_of("0123456789") != std::string::npos)
+            throw InputError("sweep: sbatch failed (exit " + std::to_string(c.code) +
+                             "): " + trim(c.err.empty() ? c.out : c.err));
+        writeFileAtomic(jobFile.string(), job + "\n");
+        const bool more = to < order.size();
+        std::printf("sweep: submitted Slurm job array %s (%s%s); logs: %s\n", job.c_str(), nPoints(to - from).c_str(),
+                    more ? (", " + std::to_string(order.size() - to) + " more after it").c_str() : "",
+                    (L.slurm / "logs").c_str());
+        if (opt.noWait) {
+            std::printf("sweep: not waiting; re-run the same command to wait for job %s%s and aggregate "
+                        "results.csv\n",
+                        job.c_str(), more ? ", submit the rest" : "");
+            return 0;
+        }
+        std::fflush(stdout);
+        waitFor(job, chunkIds);
+        ids.insert(chunkIds.begin(), chunkIds.end());
+    }
+    std::fflush(stdout);
 
     writeResults(spec, points, L.dir);
     const Tally t = tally(points, L.points);

@@ -24,6 +24,7 @@ struct SweepOptions {
     std::vector<std::string> sbatchArgs; // passed to sbatch as they are, after grugsim's own
     bool noWait = false;           // slurm: submit, print the job id, exit 0
     double slurmPollSeconds = 5;   // slurm: squeue polling interval
+    size_t slurmMaxArray = 1000;   // slurm: tasks per job array (MaxArraySize is 1001 by default)
     std::string runPoint;          // hidden: run this one point (a Slurm array task)
 };
 
