@@ -30,16 +30,6 @@ EffectPolicy::Mode policyMode(EffectsParams::Mode m)
 
 json vec3(const glm::vec3& v) { return json::array({v.x, v.y, v.z}); }
 
-const char* lightTypeName(LightType t)
-{
-    switch (t) {
-    case LightType::Point: return "point";
-    case LightType::Spot: return "spot";
-    case LightType::Directional: return "directional";
-    }
-    return "point";
-}
-
 json materialList(const Scene& s, const std::vector<uint32_t>& ids)
 {
     json a = json::array();

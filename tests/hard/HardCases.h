@@ -40,6 +40,17 @@ inline void addQuad(Scene& s, glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d
 // z = 0.5, a fold whose shared edge lies in x = 0.5 (one face each side), a triangle
 // lying in x = 0.5, closed fans around the grid corner (0.25, 0.75, 0.25) and the
 // grid edge point (0.8, 0.75, 0.75), and a small seeded soup.
+// Tiny triangles on four edges of the unit cube (never at a corner or on a main
+// diagonal, so no diagonal through a grid corner meets them) making the scene bounds
+// exactly [0,1]^3.
+inline void addUnitBounds(Scene& s)
+{
+    test::addTriangle(s, {0, 0.3f, 0}, {0, 0.32f, 0}, {0, 0.3f, 0.02f});
+    test::addTriangle(s, {0.3f, 0, 0.6f}, {0.32f, 0, 0.6f}, {0.3f, 0, 0.62f});
+    test::addTriangle(s, {1, 0.7f, 1}, {1, 0.68f, 1}, {1, 0.7f, 0.98f});
+    test::addTriangle(s, {0.7f, 1, 0.4f}, {0.68f, 1, 0.4f}, {0.7f, 1, 0.42f});
+}
+
 inline Scene hardScene(size_t soup = 200, uint64_t seed = 7)
 {
     Scene s = test::emptyScene("hard");

@@ -9,15 +9,6 @@ using namespace grug::hard;
 
 namespace {
 
-// Tiny triangles on four edges of the unit cube (never at a corner, so no diagonal
-// through a grid corner meets them) making the scene bounds exactly [0,1]^3.
-void addUnitBounds(Scene& s)
-{
-    test::addTriangle(s, {0, 0.3f, 0}, {0, 0.32f, 0}, {0, 0.3f, 0.02f});
-    test::addTriangle(s, {0.3f, 0, 0.6f}, {0.32f, 0, 0.6f}, {0.3f, 0, 0.62f});
-    test::addTriangle(s, {1, 0.7f, 1}, {1, 0.68f, 1}, {1, 0.7f, 0.98f});
-    test::addTriangle(s, {0.7f, 1, 0.4f}, {0.68f, 1, 0.4f}, {0.7f, 1, 0.42f});
-}
 
 bool hasPlane(const std::vector<float>& planes, float p)
 {

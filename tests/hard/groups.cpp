@@ -12,15 +12,6 @@ using namespace grug::hard;
 
 namespace {
 
-// Tiny triangles on four edges of the unit cube (never at a corner or on a main
-// diagonal) making the scene bounds exactly [0,1]^3.
-void addUnitBounds(Scene& s)
-{
-    test::addTriangle(s, {0, 0.3f, 0}, {0, 0.32f, 0}, {0, 0.3f, 0.02f});
-    test::addTriangle(s, {0.3f, 0, 0.6f}, {0.32f, 0, 0.6f}, {0.3f, 0, 0.62f});
-    test::addTriangle(s, {1, 0.7f, 1}, {1, 0.68f, 1}, {1, 0.7f, 0.98f});
-    test::addTriangle(s, {0.7f, 1, 0.4f}, {0.68f, 1, 0.4f}, {0.7f, 1, 0.42f});
-}
 constexpr int32_t kFirst = 4; // first triangle after the bounds
 
 // The group record of the cell holding world point p.

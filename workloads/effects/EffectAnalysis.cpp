@@ -20,16 +20,6 @@ std::string quoted(const std::string& name, const char* kind, size_t index)
     return std::string(kind) + " '" + name + "'";
 }
 
-const char* lightTypeName(LightType t)
-{
-    switch (t) {
-    case LightType::Point: return "point";
-    case LightType::Spot: return "spot";
-    case LightType::Directional: return "directional";
-    }
-    return "point";
-}
-
 std::string triangleWord(uint64_t n) { return std::to_string(n) + (n == 1 ? " triangle" : " triangles"); }
 
 bool emits(const Material& m)
