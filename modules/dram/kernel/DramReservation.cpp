@@ -20,6 +20,7 @@ DramReservation::DramReservation(const DramConfig& cfg, bool contention)
 
 uint64_t DramReservation::admission(uint32_t channel, uint64_t t) const
 {
+    if (m_queued[channel].size() < m_cfg.queueDepth) return t; // cannot be full
     m_exits.clear();
     for (const Queued& q : m_queued[channel])
         if (q.entry <= t && t < q.exit) m_exits.push_back(q.exit);
@@ -108,7 +109,9 @@ uint64_t DramReservation::reserve(uint64_t addr, uint32_t bytes, uint64_t nowPs)
     // Back-pressure: the request enters once every channel it needs has room.
     uint64_t entry = t;
     if (m_contention) {
-        for (const DramAddress& a : bursts) entry = std::max(entry, admission(a.channel, t));
+        for (const DramAddress& a : bursts) touched[a.channel] = 1;
+        for (uint32_t c = 0; c < m_cfg.channels; ++c)
+            if (touched[c]) entry = std::max(entry, admission(c, t));
         entry = m_fresh.alignUp(entry);
     }
     std::vector<uint64_t>& lastRd = m_lastRd;
