@@ -107,7 +107,7 @@ int sc_main(int argc, char** argv)
         ->allow_extra_args(false);
     sweepCmd->add_flag("--no-wait", sweep.noWait,
                        "slurm: submit, print the job id and exit 0; re-run the same command to wait and aggregate");
-    sweepCmd->add_option("--slurm-max-array", sweep.slurmMaxArray,
+    CLI::Option* sweepMaxArray = sweepCmd->add_option("--slurm-max-array", sweep.slurmMaxArray,
                          "slurm: tasks per job array (default 1000, under Slurm's default MaxArraySize); more "
                          "points go in successive arrays")
         ->check(CLI::Range(size_t(1), size_t(1000000)));
@@ -144,6 +144,7 @@ int sc_main(int argc, char** argv)
         if (*ladderCmd) return grug::ladderCommand(ladder);
         if (*sweepCmd) {
             sweep.jobsSet = sweepJobs->count() > 0;
+            sweep.slurmMaxArraySet = sweepMaxArray->count() > 0;
             return grug::sweepCommand(sweep);
         }
     } catch (const grug::InputError& e) {

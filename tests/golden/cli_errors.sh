@@ -69,6 +69,9 @@ expect_sweep "\`sbatch\`, which is not on PATH" -- env PATH=/nonexistent "$grugs
 expect_sweep "--sbatch-arg --clusters=other: --clusters is set by the slurm backend" -- "$grugsim" sweep \
   "$work/sweep.toml" --out "$work/sweep" --backend slurm --sbatch-arg=--clusters=other
 expect_sweep "need --backend slurm" -- "$grugsim" sweep "$work/sweep.toml" --out "$work/sweep" --slurm-time 1:00
+expect_sweep "need --backend slurm" -- "$grugsim" sweep "$work/sweep.toml" --out "$work/sweep" --slurm-max-array 5
+expect_sweep "--slurm-max-array: Value 0 not in range" -- "$grugsim" sweep "$work/sweep.toml" --out "$work/sweep" \
+  --backend slurm --slurm-max-array 0
 # A second runner on a folder another runner holds: exit 2, nothing of the first touched.
 rm -rf "$work/locked" && mkdir -p "$work/locked/points/keepme.tmp.1"
 exec 9> "$work/locked/.lock"

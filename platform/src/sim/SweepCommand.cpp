@@ -742,8 +742,10 @@ int sweepCommand(const SweepOptions& opt)
                 throw InputError("sweep: --sbatch-arg " + a + ": " + o +
                                  " is set by the slurm backend (or would hide the job from it); not allowed");
         }
-    if (!slurm && (!opt.slurmPartition.empty() || !opt.slurmTime.empty() || !opt.sbatchArgs.empty() || opt.noWait))
-        throw InputError("sweep: --slurm-partition, --slurm-time, --sbatch-arg and --no-wait need --backend slurm");
+    if (!slurm && (!opt.slurmPartition.empty() || !opt.slurmTime.empty() || !opt.sbatchArgs.empty() || opt.noWait ||
+                   opt.slurmMaxArraySet))
+        throw InputError("sweep: --slurm-partition, --slurm-time, --slurm-max-array, --sbatch-arg and --no-wait need "
+                         "--backend slurm");
     const SweepSpec spec = SweepSpec::fromFile(opt.specFile);
     const std::vector<SweepPoint> points = spec.expand(); // throws for invalid points: exit 2 before any run
     if (!opt.runPoint.empty()) {

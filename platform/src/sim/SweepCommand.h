@@ -25,6 +25,7 @@ struct SweepOptions {
     bool noWait = false;           // slurm: submit, print the job id, exit 0
     double slurmPollSeconds = 5;   // slurm: squeue polling interval
     size_t slurmMaxArray = 1000;   // slurm: tasks per job array (MaxArraySize is 1001 by default)
+    bool slurmMaxArraySet = false; // given on the command line
     std::string runPoint;          // hidden: run this one point (a Slurm array task)
 };
 
