@@ -1,0 +1,128 @@
+#!/usr/bin/env python3
+"""Compare the stats.json (and hits files) of two runs of the stats-identity corpus.
+
+Usage: stats_identity.py WORK NAME...   (WORK/old/NAME and WORK/new/NAME are run folders)
+
+Every leaf of stats.json is compared exactly, except the IGNORED fields. A field
+that differs is a failure unless INTENDED lists it (a path pattern, the cases it
+applies to and the reason). PROTECTED fields (hits, reads, cycles) can never be
+listed as intended. RENAMED maps an old key path to its new one, for a
+restructuring that renames a stat: the old binary's value is compared under the
+new name.
+"""
+import fnmatch
+import json
+import os
+import sys
+
+# Not results: the echo of the resolved config, the binary's version, the image format.
+IGNORED = [
+    "config", "config.*",
+    "grugsim_version",
+    "image.format_version",
+    "image.cache_key",
+]
+
+# Must be identical whatever a change intends.
+PROTECTED = [
+    "hits_agree", "hit_mismatches",
+    "schemes.*.hits", "schemes.*.rays", "schemes.*.valid_rays",
+    "schemes.*.reads.*", "schemes.*.bytes.*",
+    "schemes.*.by_ray_type.*.hits", "schemes.*.by_ray_type.*.reads", "schemes.*.by_ray_type.*.traversal_reads",
+    "schemes.*.by_ray_type.*.cycles_per_ray",
+    "schemes.*.timed.total_cycles", "schemes.*.timed.cycles_per_ray_mean", "schemes.*.timed.simulated_ns",
+]
+
+# Intended differences: (path pattern, case pattern, reason). Each entry says why.
+INTENDED = [
+]
+
+# Renamed stats: old path -> new path.
+RENAMED = {
+}
+
+
+def flatten(x, prefix, out):
+    if isinstance(x, dict):
+        for k, v in x.items():
+            flatten(v, f"{prefix}.{k}" if prefix else k, out)
+    elif isinstance(x, list) and any(isinstance(e, (dict, list)) for e in x):
+        for i, v in enumerate(x):
+            flatten(v, f"{prefix}[{i}]", out)
+    else:
+        out[prefix] = x
+    return out
+
+
+def matches(path, patterns):
+    # `a.*` matches a and anything below it; list indices are wildcards too.
+    plain = path.replace("[", ".[")
+    for p in patterns:
+        if fnmatch.fnmatchcase(path, p) or fnmatch.fnmatchcase(plain, p):
+            return True
+        if fnmatch.fnmatchcase(path, p + ".*") or fnmatch.fnmatchcase(path, p + "[*"):
+            return True
+    return False
+
+
+def intended(path, case):
+    for pat, cases, why in INTENDED:
+        if matches(path, [pat]) and fnmatch.fnmatchcase(case, cases):
+            return why
+    return None
+
+
+def main():
+    for pat, _, _ in INTENDED:
+        for prot in PROTECTED:
+            if fnmatch.fnmatchcase(pat, prot) or fnmatch.fnmatchcase(prot, pat):
+                sys.exit(f"stats_identity: intended difference {pat} touches protected field {prot}")
+    work, names = sys.argv[1], sys.argv[2:]
+    bad = 0
+    noted = {}
+    for name in names:
+        paths = [os.path.join(work, w, name, "stats.json") for w in ("old", "new")]
+        try:
+            old, new = (flatten(json.load(open(p)), "", {}) for p in paths)
+        except (OSError, ValueError) as e:
+            print(f"{name}: cannot read stats: {e}")
+            bad += 1
+            continue
+        for o, n in RENAMED.items():
+            if o in old:
+                old[n] = old.pop(o)
+        diffs = []
+        for k in sorted(set(old) | set(new)):
+            if matches(k, IGNORED):
+                continue
+            a, b = old.get(k, "<absent>"), new.get(k, "<absent>")
+            if a == b:
+                continue
+            why = intended(k, name)
+            if why and not matches(k, PROTECTED):
+                noted.setdefault(why, set()).add(name)
+                continue
+            diffs.append((k, a, b))
+        hits = [os.path.join(work, w, name + ".hits.csv") for w in ("old", "new")]
+        if all(os.path.exists(h) for h in hits):
+            if open(hits[0], "rb").read() != open(hits[1], "rb").read():
+                diffs.append(("<hits file>", "differs", ""))
+        if diffs:
+            bad += 1
+            print(f"{name}: {len(diffs)} field(s) differ")
+            for k, a, b in diffs[:12]:
+                prot = " [protected]" if matches(k, PROTECTED) else ""
+                print(f"    {k}{prot}: {str(a)[:60]} -> {str(b)[:60]}")
+            if len(diffs) > 12:
+                print(f"    ... {len(diffs) - 12} more")
+        else:
+            print(f"{name}: identical")
+    for why, cases in noted.items():
+        print(f"intended difference ({len(cases)} case(s)): {why}")
+    print(f"stats_identity: {len(names) - bad} of {len(names)} cases identical" +
+          (" (up to the intended differences above)" if noted else ""))
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
