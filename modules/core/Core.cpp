@@ -1,6 +1,10 @@
 #include "Core.h"
 
+#include <algorithm>
+
 #include <tlm_utils/tlm_quantumkeeper.h>
+
+#include "Sequencer.h"
 
 namespace grug {
 
@@ -14,15 +18,15 @@ Core::Core(const sc_module_name& name, TimedMode mode, uint64_t quantumPs, const
     // Secondary rays spawned anywhere in the machine wake this core's idle slots.
     rays.onMore([this](uint64_t t) {
         m_engine.wake(std::max(t, nowPs()));
-        if (m_mode == TimedMode::At) m_issueEvent.notify(sc_core::SC_ZERO_TIME);
+        if (m_mode == TimedMode::At) Sequencer::get().now(m_decision);
         else m_wakeEvent.notify(sc_core::SC_ZERO_TIME);
     });
     iSocket.register_nb_transport_bw(this, &Core::nbBw);
     if (timing.grug) m_unit = std::make_unique<GrugUnit>("grug", [this](tlm::tlm_generic_payload& p) { onResponse(p); });
     m_engine.begin(); // slots take their first rays in core order: deterministic
     if (mode == TimedMode::At) {
-        SC_METHOD(issueMethod);
-        sensitive << m_issueEvent;
+        m_decision = Sequencer::get().add(Sequencer::kCore, [this] { issueMethod(); });
+        Sequencer::get().at(m_decision, 0);
     } else {
         SC_THREAD(ltThread);
     }
@@ -33,6 +37,14 @@ Core::~Core() = default;
 void Core::issueMethod()
 {
     const uint64_t now = nowPs();
+    // Responses of this instant in slot order, whichever path delivered them first.
+    std::sort(m_inbox.begin(), m_inbox.end(),
+              [](tlm::tlm_generic_payload* a, tlm::tlm_generic_payload* b) { return info(*a).slot < info(*b).slot; });
+    for (tlm::tlm_generic_payload* p : m_inbox) {
+        m_engine.respond(info(*p).slot, now, p->get_data_ptr());
+        m_pool.put(p);
+    }
+    m_inbox.clear();
     m_engine.prune(now);
     CoreEngine::Issue is;
     while (m_engine.peek(is) && is.timePs <= now) {
@@ -51,7 +63,7 @@ void Core::issueMethod()
             iSocket->nb_transport_fw(*p, ph, d);
         }
     }
-    if (m_engine.peek(is)) m_issueEvent.notify(ps(is.timePs - now));
+    if (m_engine.peek(is)) Sequencer::get().at(m_decision, is.timePs);
 }
 
 tlm::tlm_sync_enum Core::nbBw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_time&)
@@ -63,11 +75,9 @@ tlm::tlm_sync_enum Core::nbBw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, s
 
 void Core::onResponse(tlm::tlm_generic_payload& p)
 {
-    const TxnInfo& t = info(p);
     traceSet(slotsWaiting, --m_waiting);
-    m_engine.respond(t.slot, nowPs(), p.get_data_ptr());
-    m_pool.put(&p);
-    m_issueEvent.notify(SC_ZERO_TIME);
+    m_inbox.push_back(&p); // the engine takes it in this instant's issue decision
+    Sequencer::get().now(m_decision);
 }
 
 void Core::ltThread()

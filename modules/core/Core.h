@@ -1,7 +1,7 @@
 // A processor core (SystemC): ray slots driven by CoreEngine, which holds every
 // timing rule. The module only moves requests and responses:
-//   at: nb_transport, an SC_METHOD issues each request when the engine says it is
-//       ready and responses feed the engine as they arrive (no thread per ray);
+//   at: nb_transport; the core's decision (run by the Sequencer) gives the engine
+//       the responses of the instant in slot order, then issues what is due;
 //   lt: one SC_THREAD per core with b_transport and temporal decoupling: the core
 //       runs ahead of simulated time by up to one quantum before it synchronises.
 #pragma once
@@ -34,7 +34,7 @@ public:
     CoreEngine& engine() { return m_engine; }
 
 private:
-    void issueMethod();
+    void issueMethod(); // AT: responses of the instant, then the issues that are due
     void ltThread();
     tlm::tlm_sync_enum nbBw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
     void onResponse(tlm::tlm_generic_payload& p);
@@ -45,7 +45,9 @@ private:
     std::unique_ptr<GrugUnit> m_unit;
     TxnPool m_pool;
     RaySource& m_source;
-    sc_core::sc_event m_issueEvent, m_wakeEvent;
+    sc_core::sc_event m_wakeEvent;                  // LT
+    uint32_t m_decision = 0;                        // AT issue decision (Sequencer)
+    std::vector<tlm::tlm_generic_payload*> m_inbox; // AT responses not yet given to the engine
     int m_waiting = 0;
 };
 

@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "Sequencer.h"
+
 namespace grug {
 
 using namespace sc_core;
@@ -13,9 +15,7 @@ Dram::Dram(const sc_module_name& name, const DramConfig& cfg, bool ltContention,
 {
     tSocket.register_nb_transport_fw(this, &Dram::nbFw);
     tSocket.register_b_transport(this, &Dram::bTransport);
-    SC_METHOD(controllerMethod);
-    sensitive << m_wake;
-    dont_initialize();
+    m_decision = Sequencer::get().add(Sequencer::kMemory, [this] { controllerMethod(); });
 }
 
 void Dram::serve(tlm::tlm_generic_payload& p)
@@ -43,7 +43,7 @@ tlm::tlm_sync_enum Dram::nbFw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, s
     m_backlog.push_back(&p);
     m_occ.change(nowPs(), +1);
     traceSet(queueDepth, int(m_occ.level()));
-    m_wake.notify(d);
+    Sequencer::get().at(m_decision, info(p).arrivePs);
     ph = tlm::END_REQ;
     return tlm::TLM_UPDATED;
 }
@@ -51,16 +51,9 @@ tlm::tlm_sync_enum Dram::nbFw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, s
 void Dram::controllerMethod()
 {
     const uint64_t now = nowPs();
-    while (!m_backlog.empty() && info(*m_backlog.front()).arrivePs <= now &&
-           m_model.canAccept(m_backlog.front()->get_address(), m_backlog.front()->get_data_length())) {
-        tlm::tlm_generic_payload* p = m_backlog.front();
-        m_backlog.pop_front();
-        const uint64_t id = m_nextId++;
-        m_inFlight[id] = p;
-        const TxnInfo& t = info(*p);
-        m_model.enqueue(DramRequest{id, p->get_address(), p->get_data_length(), now, t.requester});
-    }
-    std::vector<DramCompletion> done;
+    admit(now);
+    std::vector<DramCompletion>& done = m_done;
+    done.clear();
     m_model.advanceTo(now, done);
     for (const DramCompletion& c : done) {
         tlm::tlm_generic_payload* p = m_inFlight.at(c.id);
@@ -73,9 +66,28 @@ void Dram::controllerMethod()
         sc_time zero = SC_ZERO_TIME;
         tSocket->nb_transport_bw(*p, ph, zero);
     }
+    // Queue space freed by the bursts read now takes the next waiting requests now.
+    admit(now);
+    done.clear();
     uint64_t next = m_model.nextEventPs();
-    if (!m_backlog.empty()) next = std::min(next, std::max(now + 1, info(*m_backlog.front()).arrivePs));
-    if (next != UINT64_MAX) m_wake.notify(ps(next > now ? next - now : 1));
+    // A waiting request that has arrived waits for queue space, which frees only at a
+    // model event; one that has not arrived wakes the controller when it does.
+    if (!m_backlog.empty() && info(*m_backlog.front()).arrivePs > now)
+        next = std::min(next, info(*m_backlog.front()).arrivePs);
+    if (next != UINT64_MAX) Sequencer::get().at(m_decision, next);
+}
+
+void Dram::admit(uint64_t now)
+{
+    while (!m_backlog.empty() && info(*m_backlog.front()).arrivePs <= now &&
+           m_model.canAccept(m_backlog.front()->get_address(), m_backlog.front()->get_data_length())) {
+        tlm::tlm_generic_payload* p = m_backlog.front();
+        m_backlog.pop_front();
+        const uint64_t id = m_nextId++;
+        m_inFlight[id] = p;
+        const TxnInfo& t = info(*p);
+        m_model.enqueue(DramRequest{id, p->get_address(), p->get_data_length(), now, t.requester});
+    }
 }
 
 void Dram::bTransport(tlm::tlm_generic_payload& p, sc_time& d)

@@ -30,7 +30,8 @@ public:
 private:
     tlm::tlm_sync_enum nbFw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
     void bTransport(tlm::tlm_generic_payload& p, sc_core::sc_time& d);
-    void controllerMethod();
+    void controllerMethod(); // an AT decision (Sequencer)
+    void admit(uint64_t nowPs);
     void serve(tlm::tlm_generic_payload& p);
     void account(const tlm::tlm_generic_payload& p, uint64_t finishPs);
 
@@ -41,7 +42,8 @@ private:
     std::deque<tlm::tlm_generic_payload*> m_backlog; // waiting for controller queue space
     std::unordered_map<uint64_t, tlm::tlm_generic_payload*> m_inFlight;
     uint64_t m_nextId = 1;
-    sc_core::sc_event m_wake;
+    std::vector<DramCompletion> m_done; // scratch for completions
+    uint32_t m_decision = 0;
     Occupancy m_occ;
     uint64_t m_windowPs;
     std::vector<uint64_t> m_windowBytes;

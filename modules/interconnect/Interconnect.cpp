@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "Sequencer.h"
+
 namespace grug {
 
 using namespace sc_core;
@@ -14,12 +16,8 @@ Interconnect::Interconnect(const sc_module_name& name, const InterconnectConfig&
     tSocket.register_nb_transport_fw(this, &Interconnect::nbFw);
     tSocket.register_b_transport(this, &Interconnect::bTransport);
     iSocket.register_nb_transport_bw(this, &Interconnect::nbBw);
-    SC_METHOD(arbitrateMethod);
-    sensitive << m_arbEvent;
-    dont_initialize();
-    SC_METHOD(respondMethod);
-    sensitive << m_respEvent;
-    dont_initialize();
+    m_arbDecision = Sequencer::get().add(Sequencer::kArbiter, [this] { arbitrateMethod(); });
+    m_respDecision = Sequencer::get().add(Sequencer::kResponder, [this] { respondMethod(); });
 }
 
 uint64_t Interconnect::respCycles(const tlm::tlm_generic_payload& p) const
@@ -36,7 +34,7 @@ tlm::tlm_sync_enum Interconnect::nbFw(int id, tlm::tlm_generic_payload& p, tlm::
     m_queues[size_t(id)].push_back(&p);
     m_reqOcc.change(nowPs(), +1);
     traceSet(reqQueueDepth, int(m_reqOcc.level()));
-    m_arbEvent.notify(d);
+    Sequencer::get().at(m_arbDecision, t.arrivePs);
     ph = tlm::END_REQ;
     return tlm::TLM_UPDATED;
 }
@@ -45,7 +43,7 @@ void Interconnect::arbitrateMethod()
 {
     const uint64_t now = nowPs();
     if (now < m_reqFreePs) {
-        m_arbEvent.notify(ps(m_reqFreePs - now));
+        Sequencer::get().at(m_arbDecision, m_reqFreePs);
         return;
     }
     const uint32_t n = uint32_t(m_queues.size());
@@ -66,11 +64,11 @@ void Interconnect::arbitrateMethod()
         m_downPeq.notify(*p, tlm::BEGIN_REQ, delay);
         break;
     }
+    // Sleep until the request channel is free and the earliest queued request has arrived.
+    uint64_t arrive = UINT64_MAX;
     for (const auto& q : m_queues)
-        if (!q.empty()) {
-            m_arbEvent.notify(ps(std::max<uint64_t>(m_reqFreePs, now + 1) - now));
-            return;
-        }
+        if (!q.empty()) arrive = std::min(arrive, info(*q.front()).arrivePs);
+    if (arrive != UINT64_MAX) Sequencer::get().at(m_arbDecision, std::max<uint64_t>({m_reqFreePs, arrive, now + 1}));
 }
 
 void Interconnect::downstreamCb(tlm::tlm_generic_payload& p, const tlm::tlm_phase&)
@@ -87,7 +85,7 @@ tlm::tlm_sync_enum Interconnect::nbBw(tlm::tlm_generic_payload& p, tlm::tlm_phas
     info(p).arrivePs = nowPs();
     m_respQueue.push_back(&p);
     m_respOcc.change(nowPs(), +1);
-    m_respEvent.notify(SC_ZERO_TIME);
+    Sequencer::get().now(m_respDecision);
     return tlm::TLM_COMPLETED;
 }
 
@@ -96,7 +94,7 @@ void Interconnect::respondMethod()
     const uint64_t now = nowPs();
     if (m_respQueue.empty()) return;
     if (now < m_respFreePs) {
-        m_respEvent.notify(ps(m_respFreePs - now));
+        Sequencer::get().at(m_respDecision, m_respFreePs);
         return;
     }
     tlm::tlm_generic_payload* p = m_respQueue.front();
@@ -108,7 +106,7 @@ void Interconnect::respondMethod()
     m_respBusyPs += busy;
     m_bytes += p->get_data_length();
     m_upPeq.notify(*p, tlm::BEGIN_RESP, ps(busy + uint64_t(m_cfg.latencyCycles) * m_cfg.periodPs));
-    if (!m_respQueue.empty()) m_respEvent.notify(ps(busy));
+    if (!m_respQueue.empty()) Sequencer::get().at(m_respDecision, now + busy);
 }
 
 void Interconnect::upstreamCb(tlm::tlm_generic_payload& p, const tlm::tlm_phase&)

@@ -54,7 +54,7 @@ private:
     uint32_t m_next = 0; // round-robin pointer
     uint64_t m_reqFreePs = 0, m_respFreePs = 0;
     Calendar m_reqCal, m_respCal; // LT bookings (requests arrive out of order there)
-    sc_core::sc_event m_arbEvent, m_respEvent;
+    uint32_t m_arbDecision = 0, m_respDecision = 0; // AT decisions (Sequencer)
     tlm_utils::peq_with_cb_and_phase<Interconnect> m_downPeq, m_upPeq;
     WaitStats m_reqWait, m_respWait;
     Occupancy m_reqOcc, m_respOcc;
