@@ -3,8 +3,12 @@
 # functional, lt and at modes, per scheme, and each timed mode's ratio to
 # functional (the ceiling). Medians of REPS runs, measured side by side.
 # Usage: bench/bench_modes.sh [BUILD_DIR]   env: SCENES_DIR, RES (WxH), REPS, CONFIG
+#        bench/bench_modes.sh --workloads [--vs OLD_BIN] [...]: the timed-speed
+#        workloads (W1, W2, the cached 512^3 run, ...) side by side with an older
+#        binary, medians with the commit (bench/bench_workloads.sh).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
+if [ "${1:-}" = --workloads ]; then shift; exec "$here/bench/bench_workloads.sh" "$@"; fi
 build=${1:-$here/build/release}
 grugsim=$build/platform/grugsim
 scenes=${SCENES_DIR:-$here/../shared/scenes}

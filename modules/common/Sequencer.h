@@ -20,7 +20,7 @@
 
 #include <cstdint>
 #include <functional>
-#include <set>
+#include <algorithm>
 #include <tuple>
 #include <vector>
 
@@ -62,9 +62,9 @@ public:
         if (timePs < now) timePs = now;
         Entry& e = m_decisions[id];
         if (e.due <= timePs) return;
-        if (e.due != kNever) m_queue.erase({e.due, e.rank, id});
-        e.due = timePs;
-        m_queue.insert({timePs, e.rank, id});
+        e.due = timePs; // a queued key with a later time is now stale, and skipped
+        m_queue.push_back({timePs, e.rank, id});
+        std::push_heap(m_queue.begin(), m_queue.end(), std::greater<>());
         arm(now);
     }
     void now(uint32_t id) { at(id, uint64_t(sc_core::sc_time_stamp().value())); }
@@ -77,8 +77,19 @@ private:
         uint64_t due;
     };
 
+    // Drops stale keys from the top: a decision's key is live while it equals its due time.
+    void clean()
+    {
+        while (!m_queue.empty() && std::get<0>(m_queue.front()) != m_decisions[std::get<2>(m_queue.front())].due) pop();
+    }
+    void pop()
+    {
+        std::pop_heap(m_queue.begin(), m_queue.end(), std::greater<>());
+        m_queue.pop_back();
+    }
     void arm(uint64_t now)
     {
+        clean();
         if (m_queue.empty()) return;
         const uint64_t t = std::get<0>(*m_queue.begin());
         // sc_event keeps the earliest of its pending notifications.
@@ -93,9 +104,10 @@ private:
             m_event.notify(sc_core::SC_ZERO_TIME); // let the instant's other activity settle first
             return;
         }
-        if (!m_queue.empty() && std::get<0>(*m_queue.begin()) <= now) {
-            const uint32_t id = std::get<2>(*m_queue.begin());
-            m_queue.erase(m_queue.begin());
+        clean();
+        if (!m_queue.empty() && std::get<0>(m_queue.front()) <= now) {
+            const uint32_t id = std::get<2>(m_queue.front());
+            pop();
             m_decisions[id].due = kNever;
             m_decisions[id].fn();
         }
@@ -103,7 +115,8 @@ private:
     }
 
     std::vector<Entry> m_decisions;
-    std::set<std::tuple<uint64_t, uint32_t, uint32_t>> m_queue; // (due, rank, id)
+    // Min-heap of (due, rank, id); each decision has one live key (its due time).
+    std::vector<std::tuple<uint64_t, uint32_t, uint32_t>> m_queue;
     sc_core::sc_event m_event;
 };
 
