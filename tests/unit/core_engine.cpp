@@ -99,3 +99,24 @@ TEST(CoreEngine, OverlappingWorkStillSerialisesOnTheAlu)
     EXPECT_EQ(second.slot, b.slot);
     EXPECT_EQ(second.timePs, 55000u) << "one ALU: b's 10 cycles follow a's";
 }
+
+// Rays that need no read (they miss the scene's box) finish as they start, and the
+// slot takes the next ray at once. A 1080p frame has runs of hundreds of thousands
+// of them: this once recursed per ray and overflowed the stack (SIGSEGV).
+TEST(CoreEngine, LongRunsOfRaysWithoutReadsDoNotRecurse)
+{
+    CoreTiming t;
+    t.raysInFlight = 1;
+    t.cyclesRaySetup = 3;
+    const size_t n = 2'000'000;
+    std::vector<RayJob> jobs(n);
+    for (RayJob& j : jobs) j.ray.d = {1, 0, 0};
+    RaySource rays(jobs, nullptr);
+    CoreEngine engine(t, [] { return std::make_unique<FakeKernel>(0, 0); }, rays);
+    engine.begin();
+    EXPECT_TRUE(rays.exhausted());
+    EXPECT_EQ(engine.stats().rays, n);
+    EXPECT_TRUE(engine.finished());
+    // Each ray costs its setup on the ALU, one after the other.
+    EXPECT_EQ(rays.results().back().endPs, n * 3 * t.corePeriodPs);
+}

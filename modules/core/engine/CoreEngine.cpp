@@ -37,34 +37,41 @@ void CoreEngine::begin()
 
 void CoreEngine::startRay(Slot& s, uint64_t nowPs)
 {
-    uint32_t index;
-    if (!m_rays.next(index)) {
-        if (s.busy) --m_active;
-        s.busy = false;
-        return;
+    // A ray that needs no read (it misses the scene's box) finishes at once and the
+    // slot takes the next: a loop, not a recursion (a 1080p frame has runs of
+    // hundreds of thousands of such rays).
+    for (;;) {
+        uint32_t index;
+        if (!m_rays.next(index)) {
+            if (s.busy) --m_active;
+            s.busy = false;
+            return;
+        }
+        if (!s.busy) ++m_active;
+        s.busy = true;
+        s.waiting = false;
+        s.ray = index;
+        s.reads = 0;
+        s.traversalReads = 0;
+        s.bytes = 0;
+        s.inGroup = false;
+        s.rayStartPs = nowPs;
+        const OpCounts prior = s.kernel->ops();
+        const RayJob& job = m_rays.job(index);
+        s.kernel->start(job.ray, job.query);
+        const OpCounts& now = s.kernel->ops();
+        m_stats.ops.hashLookups += now.hashLookups - prior.hashLookups;
+        s.before = now;
+        uint64_t ready = alu(nowPs, m_t.cyclesRaySetup);
+        if (m_t.grug) ready += uint64_t(m_t.hashInitCycles + m_t.hashCycles) * m_t.corePeriodPs;
+        s.readyPs = ready;
+        if (!s.kernel->done()) return;
+        complete(s, ready);
+        nowPs = ready;
     }
-    if (!s.busy) ++m_active;
-    s.busy = true;
-    s.waiting = false;
-    s.ray = index;
-    s.reads = 0;
-    s.traversalReads = 0;
-    s.bytes = 0;
-    s.inGroup = false;
-    s.rayStartPs = nowPs;
-    const OpCounts prior = s.kernel->ops();
-    const RayJob& job = m_rays.job(index);
-    s.kernel->start(job.ray, job.query);
-    const OpCounts& now = s.kernel->ops();
-    m_stats.ops.hashLookups += now.hashLookups - prior.hashLookups;
-    s.before = now;
-    uint64_t ready = alu(nowPs, m_t.cyclesRaySetup);
-    if (m_t.grug) ready += uint64_t(m_t.hashInitCycles + m_t.hashCycles) * m_t.corePeriodPs;
-    s.readyPs = ready;
-    if (s.kernel->done()) finishRay(s, ready);
 }
 
-void CoreEngine::finishRay(Slot& s, uint64_t nowPs)
+void CoreEngine::complete(Slot& s, uint64_t nowPs)
 {
     RayResult r;
     r.hit = s.kernel->hit();
@@ -78,6 +85,11 @@ void CoreEngine::finishRay(Slot& s, uint64_t nowPs)
     if (m_sink)
         m_sink->rayDone(m_coreId, uint32_t(&s - m_slots.data()), s.ray, s.rayStartPs, nowPs, r.hit.valid());
     m_rays.finished(s.ray, r, nowPs); // may spawn children and wake idle slots
+}
+
+void CoreEngine::finishRay(Slot& s, uint64_t nowPs)
+{
+    complete(s, nowPs);
     startRay(s, nowPs);
 }
 

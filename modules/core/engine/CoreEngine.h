@@ -171,6 +171,7 @@ private:
     };
     void startRay(Slot& s, uint64_t nowPs);
     void finishRay(Slot& s, uint64_t nowPs);
+    void complete(Slot& s, uint64_t nowPs); // records the ray's result (finishRay without the next start)
     uint64_t alu(uint64_t readyPs, uint64_t cycles);
 
     CoreTiming m_t;
