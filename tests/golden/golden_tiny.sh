@@ -5,6 +5,8 @@
 #      tolerances listed in CURATED below (whole logs and files are never compared);
 #   2. --rays mode with the committed data/tiny_rays.csv: HITS.csv must equal the
 #      committed data/tiny_hits_kd.csv byte for byte;
+# Both runs trace kd and GrUG (--scheme both): a ray on which they disagree makes
+# grugsim exit 3, and hits_agree is a curated value, so either scheme breaking fails.
 #   3. with --gen-rays: the committed hits, and the camera run's hits, must equal the
 #      brute-force oracle's (gen_rays --brute-hits), so the golden files stay oracle-made.
 #
@@ -56,6 +58,11 @@ schemes.kd.reads.total                0.02
 schemes.kd.ops.tri_tests              0.02
 schemes.kd.ops.node_visits            0.02
 schemes.kd.per_ray.traversal_reads.mean 0.02
+schemes.grug.rays                     exact
+schemes.grug.hits                     exact
+schemes.grug.reads.traversal          0.02
+schemes.grug.reads.total              0.02
+schemes.grug.ops.dda_steps            0.02
 '
 
 # stats.py record|check MODE STATS.json EXPECTED.json: one section per mode (camera, rays).
@@ -121,11 +128,11 @@ PRIMARY_ONLY=(--set effects.shadows=off --set effects.reflections=off --set effe
 camera_run() { # camera_run OUTDIR [extra args]
     local out=$1
     shift
-    "$grugsim" run --scene "$SCENE" --width 64 --height 48 --scheme kd --out "$out" --cache-dir none -q \
+    "$grugsim" run --scene "$SCENE" --width 64 --height 48 --scheme both --out "$out" --cache-dir none -q \
         "${PRIMARY_ONLY[@]}" "$@"
 }
 rays_run() { # rays_run OUTDIR
-    "$grugsim" run --scene "$SCENE" --rays "$data/tiny_rays.csv" --hits "$1/hits.csv" --scheme kd --out "$1" \
+    "$grugsim" run --scene "$SCENE" --rays "$data/tiny_rays.csv" --hits "$1/hits.csv" --scheme both --out "$1" \
         --cache-dir none -q "${PRIMARY_ONLY[@]}"
 }
 
