@@ -1,11 +1,15 @@
-// Memory images: the file round trip, damage detection, and the build cache.
+// Memory images: the file round trip (mapped, not copied), damage detection, the stored
+// content hash, the file checksum (LaneHash64), and the build cache.
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include <gtest/gtest.h>
 
 #include "SceneFixtures.h"
 #include "TestSupport.h"
+#include "geometry/Hash.h"
 #include "image/ImageBuilder.h"
 
 using namespace grug;
@@ -54,6 +58,20 @@ TEST(MemoryImage, RoundTripIsByteExact)
     EXPECT_EQ(0, std::memcmp(&img.constants, &back.constants, sizeof(ImageConstants)));
     EXPECT_EQ(img.manifest, back.manifest);
     EXPECT_EQ(img.checksum(), back.checksum());
+    EXPECT_EQ(img.contentHash(), back.contentHash());
+    EXPECT_EQ(img.describe(), back.describe());
+    EXPECT_FALSE(img.mapped());
+    EXPECT_TRUE(back.mapped()) << "a loaded image is served from the mapped file";
+    // The checksum is the file's trailer, and the payloads sit on page boundaries.
+    const std::string file = readAll(path);
+    uint64_t trailer;
+    std::memcpy(&trailer, file.data() + file.size() - 8, 8);
+    EXPECT_EQ(trailer, img.checksum());
+    for (int r = 0; r < kRegionCount; ++r) {
+        if (!back.size(Region(r))) continue;
+        EXPECT_EQ(reinterpret_cast<uintptr_t>(back.at(Region(r), back.base(Region(r)), 1)) % kRegionAlign, 0u)
+            << regionName(Region(r));
+    }
     EXPECT_EQ(img.size(Region::Triangles), 400u * kTriangleBytes);
     EXPECT_GT(img.size(Region::KdNodes), 0u);
     // Regions do not overlap and are aligned.
@@ -76,8 +94,34 @@ TEST(MemoryImage, DamageIsDetected)
     writeAll(dir + "/flipped.grugimg", flipped);
     expectInputError(dir + "/flipped.grugimg", "checksum");
 
+    // A short file is refused from its header, before it is mapped (no SIGBUS).
     writeAll(dir + "/short.grugimg", bytes.substr(0, bytes.size() / 3));
-    expectInputError(dir + "/short.grugimg", "checksum");
+    expectInputError(dir + "/short.grugimg", "truncated");
+    writeAll(dir + "/headonly.grugimg", bytes.substr(0, 100));
+    expectInputError(dir + "/headonly.grugimg", "truncated");
+    writeAll(dir + "/long.grugimg", bytes + std::string(4096, '\0'));
+    expectInputError(dir + "/long.grugimg", "truncated or damaged");
+    writeAll(dir + "/empty.grugimg", "");
+    expectInputError(dir + "/empty.grugimg", "bad magic");
+
+    // A region table entry pointing past the end of the file: caught before mapping.
+    // Entry 6 (hash table) offset field: header 24 + constants, entry 48 bytes, offset at +32.
+    std::string badOffset = bytes;
+    const size_t entry6 = 24 + sizeof(ImageConstants) + 6 * 48 + 32;
+    const uint64_t far = uint64_t(1) << 40;
+    std::memcpy(&badOffset[entry6], &far, 8);
+    writeAll(dir + "/offset.grugimg", badOffset);
+    expectInputError(dir + "/offset.grugimg", "bad region table entry 6");
+
+    // The manifest and the trailer are covered too.
+    std::string manifest = bytes;
+    manifest[manifest.size() - 10] ^= 0x01;
+    writeAll(dir + "/manifest.grugimg", manifest);
+    expectInputError(dir + "/manifest.grugimg", "checksum");
+    std::string trailer = bytes;
+    trailer[trailer.size() - 1] ^= 0x80;
+    writeAll(dir + "/trailer.grugimg", trailer);
+    expectInputError(dir + "/trailer.grugimg", "checksum");
 
     writeAll(dir + "/tiny.grugimg", bytes.substr(0, 5));
     expectInputError(dir + "/tiny.grugimg", "bad magic");
@@ -87,7 +131,110 @@ TEST(MemoryImage, DamageIsDetected)
     writeAll(dir + "/version.grugimg", version);
     expectInputError(dir + "/version.grugimg", "version 99");
 
+    std::string old = bytes;
+    old[8] = 2;
+    writeAll(dir + "/old.grugimg", old);
+    expectInputError(dir + "/old.grugimg", "memory image version 2, this grugsim reads version 3");
+
     expectInputError(dir + "/missing.grugimg", "cannot open");
+}
+
+// The content hash is FNV-1a 64 over the constants, then each region's base, size and
+// bytes: the same value as before it was stored, so images can be compared across versions.
+TEST(MemoryImage, ContentHashIsFnvOverConstantsAndRegions)
+{
+    const MemoryImage img = buildImage(test::randomSoup(120, 6), ImageBuildParams{});
+    Fnv1a h;
+    h.add(img.constants);
+    for (int r = 0; r < kRegionCount; ++r) {
+        const Region reg = Region(r);
+        h.add(img.base(reg));
+        h.add(img.size(reg));
+        for (uint64_t a = 0; a < img.size(reg); ++a) h.add(*img.at(reg, img.base(reg) + a, 1));
+    }
+    EXPECT_EQ(img.contentHash(), h.value());
+    EXPECT_EQ(img.describe()["content_hash"], hex64(h.value()));
+    // Changing the constants changes it (the remembered value is not reused).
+    MemoryImage other = img;
+    other.constants.kdRoot = 7;
+    EXPECT_NE(other.contentHash(), img.contentHash());
+}
+
+// A loaded image reports the content hash its header stores; it does not recompute it.
+// Proof: a file whose stored hash was replaced (and its checksum re-sealed) reports the
+// replacement.
+TEST(MemoryImage, LoadReadsTheStoredContentHash)
+{
+    const MemoryImage img = buildImage(test::randomSoup(80, 7), ImageBuildParams{});
+    const std::string dir = test::makeTempDir("img");
+    img.save(dir + "/a.grugimg");
+    std::string bytes = readAll(dir + "/a.grugimg");
+    const size_t at = 24 + sizeof(ImageConstants) + size_t(kRegionCount) * 48;
+    uint64_t stored;
+    std::memcpy(&stored, &bytes[at], 8);
+    ASSERT_EQ(stored, img.contentHash());
+    const uint64_t fake = 0x0123456789abcdefull;
+    std::memcpy(&bytes[at], &fake, 8);
+    const uint64_t seal = laneHash64(bytes.data(), bytes.size() - 8, 1);
+    std::memcpy(&bytes[bytes.size() - 8], &seal, 8);
+    writeAll(dir + "/b.grugimg", bytes);
+    const MemoryImage back = MemoryImage::load(dir + "/b.grugimg");
+    EXPECT_EQ(back.contentHash(), fake);
+    EXPECT_EQ(back.describe()["content_hash"], "0123456789abcdef");
+    // peek() reads the header and manifest only.
+    const ImageFileInfo info = MemoryImage::peek(dir + "/b.grugimg");
+    EXPECT_EQ(info.version, kImageFormatVersion);
+    EXPECT_EQ(info.contentHash, fake);
+    EXPECT_EQ(info.fileBytes, bytes.size());
+    EXPECT_EQ(info.manifest, img.manifest);
+}
+
+TEST(LaneHash64, StreamingInAnyPiecesEqualsOneShotAtAnyThreadCount)
+{
+    std::mt19937_64 rng(11);
+    const size_t block = LaneHash64::kBlockBytes;
+    for (size_t n : {size_t(0), size_t(1), size_t(7), size_t(8), size_t(63), size_t(64), size_t(65), size_t(1000),
+                     block - 1, block, block + 1, 3 * block + 4097}) {
+        std::string data(n, '\0');
+        for (auto& c : data) c = char(rng());
+        const uint64_t one = laneHash64(data.data(), n, 1);
+        EXPECT_EQ(laneHash64(data.data(), n, 3), one) << n;
+        for (size_t piece : {size_t(1), size_t(5), size_t(64), size_t(100), size_t(70000), block + 3}) {
+            if (piece == 1 && n > 5000) continue; // slow and adds nothing
+            LaneHash64 h;
+            for (size_t at = 0; at < n; at += piece) h.add(data.data() + at, std::min(piece, n - at));
+            EXPECT_EQ(h.value(), one) << "n=" << n << " piece=" << piece;
+        }
+    }
+}
+
+TEST(LaneHash64, EveryChangedBitOrLengthChangesTheValue)
+{
+    std::mt19937_64 rng(12);
+    const size_t n = 2 * LaneHash64::kBlockBytes + 100;
+    std::string data(n, '\0');
+    for (auto& c : data) c = char(rng());
+    const uint64_t h0 = laneHash64(data.data(), n);
+    for (int k = 0; k < 200; ++k) {
+        const size_t at = size_t(rng() % n);
+        const int bit = int(rng() % 8);
+        data[at] = char(data[at] ^ (1 << bit));
+        EXPECT_NE(laneHash64(data.data(), n), h0) << "byte " << at << " bit " << bit;
+        data[at] = char(data[at] ^ (1 << bit));
+    }
+    // Two flips of the same bit in one lane (64 bytes apart) do not cancel.
+    data[10] ^= 1;
+    data[74] ^= 1;
+    EXPECT_NE(laneHash64(data.data(), n), h0);
+    data[10] ^= 1;
+    data[74] ^= 1;
+    // Trailing zeros are not padding: the length counts.
+    std::string z(100, '\0');
+    EXPECT_NE(laneHash64(z.data(), 99), laneHash64(z.data(), 100));
+    // Swapping two blocks changes it.
+    std::string swapped = data.substr(LaneHash64::kBlockBytes, LaneHash64::kBlockBytes) +
+                          data.substr(0, LaneHash64::kBlockBytes) + data.substr(2 * LaneHash64::kBlockBytes);
+    EXPECT_NE(laneHash64(swapped.data(), n), h0);
 }
 
 TEST(MemoryImage, CacheReusesAndRebuildsDamagedEntries)
@@ -120,4 +267,29 @@ TEST(MemoryImage, CacheReusesAndRebuildsDamagedEntries)
     EXPECT_EQ(fourth.image.checksum(), first.image.checksum()) << "the manifest must be deterministic too";
     for (const auto& e : fs::directory_iterator(dir))
         EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "temporary file left behind";
+}
+
+// A cache entry written by an older grugsim (another file-format version) under the same
+// key is rebuilt and replaced, never misread.
+TEST(MemoryImage, CacheRebuildsAnImageOfTheOldFormatVersion)
+{
+    const Scene s = test::randomSoup(200, 8);
+    const std::string dir = test::makeTempDir("cache");
+    const CacheResult first = buildOrLoadImage(s, ImageBuildParams{}, dir);
+    ASSERT_FALSE(first.fromCache);
+    const std::string file = dir + "/img-" + first.key + ".grugimg";
+    ASSERT_TRUE(fs::exists(file));
+    std::string bytes = readAll(file);
+    const uint32_t oldVersion = 2;
+    std::memcpy(&bytes[8], &oldVersion, 4);
+    writeAll(file, bytes);
+    EXPECT_EQ(MemoryImage::peek(file).version, 2u);
+
+    const CacheResult second = buildOrLoadImage(s, ImageBuildParams{}, dir);
+    EXPECT_FALSE(second.fromCache) << "an old-format file must be rebuilt";
+    EXPECT_EQ(second.image.contentHash(), first.image.contentHash());
+    EXPECT_EQ(MemoryImage::peek(file).version, kImageFormatVersion) << "the old file is replaced";
+    const CacheResult third = buildOrLoadImage(s, ImageBuildParams{}, dir);
+    EXPECT_TRUE(third.fromCache);
+    EXPECT_TRUE(third.image.mapped());
 }

@@ -44,6 +44,7 @@ struct GrugBuildParams {
     uint32_t marginUnits = 0; // 0: default
     KdBuildParams subtree;    // the free splits below threshold nodes
     uint64_t maxTableBytes = uint64_t(2) << 30; // refuse bigger tables
+    int threads = 0; // build threads; 0: hardware concurrency. The output does not depend on it
 
     uint32_t effectiveMargin() const;
 };

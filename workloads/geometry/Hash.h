@@ -1,4 +1,5 @@
-// FNV-1a 64-bit: content hashes for caches and checksums for image files.
+// FNV-1a 64-bit: content hashes (scenes, images, cache keys). LaneHash64: the fast
+// integrity checksum of memory-image files.
 #pragma once
 
 #include <cstddef>
@@ -32,6 +33,44 @@ public:
 private:
     uint64_t m_h = 0xcbf29ce484222325ull;
 };
+
+// A fast checksum for big files (memory images are ~600 MB at 512^3): the input is cut
+// into 1 MiB blocks; each block is read as little-endian 64-bit words by 8 independent
+// lanes (each lane round is xxHash64's: acc = rotl(acc + w * P2, 31) * P1), so a block
+// costs about a cycle per 2-4 bytes and blocks can be hashed on several threads. The
+// lanes are merged and avalanched per block, and the block hashes are folded in order
+// with the total length. It detects damage (any changed bit changes the value with
+// probability ~1 - 2^-64); it is not a cryptographic hash.
+//
+// Streaming (add() in any pieces) and one-shot parallel (laneHash64) give the same value.
+class LaneHash64 {
+public:
+    static constexpr size_t kBlockBytes = size_t(1) << 20;
+
+    void add(const void* data, size_t n);
+    uint64_t value() const; // of everything added so far (does not finish the stream)
+
+    // The hash of one block (at most kBlockBytes; only the last block may be shorter).
+    static uint64_t block(const void* data, size_t n, uint64_t index);
+    // Folds block hashes (in order) and the total length into the final value.
+    static uint64_t fold(uint64_t acc, uint64_t blockHash);
+    static uint64_t finish(uint64_t acc, uint64_t totalBytes);
+    static constexpr uint64_t kFoldSeed = 0x27d4eb2f165667c5ull;
+
+private:
+    void startBlock();
+    uint64_t m_acc = kFoldSeed;
+    uint64_t m_total = 0;
+    uint64_t m_blockIndex = 0;
+    size_t m_inBlock = 0; // bytes of the current block consumed (whole stripes only)
+    uint64_t m_lane[8] = {};
+    bool m_started = false;
+    unsigned char m_stripe[64] = {};
+    size_t m_stripeFill = 0;
+};
+
+// LaneHash64 of [data, data + n) on up to `threads` threads (0: hardware concurrency).
+uint64_t laneHash64(const void* data, size_t n, int threads = 0);
 
 std::string hex64(uint64_t v);
 

@@ -1,7 +1,12 @@
 #include "image/ImageBuilder.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <exception>
+#include <system_error>
+#include <thread>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -30,14 +35,6 @@ std::vector<uint8_t> triangleBytes(const Scene& s)
     return out;
 }
 
-template <typename T>
-std::vector<uint8_t> asBytes(const std::vector<T>& v)
-{
-    std::vector<uint8_t> out(v.size() * sizeof(T));
-    if (!v.empty()) std::memcpy(out.data(), v.data(), out.size());
-    return out;
-}
-
 nlohmann::json kdStatsJson(const KdBuildStats& s)
 {
     return {{"nodes", s.nodes},
@@ -58,7 +55,7 @@ std::string ImageBuildParams::canonical() const
 {
     std::ostringstream os;
     os.precision(17);
-    os << "format=" << kImageFormatVersion << ";kd=" << buildKd << ";kt=" << kd.traversalCost
+    os << "format=" << kImageLayoutVersion << ";kd=" << buildKd << ";kt=" << kd.traversalCost
        << ";ki=" << kd.intersectCost << ";eb=" << kd.emptyBonus << ";md=" << kd.maxDepth
        << ";mlp=" << kd.maxLeafPrims << ";grug=" << buildGrug;
     if (buildGrug) {
@@ -71,8 +68,27 @@ std::string ImageBuildParams::canonical() const
     return os.str();
 }
 
-MemoryImage buildImage(const Scene& scene, const ImageBuildParams& p)
+int imageThreads()
 {
+    const char* e = std::getenv("GRUG_THREADS");
+    if (e && *e) {
+        char* end = nullptr;
+        errno = 0;
+        const long v = std::strtol(e, &end, 10);
+        if (errno != 0 || end == e || *end != '\0' || v < 1 || v > 1024)
+            throw InputError(std::string("GRUG_THREADS=") + e + ": expected a whole number of threads from 1 to 1024");
+        return int(v);
+    }
+    return int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+MemoryImage buildImage(const Scene& scene, const ImageBuildParams& pIn)
+{
+    ImageBuildParams p = pIn;
+    const int threads = p.threads > 0 ? p.threads : imageThreads();
+    p.kd.threads = threads;
+    p.grug.threads = threads;
+    p.grug.subtree.threads = threads;
     MemoryImage img;
     const Aabb box = scene.bounds();
     for (int a = 0; a < 3; ++a) {
@@ -84,22 +100,55 @@ MemoryImage buildImage(const Scene& scene, const ImageBuildParams& p)
                              {"triangles", scene.triangles.size()},
                              {"content_hash", hex64(scene.contentHash())}};
     img.manifest["build_params"] = p.canonical();
+    // The kd tree and the GrUG forest are independent: with threads to spare they are
+    // built at the same time (each also uses threads inside). Their bytes do not depend on it.
+    KdTree tree;
+    std::exception_ptr kdError;
+    auto kdBuild = [&]() {
+        try {
+            std::vector<uint32_t> prims(scene.triangles.size());
+            std::iota(prims.begin(), prims.end(), 0u);
+            tree = buildKdTree(scene, prims, toDouble(img.constants.sceneBox()), p.kd);
+        } catch (...) {
+            kdError = std::current_exception();
+        }
+    };
+    std::thread kdThread;
     if (p.buildKd) {
-        std::vector<uint32_t> prims(scene.triangles.size());
-        std::iota(prims.begin(), prims.end(), 0u);
-        const KdTree tree = buildKdTree(scene, prims, toDouble(img.constants.sceneBox()), p.kd);
-        img.setRegion(Region::KdNodes, asBytes(tree.nodes), kKdNodeBytes);
-        img.setRegion(Region::KdLeafLists, asBytes(tree.leafIndices), kLeafIndexBytes);
+        if (threads > 1 && p.buildGrug) {
+            try {
+                kdThread = std::thread(kdBuild);
+            } catch (const std::system_error&) {
+                kdBuild(); // no thread to be had: one after the other
+            }
+        } else {
+            kdBuild();
+        }
+    }
+    GrugForest f;
+    std::exception_ptr grugError;
+    if (p.buildGrug) {
+        try {
+            f = buildGrug(scene, p.grug);
+        } catch (...) {
+            grugError = std::current_exception();
+        }
+    }
+    if (kdThread.joinable()) kdThread.join();
+    if (kdError) std::rethrow_exception(kdError);
+    if (grugError) std::rethrow_exception(grugError);
+    if (p.buildKd) {
+        img.setRegion(Region::KdNodes, std::move(tree.nodes), kKdNodeBytes);
+        img.setRegion(Region::KdLeafLists, std::move(tree.leafIndices), kLeafIndexBytes);
         img.constants.hasKd = 1;
         img.constants.kdRoot = 0;
         img.manifest["kd_build"] = kdStatsJson(tree.stats);
     }
     if (p.buildGrug) {
-        const GrugForest f = buildGrug(scene, p.grug);
-        img.setRegion(Region::GrugNodes, asBytes(f.nodes), kKdNodeBytes);
-        img.setRegion(Region::GrugLeafLists, asBytes(f.leafIndices), kLeafIndexBytes);
-        img.setRegion(Region::GrugRecords, asBytes(f.records), kGroupRecordBytes);
-        img.setRegion(Region::HashTable, asBytes(f.table), kHashEntryBytes);
+        img.setRegion(Region::GrugNodes, std::move(f.nodes), kKdNodeBytes);
+        img.setRegion(Region::GrugLeafLists, std::move(f.leafIndices), kLeafIndexBytes);
+        img.setRegion(Region::GrugRecords, std::move(f.records), kGroupRecordBytes);
+        img.setRegion(Region::HashTable, std::move(f.table), kHashEntryBytes);
         ImageConstants& c = img.constants;
         c.hasGrug = 1;
         c.gridLog2 = f.grid.log2Cells;
@@ -109,7 +158,7 @@ MemoryImage buildImage(const Scene& scene, const ImageBuildParams& p)
             c.gridOriginUnits[a] = f.grid.originUnits[a];
         }
         c.marginUnits = f.marginUnits;
-        c.grugRecords = uint32_t(f.records.size());
+        c.grugRecords = uint32_t(img.elements(Region::GrugRecords));
         const GrugBuildStats& g = f.stats;
         img.manifest["grug_build"] = {{"cells_per_axis", f.grid.cellsPerAxis()},
                                       {"fixed_bits", f.grid.bits},

@@ -17,12 +17,18 @@ struct ImageBuildParams {
     bool buildKd = true;
     GrugBuildParams grug;
     bool buildGrug = true;
+    int threads = 0; // build threads; 0: imageThreads(). Not part of the key: the bytes do not depend on it
 
     // Canonical text of every parameter that changes the image's bytes.
     std::string canonical() const;
 };
 
+// Builds the image; the bytes are the same at any thread count.
 MemoryImage buildImage(const Scene& scene, const ImageBuildParams& p);
+
+// Threads for image builds and checks: $GRUG_THREADS (1..1024; anything else is an
+// InputError naming it), else the hardware's concurrency.
+int imageThreads();
 
 struct CacheResult {
     MemoryImage image;

@@ -3,7 +3,7 @@
 // registers (scene box, grid parameters), plus a JSON manifest describing how it
 // was built.
 //
-// File format (little-endian), version kImageFormatVersion:
+// File format (little-endian), version kImageFormatVersion (3):
 //   char[8]  magic "GRUGIMG\0"
 //   u32      version
 //   u32      region count R
@@ -11,15 +11,30 @@
 //   C bytes  ImageConstants
 //   R x 48   region table: u32 id, u32 encoding (0 raw), u64 base, u64 size,
 //            u64 element bytes, u64 file offset, u64 stored bytes
-//   ...      region payloads
-//   u64      manifest length M, then M bytes of manifest JSON
-//   u64      FNV-1a 64 checksum of every preceding byte
+//   u64      content hash (contentHash(): FNV-1a 64 over constants and region bytes)
+//   u64      manifest offset, u64 manifest length
+//   u64      file size (every byte, the trailer included)
+//   ...      zero padding; each region payload starts at a file offset that is a
+//            multiple of kRegionAlign (4096), so a mapped payload is page-aligned
+//   M bytes  manifest JSON
+//   u64      LaneHash64 (geometry/Hash.h) of every preceding byte
+// load() checks the header against the file's size before it maps the file (a short
+// file is an InputError, never a SIGBUS), maps it read-only, and checks the trailer at
+// memory speed; region bytes are then served from the mapping, not copied. The content
+// hash is computed once, when the image is built, and read back from the header.
 // Files are written to a temporary name and renamed, so a reader never sees half a file.
+//
+// Versions: kImageFormatVersion is the file's container format (this layout);
+// kImageLayoutVersion is the layout of simulated memory (Layout.h and the builders)
+// and is part of every cache key (ImageBuildParams::canonical). A file of another
+// container version is refused by load(), so a cache entry in an old format is rebuilt.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -31,7 +46,8 @@
 
 namespace grug {
 
-constexpr uint32_t kImageFormatVersion = 2;
+constexpr uint32_t kImageFormatVersion = 3; // the file container (v2: no content hash, copied on load)
+constexpr uint32_t kImageLayoutVersion = 2; // the bytes of simulated memory (cache keys say "format=")
 constexpr uint64_t kRegionAlign = 4096;
 constexpr uint64_t kFirstBase = 0x10000; // address 0 is never valid
 
@@ -74,21 +90,32 @@ struct ImageConstants {
 static_assert(sizeof(ImageConstants) == 6 * 4 + 3 * 4 + 2 * 4 + 3 * 4 + 2 * 4 + 3 * 8 + 2 * 4,
               "ImageConstants has implicit padding");
 
+// What a file's header says, read without mapping or checking the payloads (for
+// `grugsim cache list`). Fields past `version` are valid only when version is current.
+struct ImageFileInfo {
+    uint32_t version = 0;
+    uint64_t fileBytes = 0;
+    uint64_t contentHash = 0;
+    nlohmann::json manifest = nlohmann::json::object();
+};
+
 class MemoryImage {
 public:
-    struct RegionData {
-        uint64_t base = 0;
-        uint32_t elementBytes = 1;
-        std::vector<uint8_t> bytes;
-    };
-
-    // Sets a region's contents; layout() must be called before addresses are used.
-    void setRegion(Region r, std::vector<uint8_t> bytes, uint32_t elementBytes);
+    // Sets a region's contents; the vector is kept (moved in), not copied.
+    // layout() must be called before addresses are used.
+    template <typename T>
+    void setRegion(Region r, std::vector<T> v, uint32_t elementBytes)
+    {
+        static_assert(std::is_trivially_copyable<T>::value, "region elements are stored raw");
+        auto keep = std::make_shared<const std::vector<T>>(std::move(v));
+        adopt(r, reinterpret_cast<const uint8_t*>(keep->data()), uint64_t(keep->size()) * sizeof(T), elementBytes,
+              keep);
+    }
     // Assigns base addresses: regions in enum order, each aligned to kRegionAlign.
     void layout();
 
     uint64_t base(Region r) const { return m_regions[int(r)].base; }
-    uint64_t size(Region r) const { return m_regions[int(r)].bytes.size(); }
+    uint64_t size(Region r) const { return m_regions[int(r)].size; }
     uint64_t elements(Region r) const { return size(r) / m_regions[int(r)].elementBytes; }
     uint32_t elementBytes(Region r) const { return m_regions[int(r)].elementBytes; }
     uint64_t totalBytes() const;
@@ -98,10 +125,10 @@ public:
     const uint8_t* at(Region r, uint64_t addr, uint32_t n) const
     {
         const RegionData& d = m_regions[int(r)];
-        GRUG_CHECK(addr >= d.base && addr + n <= d.base + d.bytes.size(),
+        GRUG_CHECK(addr >= d.base && addr + n <= d.base + d.size,
                    "read of " << n << " bytes at 0x" << std::hex << addr << " outside region "
                               << regionName(r));
-        return d.bytes.data() + (addr - d.base);
+        return d.data + (addr - d.base);
     }
 
     // The bytes at an address in whichever region holds it (for memory models that
@@ -109,7 +136,7 @@ public:
     const uint8_t* atAddress(uint64_t addr, uint32_t n) const
     {
         for (const RegionData& d : m_regions)
-            if (addr >= d.base && addr + n <= d.base + d.bytes.size()) return d.bytes.data() + (addr - d.base);
+            if (addr >= d.base && addr + n <= d.base + d.size) return d.data + (addr - d.base);
         GRUG_CHECK(false, "read of " << n << " bytes at 0x" << std::hex << addr << " outside every region");
         return nullptr;
     }
@@ -117,16 +144,39 @@ public:
     ImageConstants constants;
     nlohmann::json manifest = nlohmann::json::object();
 
-    uint64_t checksum() const;    // over the serialised file body (manifest included)
-    uint64_t contentHash() const; // over constants and region bytes: what simulated memory holds
+    uint64_t checksum() const;    // the file trailer save() writes (LaneHash64 of the file body)
+    // FNV-1a 64 over constants and region bytes: what simulated memory holds. Computed
+    // once (about 1 ns a byte) and remembered; a loaded image reads it from the header.
+    uint64_t contentHash() const;
     void save(const std::string& path) const;
-    static MemoryImage load(const std::string& path); // InputError on any defect
-    // The manifest plus the address map and the checksum, as written next to the image.
+    // InputError (naming the file) on any defect. threads: for the checksum (0: all cores).
+    static MemoryImage load(const std::string& path, int threads = 0);
+    // The header and manifest of an image file, without mapping or checking it.
+    static ImageFileInfo peek(const std::string& path);
+    // The manifest plus the address map and the content hash, as written next to the image.
     nlohmann::json describe() const;
+    // True when the region bytes are served from a mapped file (a loaded image).
+    bool mapped() const { return m_mapped; }
 
 private:
-    std::string serialise() const;
+    struct RegionData {
+        uint64_t base = 0;
+        uint32_t elementBytes = 1;
+        const uint8_t* data = nullptr;
+        uint64_t size = 0;
+        std::shared_ptr<const void> keep; // owns the bytes: a vector, or the file mapping
+    };
+    void adopt(Region r, const uint8_t* data, uint64_t size, uint32_t elementBytes, std::shared_ptr<const void> keep);
+    template <typename Sink>
+    void emitFile(Sink&& sink) const;
+    uint64_t computeContentHash() const;
+
     std::array<RegionData, kRegionCount> m_regions;
+    bool m_mapped = false;
+    // contentHash() cache, valid while the regions, bases and constants are unchanged.
+    mutable bool m_hashKnown = false;
+    mutable uint64_t m_hash = 0;
+    mutable ImageConstants m_hashConstants;
 };
 
 } // namespace grug
