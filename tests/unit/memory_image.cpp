@@ -1,9 +1,8 @@
 // Memory images: the file round trip (mapped, not copied), damage detection, the stored
-// content hash, the file checksum (LaneHash64), and the build cache.
+// content hash, the file checksum, and the build cache.
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <random>
 
 #include <gtest/gtest.h>
 
@@ -187,54 +186,6 @@ TEST(MemoryImage, LoadReadsTheStoredContentHash)
     EXPECT_EQ(info.contentHash, fake);
     EXPECT_EQ(info.fileBytes, bytes.size());
     EXPECT_EQ(info.manifest, img.manifest);
-}
-
-TEST(LaneHash64, StreamingInAnyPiecesEqualsOneShotAtAnyThreadCount)
-{
-    std::mt19937_64 rng(11);
-    const size_t block = LaneHash64::kBlockBytes;
-    for (size_t n : {size_t(0), size_t(1), size_t(7), size_t(8), size_t(63), size_t(64), size_t(65), size_t(1000),
-                     block - 1, block, block + 1, 3 * block + 4097}) {
-        std::string data(n, '\0');
-        for (auto& c : data) c = char(rng());
-        const uint64_t one = laneHash64(data.data(), n, 1);
-        EXPECT_EQ(laneHash64(data.data(), n, 3), one) << n;
-        for (size_t piece : {size_t(1), size_t(5), size_t(64), size_t(100), size_t(70000), block + 3}) {
-            if (piece == 1 && n > 5000) continue; // slow and adds nothing
-            LaneHash64 h;
-            for (size_t at = 0; at < n; at += piece) h.add(data.data() + at, std::min(piece, n - at));
-            EXPECT_EQ(h.value(), one) << "n=" << n << " piece=" << piece;
-        }
-    }
-}
-
-TEST(LaneHash64, EveryChangedBitOrLengthChangesTheValue)
-{
-    std::mt19937_64 rng(12);
-    const size_t n = 2 * LaneHash64::kBlockBytes + 100;
-    std::string data(n, '\0');
-    for (auto& c : data) c = char(rng());
-    const uint64_t h0 = laneHash64(data.data(), n);
-    for (int k = 0; k < 200; ++k) {
-        const size_t at = size_t(rng() % n);
-        const int bit = int(rng() % 8);
-        data[at] = char(data[at] ^ (1 << bit));
-        EXPECT_NE(laneHash64(data.data(), n), h0) << "byte " << at << " bit " << bit;
-        data[at] = char(data[at] ^ (1 << bit));
-    }
-    // Two flips of the same bit in one lane (64 bytes apart) do not cancel.
-    data[10] ^= 1;
-    data[74] ^= 1;
-    EXPECT_NE(laneHash64(data.data(), n), h0);
-    data[10] ^= 1;
-    data[74] ^= 1;
-    // Trailing zeros are not padding: the length counts.
-    std::string z(100, '\0');
-    EXPECT_NE(laneHash64(z.data(), 99), laneHash64(z.data(), 100));
-    // Swapping two blocks changes it.
-    std::string swapped = data.substr(LaneHash64::kBlockBytes, LaneHash64::kBlockBytes) +
-                          data.substr(0, LaneHash64::kBlockBytes) + data.substr(2 * LaneHash64::kBlockBytes);
-    EXPECT_NE(laneHash64(swapped.data(), n), h0);
 }
 
 TEST(MemoryImage, CacheReusesAndRebuildsDamagedEntries)

@@ -1,7 +1,12 @@
 #include "build/GrugBuilder.h"
 
 #include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
 #include <string>
+#include <system_error>
+#include <thread>
 
 #include "build/Clip.h"
 #include "geometry/Error.h"
@@ -42,16 +47,80 @@ struct CellRange {
     }
 };
 
-class Builder {
-public:
-    Builder(const Scene& s, const GrugBuildParams& p, GrugForest& f) : m_scene(s), m_p(p), m_f(f) {}
+// An aligned node's references are its triangles with their bounds clipped to the node's
+// margin-grown box: what the parent's partition computed, so neither the node nor the
+// group's subtree build clips them again.
+using ARef = KdRef;
 
-    void node(const CellRange& r, std::vector<uint32_t> prims, int depth)
+// A threshold node, waiting for its subtree: its cells and its references (in the order
+// the aligned phase leaves them; the subtree build does not depend on it).
+struct PendingGroup {
+    CellRange r;
+    size_t prims = 0;
+    std::vector<ARef> refs;
+};
+
+int threadCount(int requested)
+{
+    return requested > 0 ? requested : int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// Runs fn(i) for i in [0, n) on up to `threads` threads, in the order `order` gives
+// (largest first balances the threads). Rethrows the first failure in index order.
+template <typename Fn>
+void parallelFor(size_t n, int threads, const std::vector<size_t>& order, Fn fn)
+{
+    std::atomic<size_t> next{0};
+    std::vector<std::exception_ptr> errors(n);
+    auto worker = [&]() {
+        for (size_t k; (k = next.fetch_add(1)) < n;) {
+            const size_t i = order.empty() ? k : order[k];
+            try {
+                fn(i);
+            } catch (...) {
+                errors[i] = std::current_exception();
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    const size_t nThreads = std::min<size_t>(size_t(std::max(1, threads)), n);
+    for (size_t t = 1; t < nThreads; ++t) {
+        try {
+            pool.emplace_back(worker);
+        } catch (const std::system_error&) {
+            break; // fewer threads: the others (and this one) do the work
+        }
+    }
+    worker();
+    for (auto& th : pool) th.join();
+    for (auto& e : errors)
+        if (e) std::rethrow_exception(e);
+}
+
+// The aligned phase: forced splits on cell boundaries down to threshold nodes, which
+// become PendingGroups in depth-first order (below child first): the record order.
+class AlignedBuilder {
+public:
+    AlignedBuilder(const Scene& s, const GrugBuildParams& p, GrugForest& f, std::vector<PendingGroup>& groups)
+        : m_scene(s), m_p(p), m_f(f), m_groups(groups)
+    {
+    }
+
+    AabbD box(const CellRange& r) const { return m_f.grid.cellBox(r.lo, r.hi, int64_t(m_f.marginUnits)); }
+
+    AabbD clip(uint32_t t, const AabbD& b) const
+    {
+        const auto& tri = m_scene.triangles[t];
+        return clipTriangleBounds(glm::dvec3(m_scene.positions[tri[0]]), glm::dvec3(m_scene.positions[tri[1]]),
+                                  glm::dvec3(m_scene.positions[tri[2]]), b);
+    }
+
+    void node(const CellRange& r, std::vector<ARef> refs, int depth)
     {
         ++m_f.stats.alignedNodes;
         m_f.stats.maxAlignedDepth = std::max(m_f.stats.maxAlignedDepth, depth);
         const uint64_t cells = r.cells();
-        const size_t n = prims.size();
+        const size_t n = refs.size();
         bool threshold = n == 0 || cells == 1;
         if (!threshold) {
             if (m_p.threshold == Threshold::Prims) threshold = n <= m_p.thresholdValue;
@@ -63,65 +132,92 @@ public:
         uint32_t plane = 0;
         if (!threshold) {
             double cost = 0;
-            bestAlignedSplit(r, prims, axis, plane, cost);
+            bestAlignedSplit(r, refs, axis, plane, cost);
             if (axis < 0) threshold = true;
             else if (m_p.threshold == Threshold::Sah && cost >= m_p.subtree.intersectCost * double(n))
                 threshold = true;
         }
-        if (threshold) return group(r, prims);
+        if (threshold) {
+            PendingGroup g;
+            g.r = r;
+            g.prims = n;
+            g.refs = std::move(refs);
+            m_groups.push_back(std::move(g));
+            return;
+        }
 
         CellRange left = r, right = r;
         left.hi[axis] = plane - 1;
         right.lo[axis] = plane;
-        std::vector<uint32_t> lp, rp;
+        std::vector<ARef> lp, rp;
         const AabbD lb = box(left), rb = box(right);
-        for (uint32_t t : prims) {
-            if (!clip(t, lb).empty()) lp.push_back(t);
-            if (!clip(t, rb).empty()) rp.push_back(t);
+        for (const ARef& x : refs) {
+            const AabbD cl = clip(x.tri, lb), cr = clip(x.tri, rb);
+            if (!cl.empty()) lp.push_back({cl, x.tri});
+            if (!cr.empty()) rp.push_back({cr, x.tri});
         }
-        prims.clear();
-        prims.shrink_to_fit();
+        refs.clear();
+        refs.shrink_to_fit();
         node(left, std::move(lp), depth + 1);
         node(right, std::move(rp), depth + 1);
     }
 
 private:
-    AabbD box(const CellRange& r) const { return m_f.grid.cellBox(r.lo, r.hi, int64_t(m_f.marginUnits)); }
-
-    AabbD clip(uint32_t t, const AabbD& b) const
+    // SAH over every interior cell boundary c of the node. Counts follow the closed,
+    // margin-grown child boxes: left holds clipped lo <= plane(c) + margin, right holds
+    // clipped hi >= plane(c) - margin. The thresholds rise with c, so each reference's
+    // first (last) boundary is found from an estimate and a few exact comparisons, and
+    // the counts are prefix sums: O(n + cells) per axis, the same counts as sorting.
+    void bestAlignedSplit(const CellRange& r, const std::vector<ARef>& refs, int& bestAxis, uint32_t& bestPlane,
+                          double& bestCost)
     {
-        const auto& tri = m_scene.triangles[t];
-        return clipTriangleBounds(glm::dvec3(m_scene.positions[tri[0]]), glm::dvec3(m_scene.positions[tri[1]]),
-                                  glm::dvec3(m_scene.positions[tri[2]]), b);
-    }
-
-    // SAH over every interior cell boundary of the node. Counts follow the closed,
-    // margin-grown child boxes: left holds clipped lo <= plane + margin, right holds
-    // clipped hi >= plane - margin.
-    void bestAlignedSplit(const CellRange& r, const std::vector<uint32_t>& prims, int& bestAxis, uint32_t& bestPlane,
-                          double& bestCost) const
-    {
-        const AabbD nb = box(r);
-        std::vector<AabbD> cb(prims.size());
-        for (size_t i = 0; i < prims.size(); ++i) cb[i] = clip(prims[i], nb);
         const GridSpace& g = m_f.grid;
-        const double area = m_f.grid.cellBox(r.lo, r.hi, 0).surfaceArea();
+        const double area = g.cellBox(r.lo, r.hi, 0).surfaceArea();
         bestAxis = -1;
         bestCost = 0;
-        std::vector<double> los(prims.size()), his(prims.size());
         for (int a = 0; a < 3; ++a) {
             if (r.hi[a] == r.lo[a]) continue;
-            for (size_t i = 0; i < prims.size(); ++i) {
-                los[i] = cb[i].lo[a];
-                his[i] = cb[i].hi[a];
-            }
-            std::sort(los.begin(), los.end());
-            std::sort(his.begin(), his.end());
             const double m = double(m_f.marginUnits) * g.unit(a);
-            for (uint32_t c = r.lo[a] + 1; c <= r.hi[a]; ++c) {
-                const double pl = g.cellPlane(a, c);
-                const size_t nl = size_t(std::upper_bound(los.begin(), los.end(), pl + m) - los.begin());
-                const size_t nr = size_t(his.end() - std::lower_bound(his.begin(), his.end(), pl - m));
+            const int64_t c0 = int64_t(r.lo[a]) + 1, c1 = r.hi[a]; // candidate boundaries
+            const size_t nc = size_t(c1 - c0 + 1);
+            m_tl.resize(nc);
+            m_tr.resize(nc);
+            for (size_t k = 0; k < nc; ++k) {
+                const double pl = g.cellPlane(a, c0 + int64_t(k));
+                m_tl[k] = pl + m;
+                m_tr[k] = pl - m;
+            }
+            // nl[k]: refs whose first boundary with lo <= tl is k (k == nc: none);
+            // nr[k + 1]: refs whose last boundary with hi >= tr is k (k == -1: none).
+            m_nl.assign(nc + 1, 0);
+            m_nr.assign(nc + 1, 0);
+            const double invW = 1.0 / g.cellSize(a); // a power of two: exact
+            const double tl0 = m_tl[0], tr0 = m_tr[0];
+            const int64_t last = int64_t(nc) - 1;
+            for (const ARef& x : refs) {
+                const double lo = x.b.lo[a], hi = x.b.hi[a];
+                const double el = (lo - tl0) * invW;
+                int64_t k = !(el > 0) ? 0 : el >= double(nc) ? int64_t(nc) : int64_t(std::ceil(el));
+                while (k > 0 && lo <= m_tl[size_t(k - 1)]) --k;
+                while (k <= last && !(lo <= m_tl[size_t(k)])) ++k;
+                ++m_nl[size_t(k)];
+                const double eh = (hi - tr0) * invW;
+                int64_t j = !(eh >= 0) ? -1 : eh >= double(nc) ? last : int64_t(eh);
+                while (j < last && hi >= m_tr[size_t(j + 1)]) ++j;
+                while (j >= 0 && !(hi >= m_tr[size_t(j)])) --j;
+                ++m_nr[size_t(j + 1)];
+            }
+            // Prefix sums: nl(k) = refs with first boundary <= k; nr(k) = refs with last boundary >= k.
+            size_t accR = 0;
+            for (size_t k = nc; k >= 1; --k) {
+                accR += m_nr[k];
+                m_nr[k] = accR;
+            }
+            size_t accL = 0;
+            for (size_t k = 0; k < nc; ++k) {
+                accL += m_nl[k];
+                const size_t nl = accL, nr = m_nr[k + 1];
+                const uint32_t c = uint32_t(c0 + int64_t(k));
                 CellRange left = r, right = r;
                 left.hi[a] = c - 1;
                 right.lo[a] = c;
@@ -139,47 +235,12 @@ private:
         }
     }
 
-    void group(const CellRange& r, const std::vector<uint32_t>& prims)
-    {
-        GrugBuildStats& st = m_f.stats;
-        const uint32_t index = uint32_t(m_f.records.size());
-        GRUG_CHECK(index != kNoSubtree, "too many groups");
-        GroupRecord rec{};
-        for (int a = 0; a < 3; ++a) {
-            rec.lo[a] = uint16_t(r.lo[a]);
-            rec.hi[a] = uint16_t(r.hi[a]);
-        }
-        rec.root = kNoSubtree;
-        ++st.groups;
-        st.groupTriangleRefs += prims.size();
-        if (prims.empty()) {
-            ++st.emptyGroups;
-        } else {
-            const KdTree t = buildKdTree(m_scene, prims, box(r), m_p.subtree);
-            const uint32_t nodeBase = uint32_t(m_f.nodes.size());
-            const uint32_t leafBase = uint32_t(m_f.leafIndices.size());
-            GRUG_CHECK(uint64_t(nodeBase) + t.nodes.size() < kMaxNodeIndex, "GrUG forest too large");
-            for (KdNode nd : t.nodes) {
-                if (!nd.isLeaf()) nd = KdNode::interior(nd.axis(), nd.split(), nd.aboveChild() + nodeBase);
-                else if (nd.primCount() >= 2) nd = KdNode::leaf(nd.primCount(), nd.primOrOffset() + leafBase);
-                m_f.nodes.push_back(nd);
-            }
-            m_f.leafIndices.insert(m_f.leafIndices.end(), t.leafIndices.begin(), t.leafIndices.end());
-            rec.root = nodeBase;
-            st.subtreeNodes += t.stats.nodes;
-            st.subtreeLeafRefs += t.stats.leafRefs;
-            st.maxSubtreeDepth = std::max(st.maxSubtreeDepth, t.stats.maxDepth);
-        }
-        m_f.records.push_back(rec);
-        const GridSpace& g = m_f.grid;
-        for (uint32_t x = r.lo[0]; x <= r.hi[0]; ++x)
-            for (uint32_t y = r.lo[1]; y <= r.hi[1]; ++y)
-                for (uint32_t z = r.lo[2]; z <= r.hi[2]; ++z) m_f.table[g.hash(x, y, z)] = index;
-    }
-
     const Scene& m_scene;
     const GrugBuildParams& m_p;
     GrugForest& m_f;
+    std::vector<PendingGroup>& m_groups;
+    std::vector<double> m_tl, m_tr; // scratch: per-boundary thresholds
+    std::vector<size_t> m_nl, m_nr; // scratch: counts
 };
 
 } // namespace
@@ -194,19 +255,109 @@ GrugForest buildGrug(const Scene& scene, const GrugBuildParams& p)
                          std::to_string(f.grid.cellsPerAxis()) + "^3 cells) exceeds the limit of " +
                          std::to_string(p.maxTableBytes >> 20) + " MiB (grug.max_table_mib)");
     f.marginUnits = p.effectiveMargin();
-    f.table.assign(f.grid.cellCount(), kNoSubtree);
-    // The grid covers the scene bounds, so every triangle starts in the root.
-    std::vector<uint32_t> prims(scene.triangles.size());
-    for (uint32_t t = 0; t < uint32_t(prims.size()); ++t) prims[t] = t;
-    Builder b(scene, p, f);
-    CellRange all{};
-    for (int a = 0; a < 3; ++a) {
-        all.lo[a] = 0;
-        all.hi[a] = f.grid.cellsPerAxis() - 1;
+    const int threads = threadCount(p.threads);
+
+    // 1. The aligned top, serially: it decides the groups and their order.
+    std::vector<PendingGroup> groups;
+    {
+        AlignedBuilder b(scene, p, f, groups);
+        CellRange all{};
+        for (int a = 0; a < 3; ++a) {
+            all.lo[a] = 0;
+            all.hi[a] = f.grid.cellsPerAxis() - 1;
+        }
+        // The grid covers the scene bounds, so every triangle starts in the root.
+        const AabbD rootBox = b.box(all);
+        std::vector<ARef> refs(scene.triangles.size());
+        for (uint32_t t = 0; t < uint32_t(refs.size()); ++t) refs[t] = {b.clip(t, rootBox), t};
+        b.node(all, std::move(refs), 0);
     }
-    b.node(all, std::move(prims), 0);
-    for (uint32_t v : f.table) GRUG_CHECK(v != kNoSubtree, "a cell maps to no group");
+    GRUG_CHECK(groups.size() < kNoSubtree, "too many groups");
+
+    // 2. The groups' subtrees are independent: built in parallel, largest first, then
+    //    spliced in record order exactly as a serial build appends them.
+    std::vector<KdTree> trees(groups.size());
+    {
+        std::vector<size_t> order;
+        for (size_t i = 0; i < groups.size(); ++i)
+            if (groups[i].prims) order.push_back(i);
+        std::stable_sort(order.begin(), order.end(),
+                         [&](size_t x, size_t y) { return groups[x].prims > groups[y].prims; });
+        KdBuildParams sub = p.subtree;
+        sub.threads = threads > 1 && order.size() > 1 ? 1 : threads; // the parallelism is across groups
+        parallelFor(order.size(), threads, order, [&](size_t i) {
+            const AabbD b = f.grid.cellBox(groups[i].r.lo, groups[i].r.hi, int64_t(f.marginUnits));
+            trees[i] = buildKdTreeClipped(scene, std::move(groups[i].refs), b, sub);
+        });
+    }
     GrugBuildStats& st = f.stats;
+    size_t totalNodes = 0, totalLeaves = 0;
+    for (const KdTree& t : trees) {
+        totalNodes += t.nodes.size();
+        totalLeaves += t.leafIndices.size();
+    }
+    GRUG_CHECK(totalNodes < kMaxNodeIndex, "GrUG forest too large");
+    f.nodes.reserve(totalNodes);
+    f.leafIndices.reserve(totalLeaves);
+    f.records.reserve(groups.size());
+    uint64_t coveredCells = 0;
+    for (size_t i = 0; i < groups.size(); ++i) {
+        const PendingGroup& g = groups[i];
+        GroupRecord rec{};
+        for (int a = 0; a < 3; ++a) {
+            rec.lo[a] = uint16_t(g.r.lo[a]);
+            rec.hi[a] = uint16_t(g.r.hi[a]);
+        }
+        rec.root = kNoSubtree;
+        ++st.groups;
+        st.groupTriangleRefs += g.prims;
+        coveredCells += g.r.cells();
+        if (g.prims == 0) {
+            ++st.emptyGroups;
+        } else {
+            const KdTree& t = trees[i];
+            const uint32_t nodeBase = uint32_t(f.nodes.size());
+            const uint32_t leafBase = uint32_t(f.leafIndices.size());
+            for (KdNode nd : t.nodes) {
+                if (!nd.isLeaf()) nd = KdNode::interior(nd.axis(), nd.split(), nd.aboveChild() + nodeBase);
+                else if (nd.primCount() >= 2) nd = KdNode::leaf(nd.primCount(), nd.primOrOffset() + leafBase);
+                f.nodes.push_back(nd);
+            }
+            f.leafIndices.insert(f.leafIndices.end(), t.leafIndices.begin(), t.leafIndices.end());
+            rec.root = nodeBase;
+            st.subtreeNodes += t.stats.nodes;
+            st.subtreeLeafRefs += t.stats.leafRefs;
+            st.maxSubtreeDepth = std::max(st.maxSubtreeDepth, t.stats.maxDepth);
+        }
+        f.records.push_back(rec);
+    }
+    trees.clear();
+    // The groups tile the grid (the aligned phase only ever halves a range), so covering
+    // every cell once is the same as their volumes adding up to the grid's.
+    GRUG_CHECK(coveredCells == f.grid.cellCount(), "groups cover " << coveredCells << " of "
+                                                                   << f.grid.cellCount() << " cells");
+
+    // 3. The hash table, in slabs of x on every thread (each cell is written once, by the
+    //    thread that owns its slab, so the first touch of each page is spread too).
+    f.table.resize(f.grid.cellCount()); // default-initialised: every entry is written below
+    {
+        const uint32_t n = f.grid.cellsPerAxis();
+        const int slabs = int(std::min<uint32_t>(n, uint32_t(threads) * 4));
+        const GridSpace& g = f.grid;
+        parallelFor(size_t(slabs), threads, {}, [&](size_t s) {
+            const uint32_t x0 = uint32_t(uint64_t(n) * s / uint64_t(slabs));
+            const uint32_t x1 = uint32_t(uint64_t(n) * (s + 1) / uint64_t(slabs)); // exclusive
+            for (size_t i = 0; i < f.records.size(); ++i) {
+                const GroupRecord& rec = f.records[i];
+                const uint32_t lo = std::max<uint32_t>(rec.lo[0], x0), hi = std::min<uint32_t>(rec.hi[0] + 1u, x1);
+                for (uint32_t x = lo; x < hi; ++x)
+                    for (uint32_t y = rec.lo[1]; y <= rec.hi[1]; ++y) {
+                        uint32_t* row = &f.table[g.hash(x, y, rec.lo[2])];
+                        std::fill(row, row + (rec.hi[2] - rec.lo[2] + 1), uint32_t(i));
+                    }
+            }
+        });
+    }
     st.meanCellsPerGroup = double(f.grid.cellCount()) / double(std::max<uint64_t>(1, st.groups));
     st.meanTrianglesPerGroup = double(st.groupTriangleRefs) / double(std::max<uint64_t>(1, st.groups));
     return f;

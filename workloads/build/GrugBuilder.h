@@ -28,6 +28,7 @@
 
 #include "build/GridSpace.h"
 #include "build/KdBuilder.h"
+#include "geometry/DefaultInit.h"
 #include "geometry/Scene.h"
 
 namespace grug {
@@ -79,7 +80,8 @@ struct GrugForest {
     std::vector<KdNode> nodes;         // all subtrees, each self-contained
     std::vector<uint32_t> leafIndices; // their leaf lists
     std::vector<GroupRecord> records;
-    std::vector<uint32_t> table;       // cellCount() entries: record index per cell
+    // cellCount() entries: record index per cell (not zero-filled first: every entry is written)
+    std::vector<uint32_t, DefaultInitAllocator<uint32_t>> table;
     GrugBuildStats stats;
 };
 

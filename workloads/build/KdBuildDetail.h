@@ -8,10 +8,7 @@
 
 namespace grug::kddetail {
 
-struct Ref {
-    AabbD b; // clipTriangleBounds(triangle, box of the node that holds the ref)
-    uint32_t tri;
-};
+using Ref = KdRef; // clipTriangleBounds(triangle, box of the node that holds the ref)
 
 // What every (sub)build of one tree shares. Read-only while tasks run.
 struct Shared {

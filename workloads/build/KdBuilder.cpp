@@ -170,31 +170,17 @@ int kdEffectiveMaxDepth(const KdBuildParams& p, size_t n)
     return std::min(int(std::lround(d)), kMaxKdDepth);
 }
 
-KdTree buildKdTree(const Scene& scene, const std::vector<uint32_t>& prims, const AabbD& rootBox,
-                   const KdBuildParams& p)
+namespace {
+
+// The build proper, from the root's references (already clipped to rootBox, empty ones
+// dropped). nPrims (the prims list's length) sets the depth limit, scale the margin.
+KdTree buildFromRefs(const Scene& scene, std::vector<Ref> refs, size_t nPrims, double scale, const AabbD& rootBox,
+                     const KdBuildParams& p, std::chrono::steady_clock::time_point t0)
 {
-    auto t0 = std::chrono::steady_clock::now();
     KdTree tree;
     tree.box = rootBox;
-
     Shared sh{scene, p};
-    sh.maxDepth = kdEffectiveMaxDepth(p, prims.size());
-    checkPrims(scene, prims);
-    GRUG_CHECK(rootBox.empty() || (isFinite(rootBox.lo) && isFinite(rootBox.hi)),
-               "kd build: non-finite root box");
-    double scale = rootBox.empty() ? 0.0 : std::max(maxAbs(rootBox.lo), maxAbs(rootBox.hi));
-    std::vector<Ref> refs;
-    refs.reserve(rootBox.empty() ? 0 : prims.size() * 2 + 16);
-    for (uint32_t t : prims) {
-        if (rootBox.empty()) break;
-        glm::dvec3 v[3];
-        for (int k = 0; k < 3; ++k) v[k] = glm::dvec3(scene.positions[scene.triangles[t][k]]);
-        GRUG_CHECK(isFinite(v[0]) && isFinite(v[1]) && isFinite(v[2]),
-                   "kd build: triangle " << t << " has a non-finite vertex");
-        scale = std::max(scale, std::max(maxAbs(v[0]), std::max(maxAbs(v[1]), maxAbs(v[2]))));
-        AabbD b = clipTriangleBounds(v[0], v[1], v[2], rootBox);
-        if (!b.empty()) refs.push_back({b, t});
-    }
+    sh.maxDepth = kdEffectiveMaxDepth(p, nPrims);
     sh.margin = kMarginRel * scale;
 
     const size_t deferAt =
@@ -219,6 +205,56 @@ KdTree buildKdTree(const Scene& scene, const std::vector<uint32_t>& prims, const
     tree.stats = computeKdStats(tree, p);
     tree.stats.buildSeconds = std::chrono::duration<double>(t1 - t0).count();
     return tree;
+}
+
+} // namespace
+
+KdTree buildKdTree(const Scene& scene, const std::vector<uint32_t>& prims, const AabbD& rootBox,
+                   const KdBuildParams& p)
+{
+    auto t0 = std::chrono::steady_clock::now();
+    checkPrims(scene, prims);
+    GRUG_CHECK(rootBox.empty() || (isFinite(rootBox.lo) && isFinite(rootBox.hi)),
+               "kd build: non-finite root box");
+    double scale = rootBox.empty() ? 0.0 : std::max(maxAbs(rootBox.lo), maxAbs(rootBox.hi));
+    std::vector<Ref> refs;
+    refs.reserve(rootBox.empty() ? 0 : prims.size() * 2 + 16);
+    for (uint32_t t : prims) {
+        if (rootBox.empty()) break;
+        glm::dvec3 v[3];
+        for (int k = 0; k < 3; ++k) v[k] = glm::dvec3(scene.positions[scene.triangles[t][k]]);
+        GRUG_CHECK(isFinite(v[0]) && isFinite(v[1]) && isFinite(v[2]),
+                   "kd build: triangle " << t << " has a non-finite vertex");
+        scale = std::max(scale, std::max(maxAbs(v[0]), std::max(maxAbs(v[1]), maxAbs(v[2]))));
+        AabbD b = clipTriangleBounds(v[0], v[1], v[2], rootBox);
+        if (!b.empty()) refs.push_back({b, t});
+    }
+    return buildFromRefs(scene, std::move(refs), prims.size(), scale, rootBox, p, t0);
+}
+
+KdTree buildKdTreeClipped(const Scene& scene, std::vector<KdRef> refs, const AabbD& rootBox, const KdBuildParams& p)
+{
+    auto t0 = std::chrono::steady_clock::now();
+    const size_t nPrims = refs.size();
+    for (const KdRef& r : refs)
+        GRUG_CHECK(r.tri < scene.triangles.size(), "kd build: prim " << r.tri << " out of range");
+    GRUG_CHECK(rootBox.empty() || (isFinite(rootBox.lo) && isFinite(rootBox.hi)),
+               "kd build: non-finite root box");
+    double scale = rootBox.empty() ? 0.0 : std::max(maxAbs(rootBox.lo), maxAbs(rootBox.hi));
+    size_t kept = 0;
+    for (const KdRef& r : refs) {
+        if (rootBox.empty()) break;
+        glm::dvec3 v[3];
+        for (int k = 0; k < 3; ++k) v[k] = glm::dvec3(scene.positions[scene.triangles[r.tri][k]]);
+        GRUG_CHECK(isFinite(v[0]) && isFinite(v[1]) && isFinite(v[2]),
+                   "kd build: triangle " << r.tri << " has a non-finite vertex");
+        scale = std::max(scale, std::max(maxAbs(v[0]), std::max(maxAbs(v[1]), maxAbs(v[2]))));
+        if (!r.b.empty()) refs[kept++] = r;
+    }
+    refs.resize(rootBox.empty() ? 0 : kept);
+    // The partitions push up to one reference per straddling triangle: room as buildKdTree gives.
+    refs.reserve(nPrims * 2 + 16);
+    return buildFromRefs(scene, std::move(refs), nPrims, scale, rootBox, p, t0);
 }
 
 } // namespace grug

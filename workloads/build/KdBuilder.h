@@ -81,6 +81,12 @@ struct KdBuildStats {
     double buildSeconds = 0;
 };
 
+// A triangle and its clipTriangleBounds against the box of the node that holds it.
+struct KdRef {
+    AabbD b;
+    uint32_t tri;
+};
+
 struct KdTree {
     AabbD box;                         // root box (closed)
     std::vector<KdNode> nodes;         // nodes[0] is the root
@@ -94,6 +100,11 @@ struct KdTree {
 // empty prims list or an empty rootBox gives a single empty leaf.
 KdTree buildKdTree(const Scene& scene, const std::vector<uint32_t>& prims, const AabbD& rootBox,
                    const KdBuildParams& p);
+
+// The same tree as buildKdTree(scene, prims, rootBox, p), for a caller that has already
+// clipped every prim against rootBox: refs[i] = {clipTriangleBounds(prims[i], rootBox),
+// prims[i]} (refs with an empty box are dropped here, as buildKdTree drops them).
+KdTree buildKdTreeClipped(const Scene& scene, std::vector<KdRef> refs, const AabbD& rootBox, const KdBuildParams& p);
 
 // Separate pass over the finished tree (buildSeconds is left 0; buildKdTree fills it in).
 KdBuildStats computeKdStats(const KdTree& tree, const KdBuildParams& p);

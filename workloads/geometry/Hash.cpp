@@ -70,6 +70,74 @@ uint64_t merge(const uint64_t lane[8], uint64_t blockBytes)
 
 } // namespace
 
+namespace {
+constexpr uint64_t kFnvPrime = 0x100000001b3ull;
+inline uint64_t fnvWord(uint64_t h, uint32_t w)
+{
+    for (int k = 0; k < 4; ++k) {
+        h ^= (w >> (8 * k)) & 0xffu;
+        h *= kFnvPrime;
+    }
+    return h;
+}
+} // namespace
+
+void Fnv1a::addRepeatedWord(uint32_t w, uint64_t count)
+{
+    if (count == 0) return;
+    const uint64_t h0 = m_h;
+    uint64_t h = h0, q = 0;
+    do {
+        h = fnvWord(h, w);
+        ++q;
+    } while (q < count && (h & 0xffu) != (h0 & 0xffu));
+    if (q < count) {
+        // h = h0 * M + K after each q words, for M = P^(4q).
+        uint64_t m = 1, b = kFnvPrime;
+        for (uint64_t e = 4 * q; e; e >>= 1, b *= b)
+            if (e & 1) m *= b;
+        const uint64_t k = h - h0 * m;
+        uint64_t cycles = (count - q) / q;
+        const uint64_t rest = (count - q) % q;
+        uint64_t rm = 1, rk = 0, bm = m, bk = k; // (rm, rk): the first `cycles` powers of (m, k)
+        for (; cycles; cycles >>= 1) {
+            if (cycles & 1) {
+                rk = rk * bm + bk;
+                rm *= bm;
+            }
+            bk = bk * bm + bk;
+            bm *= bm;
+        }
+        h = h * rm + rk;
+        for (uint64_t i = 0; i < rest; ++i) h = fnvWord(h, w);
+    }
+    m_h = h;
+}
+
+void Fnv1a::addWordRuns(const void* data, size_t n)
+{
+    // Runs shorter than this are cheaper word by word than finding their cycle.
+    constexpr size_t kMinRun = 32;
+    const auto* p = static_cast<const unsigned char*>(data);
+    const size_t words = n / 4;
+    size_t i = 0;
+    uint32_t cur = 0, next = 0;
+    if (words) std::memcpy(&cur, p, 4);
+    while (i < words) {
+        size_t j = i + 1;
+        while (j < words && (std::memcpy(&next, p + 4 * j, 4), next == cur)) ++j;
+        if (j - i >= kMinRun) {
+            addRepeatedWord(cur, j - i);
+        } else {
+            m_h = fnvWord(m_h, cur);
+            for (size_t k = i + 1; k < j; ++k) m_h = fnvWord(m_h, cur);
+        }
+        i = j;
+        cur = next;
+    }
+    addBytes(p + 4 * words, n - 4 * words);
+}
+
 uint64_t LaneHash64::block(const void* data, size_t n, uint64_t index)
 {
     const auto* p = static_cast<const unsigned char*>(data);

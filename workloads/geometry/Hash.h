@@ -28,6 +28,15 @@ public:
         add(uint64_t(s.size()));
         addBytes(s.data(), s.size());
     }
+    // Exactly addBytes(p, n), faster where the bytes repeat a 4-byte word many times
+    // (the GrUG hash table is runs of one record index): see addRepeatedWord.
+    void addWordRuns(const void* p, size_t n);
+    // Exactly `count` times addBytes(&w, 4). FNV-1a's low byte evolves on its own (xor
+    // and multiplication carry only upwards), so once it returns to its value at the
+    // start of the run (after q <= 256 words), every further q words map the state by
+    // the same affine function h -> h * P^(4q) + K; whole cycles are then applied by
+    // squaring. Cost: about q + (count mod q) words instead of count.
+    void addRepeatedWord(uint32_t w, uint64_t count);
     uint64_t value() const { return m_h; }
 
 private:

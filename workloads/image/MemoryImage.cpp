@@ -207,7 +207,7 @@ uint64_t MemoryImage::computeContentHash() const
     for (const auto& d : m_regions) {
         h.add(d.base);
         h.add(uint64_t(d.size));
-        h.addBytes(d.data, d.size);
+        h.addWordRuns(d.data, d.size); // = addBytes, faster on the hash table
     }
     return h.value();
 }

@@ -103,11 +103,11 @@ class MemoryImage {
 public:
     // Sets a region's contents; the vector is kept (moved in), not copied.
     // layout() must be called before addresses are used.
-    template <typename T>
-    void setRegion(Region r, std::vector<T> v, uint32_t elementBytes)
+    template <typename T, typename A>
+    void setRegion(Region r, std::vector<T, A> v, uint32_t elementBytes)
     {
         static_assert(std::is_trivially_copyable<T>::value, "region elements are stored raw");
-        auto keep = std::make_shared<const std::vector<T>>(std::move(v));
+        auto keep = std::make_shared<const std::vector<T, A>>(std::move(v));
         adopt(r, reinterpret_cast<const uint8_t*>(keep->data()), uint64_t(keep->size()) * sizeof(T), elementBytes,
               keep);
     }
