@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "CacheCommand.h"
 #include "LadderCommand.h"
 #include "RunCommand.h"
 #include "SceneInfo.h"
@@ -132,6 +133,17 @@ int sc_main(int argc, char** argv)
         ->allow_extra_args(false);
     sceneInfoCmd->add_option("--json", info.jsonOut, "Also write the report as JSON (atomically)");
 
+    grug::CacheOptions cache;
+    CLI::App* cacheCmd = app.add_subcommand(
+        "cache", "Show or trim the memory-image cache (size cap: $GRUG_CACHE_MAX_BYTES, default 4G)");
+    cacheCmd->require_subcommand(1);
+    CLI::App* cacheListCmd = cacheCmd->add_subcommand("list", "Each image (scene, build, size, last use) and the total");
+    CLI::App* cachePruneCmd = cacheCmd->add_subcommand("prune", "Evict least recently used images down to the cap");
+    for (CLI::App* c : {cacheListCmd, cachePruneCmd})
+        c->add_option("--cache-dir", cache.cacheDir, "Cache folder (default $GRUG_CACHE_DIR or ~/.cache/grugsim)");
+    cacheListCmd->add_flag("--long,-l", cache.longFormat, "Also print each image's build parameters");
+    cachePruneCmd->add_option("--max", cache.max, "Evict down to SIZE (e.g. 2G) instead of the cap");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -141,6 +153,10 @@ int sc_main(int argc, char** argv)
     try {
         if (*runCmd) return grug::runCommand(run);
         if (*sceneInfoCmd) return grug::sceneInfoCommand(info);
+        if (*cacheCmd) {
+            cache.action = *cacheListCmd ? "list" : "prune";
+            return grug::cacheCommand(cache);
+        }
         if (*ladderCmd) return grug::ladderCommand(ladder);
         if (*sweepCmd) {
             sweep.jobsSet = sweepJobs->count() > 0;

@@ -76,3 +76,9 @@ set_tests_properties(golden_ladder PROPERTIES LABELS "golden;integration" TIMEOU
 add_test(NAME golden_table_in_dram COMMAND bash ${_golden_src}/table_in_dram.sh $<TARGET_FILE:grugsim>
   ${_golden_bin}/work/table_in_dram)
 set_tests_properties(golden_table_in_dram PROPERTIES LABELS "golden;integration" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
+
+# The memory-image cache through the binary: mapped = built stats, list/prune, LRU under
+# the cap, damaged and old-format files rebuilt, bad settings exit 2, thread count inert.
+add_test(NAME golden_image_cache COMMAND bash ${_golden_src}/image_cache.sh $<TARGET_FILE:grugsim>
+  ${_golden_bin}/work/image_cache)
+set_tests_properties(golden_image_cache PROPERTIES LABELS "golden;integration" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "geometry/Hash.h"
+#include "image/ImageCache.h"
 
 #include <unistd.h>
 
@@ -190,6 +191,9 @@ std::string defaultCacheDir()
 CacheResult buildOrLoadImage(const Scene& scene, const ImageBuildParams& p, const std::string& cacheDir)
 {
     CacheResult r;
+    // Bad settings are reported before any work.
+    const int threads = p.threads > 0 ? p.threads : imageThreads();
+    const uint64_t cap = cacheDir.empty() ? 0 : cacheCapBytes();
     Fnv1a h;
     h.add(scene.contentHash());
     h.add(p.canonical());
@@ -201,16 +205,19 @@ CacheResult buildOrLoadImage(const Scene& scene, const ImageBuildParams& p, cons
         std::error_code ec;
         if (fs::exists(file, ec)) {
             try {
-                r.image = MemoryImage::load(file.string());
+                r.image = MemoryImage::load(file.string(), threads);
                 r.fromCache = true;
+                touchCacheEntry(file.string()); // last use, for eviction
             } catch (const InputError&) {
-                // A stale or damaged cache entry is rebuilt, never trusted.
+                // A stale (other format version) or damaged entry is rebuilt, never trusted.
                 r.fromCache = false;
             }
         }
     }
     if (!r.fromCache) {
-        r.image = buildImage(scene, p);
+        ImageBuildParams bp = p;
+        bp.threads = threads;
+        r.image = buildImage(scene, bp);
         if (!cacheDir.empty()) {
             std::error_code ec;
             fs::create_directories(cacheDir, ec);
@@ -225,8 +232,11 @@ CacheResult buildOrLoadImage(const Scene& scene, const ImageBuildParams& p, cons
                     f << man;
                 }
                 fs::rename(tmp, mpath, ec);
+                // The cache grew: back under the cap, least recently used first, never this image.
+                r.evicted = pruneCache(cacheDir, cap, r.key).evicted.size();
             } catch (const InputError&) {
                 // The cache is an optimisation: failing to write it is not an error.
+            } catch (const fs::filesystem_error&) {
             }
         }
     }

@@ -35,10 +35,14 @@ struct CacheResult {
     std::string key;     // hex cache key
     bool fromCache = false;
     double buildSeconds = 0.0;
+    size_t evicted = 0; // images evicted to stay under the cap after this one was added
 };
 
-// Builds, or loads from cacheDir when a valid cached image exists. An empty cacheDir
+// Builds, or loads (maps) from cacheDir when a valid cached image exists. An empty cacheDir
 // disables the cache. Concurrent processes may race safely: files are renamed into place.
+// A hit records the image's use; a new image is saved and the folder is then pruned to
+// cacheCapBytes() ($GRUG_CACHE_MAX_BYTES, default 4 GiB), least recently used first,
+// never evicting this image (ImageCache.h).
 CacheResult buildOrLoadImage(const Scene& scene, const ImageBuildParams& p, const std::string& cacheDir);
 
 // Default cache folder: $GRUG_CACHE_DIR, else $XDG_CACHE_HOME/grugsim, else ~/.cache/grugsim.
