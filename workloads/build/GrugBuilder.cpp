@@ -115,12 +115,17 @@ public:
                                   glm::dvec3(m_scene.positions[tri[2]]), b);
     }
 
-    void node(const CellRange& r, std::vector<ARef> refs, int depth)
+    // The references of every pending node live in one arena used as a stack (as in the kd
+    // builder): a node owns [begin, size()); no per-node allocation.
+    std::vector<ARef>& arena() { return m_arena; }
+
+    // Builds the aligned subtree of the references [begin, size()) and pops them.
+    void node(const CellRange& r, size_t begin, int depth)
     {
         ++m_f.stats.alignedNodes;
         m_f.stats.maxAlignedDepth = std::max(m_f.stats.maxAlignedDepth, depth);
         const uint64_t cells = r.cells();
-        const size_t n = refs.size();
+        const size_t n = m_arena.size() - begin;
         bool threshold = n == 0 || cells == 1;
         if (!threshold) {
             if (m_p.threshold == Threshold::Prims) threshold = n <= m_p.thresholdValue;
@@ -132,7 +137,7 @@ public:
         uint32_t plane = 0;
         if (!threshold) {
             double cost = 0;
-            bestAlignedSplit(r, refs, axis, plane, cost);
+            bestAlignedSplit(r, m_arena.data() + begin, n, axis, plane, cost);
             if (axis < 0) threshold = true;
             else if (m_p.threshold == Threshold::Sah && cost >= m_p.subtree.intersectCost * double(n))
                 threshold = true;
@@ -141,7 +146,8 @@ public:
             PendingGroup g;
             g.r = r;
             g.prims = n;
-            g.refs = std::move(refs);
+            g.refs.assign(m_arena.begin() + std::ptrdiff_t(begin), m_arena.end());
+            m_arena.resize(begin);
             m_groups.push_back(std::move(g));
             return;
         }
@@ -149,17 +155,23 @@ public:
         CellRange left = r, right = r;
         left.hi[axis] = plane - 1;
         right.lo[axis] = plane;
-        std::vector<ARef> lp, rp;
         const AabbD lb = box(left), rb = box(right);
-        for (const ARef& x : refs) {
+        // Right (above) references stay in place at [begin, w), left ones are pushed on top;
+        // both keep their order.
+        const size_t end = m_arena.size();
+        size_t w = begin;
+        for (size_t i = begin; i < end; ++i) {
+            const ARef x = m_arena[i]; // by value: push_back may reallocate
             const AabbD cl = clip(x.tri, lb), cr = clip(x.tri, rb);
-            if (!cl.empty()) lp.push_back({cl, x.tri});
-            if (!cr.empty()) rp.push_back({cr, x.tri});
+            if (!cl.empty()) m_arena.push_back({cl, x.tri});
+            if (!cr.empty()) m_arena[w++] = {cr, x.tri}; // w <= i: never an unread reference
         }
-        refs.clear();
-        refs.shrink_to_fit();
-        node(left, std::move(lp), depth + 1);
-        node(right, std::move(rp), depth + 1);
+        const size_t nLeft = m_arena.size() - end;
+        std::copy(m_arena.begin() + std::ptrdiff_t(end), m_arena.end(),
+                  m_arena.begin() + std::ptrdiff_t(w)); // dest <= source: a forward copy is safe
+        m_arena.resize(w + nLeft);
+        node(left, w, depth + 1);      // the left child first: record order
+        node(right, begin, depth + 1); // then [begin, w)
     }
 
 private:
@@ -168,7 +180,7 @@ private:
     // clipped hi >= plane(c) - margin. The thresholds rise with c, so each reference's
     // first (last) boundary is found from an estimate and a few exact comparisons, and
     // the counts are prefix sums: O(n + cells) per axis, the same counts as sorting.
-    void bestAlignedSplit(const CellRange& r, const std::vector<ARef>& refs, int& bestAxis, uint32_t& bestPlane,
+    void bestAlignedSplit(const CellRange& r, const ARef* refs, size_t n, int& bestAxis, uint32_t& bestPlane,
                           double& bestCost)
     {
         const GridSpace& g = m_f.grid;
@@ -194,8 +206,8 @@ private:
             const double invW = 1.0 / g.cellSize(a); // a power of two: exact
             const double tl0 = m_tl[0], tr0 = m_tr[0];
             const int64_t last = int64_t(nc) - 1;
-            for (const ARef& x : refs) {
-                const double lo = x.b.lo[a], hi = x.b.hi[a];
+            for (size_t i = 0; i < n; ++i) {
+                const double lo = refs[i].b.lo[a], hi = refs[i].b.hi[a];
                 const double el = (lo - tl0) * invW;
                 int64_t k = !(el > 0) ? 0 : el >= double(nc) ? int64_t(nc) : int64_t(std::ceil(el));
                 while (k > 0 && lo <= m_tl[size_t(k - 1)]) --k;
@@ -239,6 +251,7 @@ private:
     const GrugBuildParams& m_p;
     GrugForest& m_f;
     std::vector<PendingGroup>& m_groups;
+    std::vector<ARef> m_arena;
     std::vector<double> m_tl, m_tr; // scratch: per-boundary thresholds
     std::vector<size_t> m_nl, m_nr; // scratch: counts
 };
@@ -268,9 +281,10 @@ GrugForest buildGrug(const Scene& scene, const GrugBuildParams& p)
         }
         // The grid covers the scene bounds, so every triangle starts in the root.
         const AabbD rootBox = b.box(all);
-        std::vector<ARef> refs(scene.triangles.size());
-        for (uint32_t t = 0; t < uint32_t(refs.size()); ++t) refs[t] = {b.clip(t, rootBox), t};
-        b.node(all, std::move(refs), 0);
+        std::vector<ARef>& refs = b.arena();
+        refs.reserve(scene.triangles.size() * 3 + 16); // partitions push; address space only
+        for (uint32_t t = 0; t < uint32_t(scene.triangles.size()); ++t) refs.push_back({b.clip(t, rootBox), t});
+        b.node(all, 0, 0);
     }
     GRUG_CHECK(groups.size() < kNoSubtree, "too many groups");
 

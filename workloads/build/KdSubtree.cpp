@@ -28,6 +28,61 @@ constexpr size_t kTinyNode = 32;
 typedef double V2 __attribute__((vector_size(16)));
 typedef long long M2 __attribute__((vector_size(16)));
 
+// Counts for exactTiny: for each candidate s = cand[k], nL[k] = #(lo <= s) and
+// nR[k] = #(hi >= s) over the np padded values. Integer counts: every version below gives
+// the same numbers; the AVX2 one (4 lanes, chosen at run time where the CPU has it) is
+// about twice as fast as the baseline SSE2 one.
+void countTinySse2(const double* lo, const double* hi, size_t np, const double* cand, size_t m, uint32_t* nL,
+                   uint32_t* nR)
+{
+    for (size_t k = 0; k < m; ++k) {
+        const double s = cand[k];
+        const V2 sv = {s, s};
+        M2 accL = {0, 0}, accR = {0, 0};
+        for (size_t j = 0; j < np; j += 2) {
+            V2 l, h;
+            std::memcpy(&l, lo + j, sizeof l);
+            std::memcpy(&h, hi + j, sizeof h);
+            accL += (l <= sv); // lanes are -1 where true
+            accR += (h >= sv);
+        }
+        nL[k] = uint32_t(-(accL[0] + accL[1]));
+        nR[k] = uint32_t(-(accR[0] + accR[1]));
+    }
+}
+
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+typedef double V4 __attribute__((vector_size(32)));
+typedef long long M4 __attribute__((vector_size(32)));
+
+__attribute__((target("avx2"))) void countTinyAvx2(const double* lo, const double* hi, size_t np, const double* cand,
+                                                   size_t m, uint32_t* nL, uint32_t* nR)
+{
+    for (size_t k = 0; k < m; ++k) {
+        const double s = cand[k];
+        const V4 sv = {s, s, s, s};
+        M4 accL = {0, 0, 0, 0}, accR = {0, 0, 0, 0};
+        for (size_t j = 0; j < np; j += 4) { // np is a multiple of 4
+            V4 l, h;
+            std::memcpy(&l, lo + j, sizeof l);
+            std::memcpy(&h, hi + j, sizeof h);
+            accL += (l <= sv);
+            accR += (h >= sv);
+        }
+        nL[k] = uint32_t(-(accL[0] + accL[1] + accL[2] + accL[3]));
+        nR[k] = uint32_t(-(accR[0] + accR[1] + accR[2] + accR[3]));
+    }
+}
+
+using CountTinyFn = void (*)(const double*, const double*, size_t, const double*, size_t, uint32_t*, uint32_t*);
+const CountTinyFn countTiny = []() {
+    __builtin_cpu_init(); // this runs during static initialisation
+    return __builtin_cpu_supports("avx2") ? countTinyAvx2 : countTinySse2;
+}();
+#else
+const auto countTiny = countTinySse2;
+#endif
+
 struct Split {
     int axis = -1;
     double pos = 0; // a float value
@@ -287,19 +342,11 @@ private:
                 cand[m] = s1;
                 m += (ax.lo < s1) & (s1 < ax.hi);
             }
+            uint32_t nLs[2 * kTinyNode], nRs[2 * kTinyNode];
+            countTiny(lo, hi, np, cand, m, nLs, nRs);
             for (size_t k = 0; k < m; ++k) {
                 const double s = cand[k];
-                const V2 sv = {s, s};
-                M2 accL = {0, 0}, accR = {0, 0};
-                for (size_t j = 0; j < np; j += 2) {
-                    V2 l, h;
-                    std::memcpy(&l, lo + j, sizeof l);
-                    std::memcpy(&h, hi + j, sizeof h);
-                    accL += (l <= sv); // lanes are -1 where true
-                    accR += (h >= sv);
-                }
-                const size_t nL = size_t(-(accL[0] + accL[1]));
-                const size_t nR = size_t(-(accR[0] + accR[1]));
+                const size_t nL = nLs[k], nR = nRs[k];
                 consider(S, a, s, cost(ax, s, nL, nR), nL, nR);
             }
         }
