@@ -20,6 +20,12 @@
 // fixed-point DDA cannot be exact about (origin rounding to 1 unit, N-bit direction
 // quantisation), so a DDA that steps around a corner differently from the real ray
 // cannot lose a hit. 0 selects the default, kDefaultMarginUnits.
+//
+// Phases: (1) the aligned top, serially, in depth-first order (below child first), which
+// fixes the groups and their record order; (2) the groups' subtrees, on `threads` threads
+// (largest first), spliced into one node array in record order; (3) the hash table, in
+// slabs of x on every thread. The output is bit-identical at any thread count and to the
+// serial builder this replaced (tests/unit/image_threads.cpp).
 #pragma once
 
 #include <cstdint>

@@ -146,7 +146,9 @@ public:
 
     uint64_t checksum() const;    // the file trailer save() writes (LaneHash64 of the file body)
     // FNV-1a 64 over constants and region bytes: what simulated memory holds. Computed
-    // once (about 1 ns a byte) and remembered; a loaded image reads it from the header.
+    // once (under 1 ns a byte) and remembered until a region or the constants change; a
+    // loaded image reads it from the header. The first call on a built image is not
+    // thread-safe (call it before sharing the image between threads, as save() does).
     uint64_t contentHash() const;
     void save(const std::string& path) const;
     // InputError (naming the file) on any defect. threads: for the checksum (0: all cores).
