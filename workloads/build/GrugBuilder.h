@@ -20,6 +20,12 @@
 // fixed-point DDA cannot be exact about (origin rounding to 1 unit, N-bit direction
 // quantisation), so a DDA that steps around a corner differently from the real ray
 // cannot lose a hit. 0 selects the default, kDefaultMarginUnits.
+//
+// Phases: (1) the aligned top, serially, in depth-first order (below child first), which
+// fixes the groups and their record order; (2) the groups' subtrees, on `threads` threads
+// (largest first), spliced into one node array in record order; (3) the hash table, in
+// slabs of x on every thread. The output is bit-identical at any thread count and to the
+// serial builder this replaced (tests/unit/image_threads.cpp).
 #pragma once
 
 #include <cstdint>
@@ -28,6 +34,7 @@
 
 #include "build/GridSpace.h"
 #include "build/KdBuilder.h"
+#include "geometry/DefaultInit.h"
 #include "geometry/Scene.h"
 
 namespace grug {
@@ -44,6 +51,7 @@ struct GrugBuildParams {
     uint32_t marginUnits = 0; // 0: default
     KdBuildParams subtree;    // the free splits below threshold nodes
     uint64_t maxTableBytes = uint64_t(2) << 30; // refuse bigger tables
+    int threads = 0; // build threads; 0: hardware concurrency. The output does not depend on it
 
     uint32_t effectiveMargin() const;
 };
@@ -78,7 +86,8 @@ struct GrugForest {
     std::vector<KdNode> nodes;         // all subtrees, each self-contained
     std::vector<uint32_t> leafIndices; // their leaf lists
     std::vector<GroupRecord> records;
-    std::vector<uint32_t> table;       // cellCount() entries: record index per cell
+    // cellCount() entries: record index per cell (not zero-filled first: every entry is written)
+    std::vector<uint32_t, DefaultInitAllocator<uint32_t>> table;
     GrugBuildStats stats;
 };
 
