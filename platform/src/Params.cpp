@@ -274,6 +274,9 @@ StatsParams StatsParams::fromConfig(Config& c)
 {
     StatsParams p;
     p.windowNs = c.getDouble("stats.window_ns", 1000, 0.001, 1e12, "Length in ns of the windows of time-series statistics.");
+    p.maxWindows = c.getInt("stats.max_windows", 1000000, 1, 100000000,
+                            "Most windows a time series may hold; a timed run that would simulate beyond "
+                            "max_windows * window_ns stops with an error (raise window_ns or this).");
     return p;
 }
 

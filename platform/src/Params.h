@@ -156,6 +156,7 @@ struct TraceParams {
 
 struct StatsParams {
     double windowNs = 1000;
+    int64_t maxWindows = 1000000; // bound on every per-window series (memory, stats.json size)
 
     static StatsParams fromConfig(Config& c);
 };

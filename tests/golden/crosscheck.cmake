@@ -76,3 +76,8 @@ set_tests_properties(golden_ladder PROPERTIES LABELS "golden;integration" TIMEOU
 add_test(NAME golden_table_in_dram COMMAND bash ${_golden_src}/table_in_dram.sh $<TARGET_FILE:grugsim>
   ${_golden_bin}/work/table_in_dram)
 set_tests_properties(golden_table_in_dram PROPERTIES LABELS "golden;integration" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
+
+# stats.max_windows bounds the per-window series: a tiny stats.window_ns stops with exit 2.
+add_test(NAME golden_stats_windows COMMAND bash ${_golden_src}/stats_windows.sh $<TARGET_FILE:grugsim>
+  ${_golden_bin}/work/stats_windows)
+set_tests_properties(golden_stats_windows PROPERTIES LABELS "golden" TIMEOUT 120 WORKING_DIRECTORY ${_golden_bin})

@@ -30,6 +30,7 @@ struct TimedSpec {
     TableMemoryConfig table;
     DramConfig dram;
     uint64_t windowPs = 1000000;
+    uint64_t maxWindows = 0;    // 0 = unbounded; else the run stops (InputError) past maxWindows * windowPs
     // Traces and progress.
     TraceWindowSpec trace;      // Chrome trace-event JSON
     std::string vcdPath;        // "" = no VCD

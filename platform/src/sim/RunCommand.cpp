@@ -88,6 +88,7 @@ TimedSpec timedSpecFrom(const Params& p)
     t.cores = uint32_t(p.core.count);
     const uint64_t period = uint64_t(1e6 / p.core.clockMhz + 0.5);
     t.windowPs = uint64_t(p.stats.windowNs * 1000.0 + 0.5);
+    t.maxWindows = uint64_t(p.stats.maxWindows);
     CoreTiming& c = t.timing;
     c.corePeriodPs = period;
     c.raysInFlight = uint32_t(p.core.raysInFlight);

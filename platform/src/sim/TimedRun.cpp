@@ -1,6 +1,8 @@
 #include "TimedRun.h"
 
 #include <chrono>
+#include <cstdio>
+#include <sstream>
 
 #include "AtomicFile.h"
 #include "Progress.h"
@@ -43,7 +45,33 @@ std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vecto
         for (auto& m : machines) m->traceVcd(vcd);
     }
     const auto t0 = std::chrono::steady_clock::now();
-    sc_core::sc_start();
+    // Every per-window series grows with simulated time, which is unknown up front:
+    // run up to the time its bound allows, and stop there if rays are still running.
+    // (Exit on starvation keeps the end time where sc_start() would leave it.)
+    const uint64_t limitPs = spec.maxWindows && spec.windowPs && spec.windowPs <= UINT64_MAX / spec.maxWindows
+                                 ? spec.maxWindows * spec.windowPs
+                                 : 0;
+    if (limitPs) {
+        sc_core::sc_start(sc_core::sc_time::from_value(limitPs), sc_core::SC_EXIT_ON_STARVATION);
+        bool finished = true;
+        for (const auto& m : machines) finished = finished && m->allRaysFinished();
+        if (!finished && sc_core::sc_pending_activity()) {
+            progress.finish();
+            if (vcd) {
+                sc_core::sc_close_vcd_trace_file(vcd);
+                std::remove((vcdTmp + ".vcd").c_str());
+            }
+            std::ostringstream msg;
+            msg << "stats.max_windows = " << spec.maxWindows << ": the run simulated past "
+                << double(limitPs) * 1e-3 << " ns (" << spec.maxWindows << " windows of stats.window_ns = "
+                << double(spec.windowPs) * 1e-3 << ") with rays still running; set a larger stats.window_ns "
+                << "(or raise stats.max_windows)";
+            throw InputError(msg.str());
+        }
+        if (sc_core::sc_pending_activity()) sc_core::sc_start(); // rays done; let trailing activity settle as before
+    } else {
+        sc_core::sc_start();
+    }
     if (wallSeconds) *wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     progress.finish();
     if (vcd) {
