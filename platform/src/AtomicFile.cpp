@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -131,6 +132,57 @@ void commitFileAtomic(const std::string& tmpPath, const std::string& finalPath)
         fail(finalPath, "rename from " + tmpPath + " failed", err);
     }
     syncDir(parentDir(finalPath));
+}
+
+namespace {
+
+// Creates and removes `probe`; returns 0 or the errno of the failure.
+int probeCreate(const std::string& probe)
+{
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) return errno;
+    ::close(fd);
+    std::remove(probe.c_str());
+    return 0;
+}
+
+[[noreturn]] void failCheck(const std::string& what, const std::string& path, const std::string& why)
+{
+    throw InputError(what + " " + path + ": " + why);
+}
+
+} // namespace
+
+void checkFileWritable(const std::string& path, const std::string& what)
+{
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (path.empty()) failCheck(what, "\"\"", "empty path");
+    const fs::file_status st = fs::status(path, ec);
+    if (fs::is_directory(st)) failCheck(what, path, "is a folder, not a file");
+    if (fs::exists(st) && !fs::is_regular_file(st)) return; // device or pipe: written in place
+    const std::string dir = parentDir(path);
+    if (!fs::is_directory(dir, ec))
+        failCheck(what, path, "cannot be written: folder " + dir + " does not exist");
+    if (const int err = probeCreate(tempPathFor(path) + ".probe"))
+        failCheck(what, path, std::string("cannot be written: cannot create a file in ") + dir + ": " +
+                                  std::strerror(err));
+}
+
+void checkFolderWritable(const std::string& dir, const std::string& what)
+{
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (dir.empty()) failCheck(what, "\"\"", "empty path");
+    fs::path p = fs::absolute(dir, ec).lexically_normal();
+    if (ec) failCheck(what, dir, ec.message());
+    while (!fs::exists(p, ec) && p.has_parent_path() && p != p.parent_path()) p = p.parent_path();
+    if (!fs::is_directory(p, ec))
+        failCheck(what, dir, "cannot be created: " + p.string() + " is not a folder");
+    const std::string probe = (p / (".grugsim-probe." + std::to_string(static_cast<long>(::getpid())))).string();
+    if (const int err = probeCreate(probe))
+        failCheck(what, dir, std::string("cannot be written: cannot create a file in ") + p.string() + ": " +
+                                 std::strerror(err));
 }
 
 } // namespace grug

@@ -21,4 +21,14 @@ void commitFileAtomic(const std::string& tmpPath, const std::string& finalPath);
 // from sharing a temp file.
 std::string tempPathFor(const std::string& finalPath);
 
+// Before any work: can a result be written to `path` later? Creates and removes a
+// probe file (the temp name) in its folder; devices and pipes are not probed.
+// Throws InputError "<what> <path>: ..." when the folder is missing, `path` is a
+// folder, or the folder refuses a new file.
+void checkFileWritable(const std::string& path, const std::string& what);
+
+// The same for a result folder: an existing one must take a new file; a missing one
+// must be creatable (its nearest existing ancestor is a folder that takes a file).
+void checkFolderWritable(const std::string& dir, const std::string& what);
+
 } // namespace grug

@@ -201,6 +201,7 @@ void Config::loadFile(const std::string& path, std::vector<std::pair<std::string
                          std::string(e.description()));
     }
     chain.emplace_back(canonicalOf(path), path);
+    m_loadedFiles.push_back(path);
 
     // Includes first, so that this file's own keys land in a higher layer.
     if (const toml::node* inc = tbl.get("include")) {

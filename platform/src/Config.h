@@ -51,6 +51,8 @@ public:
 
     // Loads a file (and its includes) as new layers above what is already loaded.
     void load(const std::string& path);
+    // Every file load() read (the top file and its includes), as given, in load order.
+    const std::vector<std::string>& loadedFiles() const { return m_loadedFiles; }
     static Config fromFile(const std::string& path);
 
     // `--set key=value`: the value text is parsed as a TOML value; text that is not
@@ -121,6 +123,7 @@ private:
     std::vector<KeyInfo> m_registry;
     std::map<std::string, size_t> m_registryIndex;
     int m_nextLayer = 0;
+    std::vector<std::string> m_loadedFiles;
 };
 
 } // namespace grug

@@ -81,3 +81,9 @@ set_tests_properties(golden_table_in_dram PROPERTIES LABELS "golden;integration"
 add_test(NAME golden_stats_windows COMMAND bash ${_golden_src}/stats_windows.sh $<TARGET_FILE:grugsim>
   ${_golden_bin}/work/stats_windows)
 set_tests_properties(golden_stats_windows PROPERTIES LABELS "golden" TIMEOUT 120 WORKING_DIRECTORY ${_golden_bin})
+
+# Output paths checked before any work (writable, not an input, not another output);
+# no stale results in a reused --out.
+add_test(NAME golden_output_paths COMMAND bash ${_golden_src}/output_paths.sh $<TARGET_FILE:grugsim>
+  ${_golden_bin}/work/output_paths)
+set_tests_properties(golden_output_paths PROPERTIES LABELS "golden" TIMEOUT 120 WORKING_DIRECTORY ${_golden_bin})

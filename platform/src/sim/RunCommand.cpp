@@ -213,6 +213,75 @@ nlohmann::json typeStatsJson(const SchemeStats& st)
     return j;
 }
 
+// The files `grugsim run --out DIR` owns there (and only those are ever removed).
+const std::vector<std::string>& outputNames()
+{
+    static const std::vector<std::string> names = {"config.resolved.toml", "stats.json", "timing.json", "frame.exr",
+                                                   "color.png", "reads.png", "cycles.png"};
+    return names;
+}
+
+bool samePath(const std::string& a, const std::string& b)
+{
+    std::error_code ec;
+    const fs::path ca = fs::weakly_canonical(a, ec);
+    if (ec) return false;
+    const fs::path cb = fs::weakly_canonical(b, ec);
+    if (ec) return false;
+    if (ca == cb) return true;
+    return fs::exists(ca, ec) && fs::exists(cb, ec) && fs::equivalent(ca, cb, ec); // hard links
+}
+
+// Before any work: every output can be written, and none of them is an input (or
+// another output). A run that could only fail at the end fails here instead.
+void checkOutputs(const RunOptions& opt, const Params& p, const Config& cfg)
+{
+    std::vector<std::pair<std::string, std::string>> inputs, outputs; // (what, path)
+    for (const std::string& f : cfg.loadedFiles()) inputs.emplace_back("config file", f);
+    if (!p.workload.scene.empty() && p.workload.scene.rfind("proc:", 0) != 0)
+        inputs.emplace_back("--scene", p.workload.scene);
+    if (!p.workload.raysFile.empty()) inputs.emplace_back("--rays", p.workload.raysFile);
+
+    if (!opt.outDir.empty()) {
+        checkFolderWritable(opt.outDir, "--out");
+        for (const std::string& n : outputNames())
+            outputs.emplace_back("--out file", (fs::path(opt.outDir) / n).string());
+    }
+    if (!opt.hitsFile.empty()) outputs.emplace_back("--hits", opt.hitsFile);
+    if (!p.trace.vcd.empty()) outputs.emplace_back("trace.vcd", p.trace.vcd);
+    if (!p.trace.chrome.empty()) outputs.emplace_back("trace.chrome", p.trace.chrome);
+    for (size_t i = 0; i < outputs.size(); ++i) {
+        const auto& [what, path] = outputs[i];
+        for (const auto& [inWhat, inPath] : inputs)
+            if (samePath(path, inPath))
+                throw InputError(what + " " + path + " is the " + inWhat + " " + inPath +
+                                 ": writing it would overwrite an input; choose another path");
+        for (size_t k = 0; k < i; ++k)
+            if (samePath(path, outputs[k].second))
+                throw InputError(what + " " + path + " is also the " + outputs[k].first + " " + outputs[k].second +
+                                 ": two results cannot share a file; choose another path");
+        if (what == "--out file") continue;
+        // A file directly in --out: that folder is created before the run (and checked above).
+        if (!opt.outDir.empty() && samePath(fs::path(path).parent_path().string(), opt.outDir)) continue;
+        checkFileWritable(path, what);
+    }
+}
+
+// A reused --out folder must not keep results of an earlier run that this one does
+// not write (cycles.png of a timed run beside a functional run's stats.json).
+void removeStaleOutputs(const std::string& outDir, const std::vector<std::string>& written)
+{
+    for (const std::string& n : outputNames()) {
+        if (std::find(written.begin(), written.end(), n) != written.end()) continue;
+        const fs::path f = fs::path(outDir) / n;
+        std::error_code ec;
+        if (!fs::is_regular_file(fs::symlink_status(f, ec))) continue;
+        if (!fs::remove(f, ec) && ec)
+            throw InputError("--out " + outDir + ": cannot remove stale " + f.string() + " of an earlier run: " +
+                             ec.message());
+    }
+}
+
 } // namespace
 
 int runCommand(const RunOptions& opt)
@@ -232,6 +301,7 @@ int runCommand(const RunOptions& opt)
     const ImageBuildParams bp = buildParamsFrom(p, p.run.scheme != RunParams::Scheme::Grug,
                                                 p.run.scheme != RunParams::Scheme::Kd);
     rejectUnmodelled(p, cfg, timed);
+    checkOutputs(opt, p, cfg);
     TimedSpec spec;
     if (timed) spec = timedSpecFrom(p);
     spec.quiet = opt.quiet;
@@ -369,6 +439,12 @@ int runCommand(const RunOptions& opt)
     j["hit_mismatches"] = mismatches;
 
     if (!opt.outDir.empty()) {
+        std::vector<std::string> written = {"config.resolved.toml", "stats.json", "timing.json"};
+        if (cameraRays) {
+            written.insert(written.end(), {"frame.exr", "color.png", "reads.png"});
+            if (timed) written.push_back("cycles.png");
+        }
+        removeStaleOutputs(opt.outDir, written);
         writeFileAtomic((fs::path(opt.outDir) / "config.resolved.toml").string(), cfg.resolvedToml());
         writeFileAtomic((fs::path(opt.outDir) / "stats.json").string(), j.dump(2) + "\n");
         writeFileAtomic((fs::path(opt.outDir) / "timing.json").string(), timing.dump(2) + "\n");
