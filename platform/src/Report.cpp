@@ -123,13 +123,27 @@ std::string rayTypeTable(const nlohmann::json& j)
     return os.str();
 }
 
+std::string rateText(double raysPerSecond)
+{
+    static const char* units[] = {"rays/s", "krays/s", "Mrays/s", "Grays/s"};
+    int u = 0;
+    double v = raysPerSecond;
+    while (u < 3 && v >= 1000.0) {
+        v /= 1000.0;
+        ++u;
+    }
+    char buf[48];
+    std::snprintf(buf, sizeof buf, v >= 100.0 || u == 0 ? "%.0f %s" : "%.3g %s", v, units[u]);
+    return buf;
+}
+
 std::string timedSummary(const nlohmann::json& j)
 {
     std::ostringstream os;
     char buf[512];
     os << "  timed (" << j["workload"]["mode"].get<std::string>() << "):\n";
-    std::snprintf(buf, sizeof buf, "  %-6s %12s %9s %10s %14s %8s %9s %9s %9s %8s %8s\n", "scheme", "cycles",
-                  "cyc/ray", "Mrays/s", "DRAM GB/s", "row hit", "noc wait", "dram lat", "table", "DDA hid", "DDA exp");
+    std::snprintf(buf, sizeof buf, "  %-6s %12s %9s %14s %14s %8s %9s %9s %9s %8s %8s\n", "scheme", "cycles",
+                  "cyc/ray", "modelled", "DRAM GB/s", "row hit", "noc wait", "dram lat", "table", "DDA hid", "DDA exp");
     os << buf;
     for (const auto& [name, sch] : j["schemes"].items()) {
         if (!sch.contains("timed")) continue;
@@ -141,9 +155,10 @@ std::string timedSummary(const nlohmann::json& j)
         char bw[64];
         std::snprintf(bw, sizeof bw, "%.1f (%.0f%%)", d["bandwidth_gbps"].get<double>(),
                       d["percent_of_peak"].get<double>());
-        std::snprintf(buf, sizeof buf, "  %-6s %12llu %9.0f %10.2f %14s %8.2f %7.1fns %7.1fns %7.1fns %8.2f %8.2f\n",
+        std::snprintf(buf, sizeof buf, "  %-6s %12llu %9.0f %14s %14s %8.2f %7.1fns %7.1fns %7.1fns %8.2f %8.2f\n",
                       name.c_str(), (unsigned long long)t["total_cycles"].get<uint64_t>(),
-                      t["cycles_per_ray_mean"].get<double>(), t["rays_per_second_modelled"].get<double>() * 1e-6, bw,
+                      t["cycles_per_ray_mean"].get<double>(),
+                      rateText(t["rays_per_second_modelled"].get<double>()).c_str(), bw,
                       d["controller"]["row_hit_rate"].get<double>(),
                       t["interconnect"]["request_wait"]["mean_ns"].get<double>(),
                       d["latency"]["mean_ns"].get<double>(), tableWait, hid, exp);
@@ -161,21 +176,24 @@ std::string summaryTable(const nlohmann::json& j, const std::vector<SchemeStats>
        << " rays, mode " << j["workload"]["mode"].get<std::string>() << ")\n";
     os << "  image " << j["image"]["content_hash"].get<std::string>() << ", "
        << j["image"]["total_bytes"].get<uint64_t>() << " bytes\n";
-    std::snprintf(buf, sizeof buf, "  %-6s %9s %12s %11s %9s %7s %7s %7s %7s %8s\n", "scheme", "hits",
-                  "trav.reads", "tri reads", "reads/ray", "p99", "tri/ray", "grp/ray", "dda/ray", "Mrays/s");
+    std::snprintf(buf, sizeof buf, "  %-6s %9s %12s %11s %9s %7s %7s %7s %7s %14s\n", "scheme", "hits",
+                  "trav.reads", "tri reads", "reads/ray", "p99", "tri/ray", "grp/ray", "dda/ray", "wall");
     os << buf;
     for (const auto& st : schemes) {
         const Distribution d = distribution(st.traversalReadsPerRay);
         const double n = st.rays ? double(st.rays) : 1.0;
-        std::snprintf(buf, sizeof buf, "  %-6s %9llu %12llu %11llu %9.2f %7u %7.2f %7.2f %7.2f %8.3f\n",
+        std::snprintf(buf, sizeof buf, "  %-6s %9llu %12llu %11llu %9.2f %7u %7.2f %7.2f %7.2f %14s\n",
                       schemeName(st.scheme), (unsigned long long)st.hits,
                       (unsigned long long)st.traversalReads(),
                       (unsigned long long)st.reads[int(Region::Triangles)], d.mean, d.p99,
                       double(st.ops.triTests) / n, double(st.ops.groupsVisited) / n,
                       double(st.ops.ddaSteps) / n,
-                      st.wallSeconds > 0 ? double(st.rays) / st.wallSeconds * 1e-6 : 0.0);
+                      st.wallSeconds > 0 ? rateText(double(st.rays) / st.wallSeconds).c_str() : "-");
         os << buf;
     }
+    if (schemes.size() > 1 && j["workload"]["mode"].get<std::string>() != "functional")
+        os << "  (timed schemes run side by side in one SystemC kernel: the wall rate is each scheme's rays over "
+              "the shared wall time)\n";
     if (schemes.size() > 1)
         os << "  hits agree across schemes: " << (j["hits_agree"].get<bool>() ? "yes" : "NO") << "\n";
     os << figure5Table(j["scene"]["name"].get<std::string>(), j["scene"]["triangles"].get<uint64_t>(),

@@ -31,6 +31,8 @@ std::string rayTypeTable(const nlohmann::json& stats);
 
 // The timed figures of every scheme in stats.json["schemes"][*]["timed"].
 std::string timedSummary(const nlohmann::json& stats);
+// A ray rate with a unit that fits: "812 rays/s", "45.2 krays/s", "3.41 Mrays/s".
+std::string rateText(double raysPerSecond);
 
 std::string summaryTable(const nlohmann::json& stats, const std::vector<SchemeStats>& schemes);
 

@@ -87,3 +87,8 @@ set_tests_properties(golden_stats_windows PROPERTIES LABELS "golden" TIMEOUT 120
 add_test(NAME golden_output_paths COMMAND bash ${_golden_src}/output_paths.sh $<TARGET_FILE:grugsim>
   ${_golden_bin}/work/output_paths)
 set_tests_properties(golden_output_paths PROPERTIES LABELS "golden" TIMEOUT 120 WORKING_DIRECTORY ${_golden_bin})
+
+# Ray rates with fitting units; timing.json says when schemes shared one kernel.
+add_test(NAME golden_report_units COMMAND bash ${_golden_src}/report_units.sh $<TARGET_FILE:grugsim>
+  ${_golden_bin}/work/report_units)
+set_tests_properties(golden_report_units PROPERTIES LABELS "golden" TIMEOUT 120 WORKING_DIRECTORY ${_golden_bin})

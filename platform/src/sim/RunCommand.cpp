@@ -433,7 +433,14 @@ int runCommand(const RunOptions& opt)
         if (timed) j["schemes"][schemeName(st.scheme)]["timed"] = timedReports[s];
         timing["schemes"][schemeName(st.scheme)] = schemeTimingJson(st);
     }
-    if (timed) timing["simulation_wall_seconds"] = timedWall;
+    if (timed) {
+        timing["simulation_wall_seconds"] = timedWall;
+        // The timed schemes run side by side in one kernel: their wall_seconds is one
+        // shared figure, not a time per scheme.
+        timing["shared_kernel"] = schemes.size() > 1;
+        for (size_t s = 0; s < stats.size() && schemes.size() > 1; ++s)
+            timing["schemes"][schemeName(stats[s].scheme)]["shared_kernel"] = true;
+    }
     j["effects"] = effectReportJson(fx);
     j["hits_agree"] = mismatches == 0;
     j["hit_mismatches"] = mismatches;
