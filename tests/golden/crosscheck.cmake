@@ -82,3 +82,19 @@ set_tests_properties(golden_table_in_dram PROPERTIES LABELS "golden;integration"
 add_test(NAME golden_image_cache COMMAND bash ${_golden_src}/image_cache.sh $<TARGET_FILE:grugsim>
   ${_golden_bin}/work/image_cache)
 set_tests_properties(golden_image_cache PROPERTIES LABELS "golden;integration" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
+
+# stats.max_windows bounds the per-window series: a tiny stats.window_ns stops with exit 2.
+add_test(NAME golden_stats_windows COMMAND bash ${_golden_src}/stats_windows.sh $<TARGET_FILE:grugsim>
+  ${_golden_bin}/work/stats_windows)
+set_tests_properties(golden_stats_windows PROPERTIES LABELS "golden" TIMEOUT 120 WORKING_DIRECTORY ${_golden_bin})
+
+# Output paths checked before any work (writable, not an input, not another output);
+# no stale results in a reused --out.
+add_test(NAME golden_output_paths COMMAND bash ${_golden_src}/output_paths.sh $<TARGET_FILE:grugsim>
+  ${_golden_bin}/work/output_paths)
+set_tests_properties(golden_output_paths PROPERTIES LABELS "golden" TIMEOUT 120 WORKING_DIRECTORY ${_golden_bin})
+
+# Ray rates with fitting units; timing.json says when schemes shared one kernel.
+add_test(NAME golden_report_units COMMAND bash ${_golden_src}/report_units.sh $<TARGET_FILE:grugsim>
+  ${_golden_bin}/work/report_units)
+set_tests_properties(golden_report_units PROPERTIES LABELS "golden" TIMEOUT 120 WORKING_DIRECTORY ${_golden_bin})
