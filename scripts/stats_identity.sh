@@ -2,7 +2,7 @@
 # Stats identity: run a fixed corpus with two grugsim binaries, each in its own
 # output folder and image cache, and compare every stats.json (and hits file).
 #
-#   scripts/stats_identity.sh OLD_BIN NEW_BIN [--quick] [--only REGEX] [--keep DIR]
+#   scripts/stats_identity.sh OLD_BIN NEW_BIN [--quick] [--only REGEX] [--keep DIR] [--old-configs DIR]
 #
 # Compared: everything in stats.json except the echo of the resolved config
 # (`config`), the binary's version string and the image's format fields (see
@@ -16,17 +16,21 @@
 # model and FCFS/closed page; procedural scenes, stanford_bunny.glb and
 # conference.glb; small resolutions (a few minutes in all with a 4c06b8a binary).
 # Env: SCENES_DIR (default ../shared/scenes beside the repo), JOBS (default 2).
+# --old-configs DIR: the old binary reads its configs from DIR (its own checkout's
+# configs/, e.g. `git worktree add /tmp/old OLD_COMMIT`), for when the new configs
+# carry keys the old binary does not know.
 set -uo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 usage() { echo "usage: scripts/stats_identity.sh OLD_BIN NEW_BIN [--quick] [--only REGEX] [--keep DIR]" >&2; exit 2; }
 [ $# -ge 2 ] || usage
 old=$(readlink -f "$1") new=$(readlink -f "$2"); shift 2
-quick=0 only='' keep=''
+quick=0 only='' keep='' oldcfg=''
 while [ $# -gt 0 ]; do
   case $1 in
     --quick) quick=1 ;;
     --only) only=${2:?}; shift ;;
     --keep) keep=${2:?}; shift ;;
+    --old-configs) oldcfg=$(readlink -f "${2:?}"); shift ;;
     *) usage ;;
   esac
   shift
@@ -83,7 +87,11 @@ run_case() { # which name args...
   local out=$work/$which/$name
   rm -rf "$out"; mkdir -p "$work/$which"
   local args=() a
-  for a in "$@"; do [ "$a" = HITS ] && a=$work/$which/$name.hits.csv; args+=("$a"); done
+  for a in "$@"; do
+    [ "$a" = HITS ] && a=$work/$which/$name.hits.csv
+    [ "$which" = old ] && [ -n "$oldcfg" ] && a=${a/#$here\/configs/$oldcfg}
+    args+=("$a")
+  done
   local t0=$(date +%s.%N)
   if ! "$bin" run -q --cache-dir "$work/cache-$which" --out "$out" "${args[@]}" >"$work/$which/$name.log" 2>&1; then
     echo "FAILED $which $name (exit $?): $(tail -3 "$work/$which/$name.log")"
@@ -92,7 +100,7 @@ run_case() { # which name args...
   printf "%-24s %-4s %6.1f s\n" "$name" "$which" "$(echo "$(date +%s.%N) - $t0" | bc)"
 }
 export -f run_case
-export old new work
+export old new work here oldcfg
 
 list=$work/cases.txt; : >"$list"
 for c in "${cases[@]}"; do
