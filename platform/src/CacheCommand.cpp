@@ -36,7 +36,7 @@ Described describeEntry(const CacheEntry& e)
     try {
         const ImageFileInfo info = MemoryImage::peek(e.path);
         if (info.version != kImageFormatVersion) {
-            d.build = "(file format " + std::to_string(info.version) + ": rebuilt when next used)";
+            d.build = "(file format " + std::to_string(info.version) + ": another grugsim's)";
             return d;
         }
         const nlohmann::json& m = info.manifest;

@@ -197,6 +197,9 @@ CacheResult buildOrLoadImage(const Scene& scene, const ImageBuildParams& p, cons
     Fnv1a h;
     h.add(scene.contentHash());
     h.add(p.canonical());
+    // The file format too: grugsims of different formats can share a folder without
+    // rebuilding each other's images (each evicts the other's like any image, by age).
+    h.add(std::string(";file=") + std::to_string(kImageFormatVersion));
     r.key = hex64(h.value());
     const auto t0 = std::chrono::steady_clock::now();
     fs::path file;

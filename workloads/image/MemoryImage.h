@@ -25,9 +25,11 @@
 // Files are written to a temporary name and renamed, so a reader never sees half a file.
 //
 // Versions: kImageFormatVersion is the file's container format (this layout);
-// kImageLayoutVersion is the layout of simulated memory (Layout.h and the builders)
-// and is part of every cache key (ImageBuildParams::canonical). A file of another
-// container version is refused by load(), so a cache entry in an old format is rebuilt.
+// kImageLayoutVersion is the layout of simulated memory (Layout.h and the builders),
+// written into ImageBuildParams::canonical() ("format=", the manifest's build_params).
+// Both are part of every cache key, so grugsims of different versions keep separate
+// files in one cache folder. load() refuses a file of another container version, so
+// such a file found under a key (copied by hand, say) is rebuilt, never misread.
 #pragma once
 
 #include <array>
