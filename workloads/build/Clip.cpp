@@ -31,15 +31,19 @@ double maxAbsFinite(const glm::dvec3& p)
     return m;
 }
 
-// Keeps the part of `in` where sign * (p[axis] - plane) >= 0.
+// Keeps the part of `in` where sign * (p[axis] - plane) >= 0. Each vertex's distance is
+// computed once and carried to the next edge, and the wrap-around is a compare, not a
+// division: the same arithmetic as the plain loop, so the same bits.
 void clipPlane(const Poly& in, Poly& out, int axis, double plane, double sign)
 {
     out.n = 0;
-    for (int i = 0; i < in.n; ++i) {
+    const int n = in.n;
+    if (n == 0) return;
+    double dp = sign * (in.v[0][axis] - plane);
+    for (int i = 0; i < n; ++i) {
         const glm::dvec3& p = in.v[i];
-        const glm::dvec3& q = in.v[(i + 1) % in.n];
-        double dp = sign * (p[axis] - plane);
-        double dq = sign * (q[axis] - plane);
+        const glm::dvec3& q = in.v[i + 1 == n ? 0 : i + 1];
+        const double dq = sign * (q[axis] - plane);
         if (dp >= 0) out.v[out.n++] = p;
         if ((dp >= 0) != (dq >= 0)) {
             double t = dp / (dp - dq);
@@ -47,6 +51,7 @@ void clipPlane(const Poly& in, Poly& out, int axis, double plane, double sign)
             x[axis] = plane; // exactly on the plane, whatever the rounding of t
             out.v[out.n++] = x;
         }
+        dp = dq;
     }
 }
 
