@@ -75,12 +75,19 @@ __attribute__((target("avx2"))) void countTinyAvx2(const double* lo, const doubl
 }
 
 using CountTinyFn = void (*)(const double*, const double*, size_t, const double*, size_t, uint32_t*, uint32_t*);
-const CountTinyFn countTiny = []() {
-    __builtin_cpu_init(); // this runs during static initialisation
-    return __builtin_cpu_supports("avx2") ? countTinyAvx2 : countTinySse2;
-}();
+void countTiny(const double* lo, const double* hi, size_t np, const double* cand, size_t m, uint32_t* nL, uint32_t* nR)
+{
+    static const CountTinyFn fn = []() { // chosen once, on first use (thread-safe)
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx2") ? countTinyAvx2 : countTinySse2;
+    }();
+    fn(lo, hi, np, cand, m, nL, nR);
+}
 #else
-const auto countTiny = countTinySse2;
+void countTiny(const double* lo, const double* hi, size_t np, const double* cand, size_t m, uint32_t* nL, uint32_t* nR)
+{
+    countTinySse2(lo, hi, np, cand, m, nL, nR);
+}
 #endif
 
 struct Split {
