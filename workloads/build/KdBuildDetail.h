@@ -37,4 +37,14 @@ struct Task {
 void buildSubtree(const Shared& sh, Fragment& out, std::vector<Ref>& refs, const AabbD& box,
                   int depth, size_t deferAt = 0, std::vector<Task>* tasks = nullptr);
 
+// exactTiny's counts: for each candidate s = cand[k] (k < m), nL[k] = #(lo[j] <= s) and
+// nR[k] = #(hi[j] >= s) over j < np (np a multiple of 4). countTiny uses the AVX2 version
+// where the CPU has it, else the baseline (SSE2) one; they give the same counts.
+void countTiny(const double* lo, const double* hi, size_t np, const double* cand, size_t m, uint32_t* nL, uint32_t* nR);
+void countTinyBaseline(const double* lo, const double* hi, size_t np, const double* cand, size_t m, uint32_t* nL,
+                       uint32_t* nR);
+void countTinyAvx2(const double* lo, const double* hi, size_t np, const double* cand, size_t m, uint32_t* nL,
+                   uint32_t* nR); // only where countTinyAvx2Available()
+bool countTinyAvx2Available();
+
 } // namespace grug::kddetail

@@ -17,24 +17,15 @@
 
 namespace grug::kddetail {
 
-namespace {
-
-// Nodes up to this size count candidates by brute force (O(n^2), branch-free) instead of
-// sorting: sorting tiny random arrays is dominated by mispredicted branches.
-constexpr size_t kTinyNode = 32;
-
-// Two-lane vectors (GCC/Clang vector extension) for the brute-force counting; comparisons
-// give -1 in the lanes where they hold.
-typedef double V2 __attribute__((vector_size(16)));
-typedef long long M2 __attribute__((vector_size(16)));
-
 // Counts for exactTiny: for each candidate s = cand[k], nL[k] = #(lo <= s) and
 // nR[k] = #(hi >= s) over the np padded values. Integer counts: every version below gives
 // the same numbers; the AVX2 one (4 lanes, chosen at run time where the CPU has it) is
 // about twice as fast as the baseline SSE2 one.
-void countTinySse2(const double* lo, const double* hi, size_t np, const double* cand, size_t m, uint32_t* nL,
-                   uint32_t* nR)
+void countTinyBaseline(const double* lo, const double* hi, size_t np, const double* cand, size_t m, uint32_t* nL,
+                       uint32_t* nR)
 {
+    typedef double V2 __attribute__((vector_size(16)));
+    typedef long long M2 __attribute__((vector_size(16)));
     for (size_t k = 0; k < m; ++k) {
         const double s = cand[k];
         const V2 sv = {s, s};
@@ -54,6 +45,12 @@ void countTinySse2(const double* lo, const double* hi, size_t np, const double* 
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
 typedef double V4 __attribute__((vector_size(32)));
 typedef long long M4 __attribute__((vector_size(32)));
+
+bool countTinyAvx2Available()
+{
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2");
+}
 
 __attribute__((target("avx2"))) void countTinyAvx2(const double* lo, const double* hi, size_t np, const double* cand,
                                                    size_t m, uint32_t* nL, uint32_t* nR)
@@ -77,18 +74,32 @@ __attribute__((target("avx2"))) void countTinyAvx2(const double* lo, const doubl
 using CountTinyFn = void (*)(const double*, const double*, size_t, const double*, size_t, uint32_t*, uint32_t*);
 void countTiny(const double* lo, const double* hi, size_t np, const double* cand, size_t m, uint32_t* nL, uint32_t* nR)
 {
-    static const CountTinyFn fn = []() { // chosen once, on first use (thread-safe)
-        __builtin_cpu_init();
-        return __builtin_cpu_supports("avx2") ? countTinyAvx2 : countTinySse2;
-    }();
+    static const CountTinyFn fn = countTinyAvx2Available() ? countTinyAvx2 : countTinyBaseline; // once, on first use
     fn(lo, hi, np, cand, m, nL, nR);
 }
 #else
+bool countTinyAvx2Available() { return false; }
+void countTinyAvx2(const double* lo, const double* hi, size_t np, const double* cand, size_t m, uint32_t* nL,
+                   uint32_t* nR)
+{
+    countTinyBaseline(lo, hi, np, cand, m, nL, nR);
+}
 void countTiny(const double* lo, const double* hi, size_t np, const double* cand, size_t m, uint32_t* nL, uint32_t* nR)
 {
-    countTinySse2(lo, hi, np, cand, m, nL, nR);
+    countTinyBaseline(lo, hi, np, cand, m, nL, nR);
 }
 #endif
+
+namespace {
+
+// Nodes up to this size count candidates by brute force (O(n^2), branch-free) instead of
+// sorting: sorting tiny random arrays is dominated by mispredicted branches.
+constexpr size_t kTinyNode = 32;
+
+// Two-lane vectors (GCC/Clang vector extension) for the brute-force counting; comparisons
+// give -1 in the lanes where they hold.
+typedef double V2 __attribute__((vector_size(16)));
+typedef long long M2 __attribute__((vector_size(16)));
 
 struct Split {
     int axis = -1;
