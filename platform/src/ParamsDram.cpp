@@ -65,10 +65,10 @@ DramParams DramParams::fromConfig(Config& c)
     p.rowBytes = uint32_t(c.getPow2("dram.row_bytes", 2048, 64, 1 << 20, "Row (page) size in bytes per channel."));
     p.burstBytes = uint32_t(c.getPow2("dram.burst_bytes", 32, 4, 4096, "Bytes moved by one burst: the access granularity."));
     p.clockMhz = c.getDouble("dram.clock_mhz", 1000, 1, 100000, "DRAM command clock in MHz; every t_* key counts these cycles.");
-    p.tRcd = clocks(c, "dram.t_rcd", 12, 0, "ACT to READ delay (tRCD), DRAM cycles.");
-    p.tCl = clocks(c, "dram.t_cl", 12, 0, "READ to first data (CAS latency, tCL), DRAM cycles.");
-    p.tRp = clocks(c, "dram.t_rp", 12, 0, "PRECHARGE to ACT delay (tRP), DRAM cycles.");
-    p.tRas = clocks(c, "dram.t_ras", 28, 0, "ACT to PRECHARGE minimum (tRAS), DRAM cycles.");
+    p.tRcd = clocks(c, "dram.t_rcd", 12, 1, "ACT to READ delay (tRCD), DRAM cycles.");
+    p.tCl = clocks(c, "dram.t_cl", 12, 1, "READ to first data (CAS latency, tCL), DRAM cycles.");
+    p.tRp = clocks(c, "dram.t_rp", 12, 1, "PRECHARGE to ACT delay (tRP), DRAM cycles.");
+    p.tRas = clocks(c, "dram.t_ras", 28, 1, "ACT to PRECHARGE minimum (tRAS), DRAM cycles.");
     p.tBurst = clocks(c, "dram.t_burst", 4, 1, "Data-bus cycles of one burst_bytes burst, DRAM cycles.");
     p.scheduler = Scheduler(c.getChoice("dram.scheduler", "frfcfs", {"frfcfs", "fcfs"},
                                         "Request scheduler: first-ready FCFS (row hits first) or plain FCFS."));
@@ -92,10 +92,14 @@ DramParams DramParams::fromConfig(Config& c)
             c.fail("dram.t_rcd", "must not exceed dram.t_ras = " + std::to_string(p.tRas));
         c.fail("dram.t_ras", "must be at least dram.t_rcd = " + std::to_string(p.tRcd));
     }
-    if (p.refresh && p.tRfc >= p.tRefi) {
+    // The DRAM model's own rule: a refresh interval must leave room for closing the
+    // banks (tRP) and the refresh itself (tRFC).
+    if (p.refresh && p.tRefi <= p.tRfc + p.tRp) {
+        const std::string both = std::to_string(p.tRfc) + " + dram.t_rp = " + std::to_string(p.tRp);
         if (c.later("dram.t_rfc", "dram.t_refi") == "dram.t_refi")
-            c.fail("dram.t_refi", "must be greater than dram.t_rfc = " + std::to_string(p.tRfc) + " when refresh is on");
-        c.fail("dram.t_rfc", "must be less than dram.t_refi = " + std::to_string(p.tRefi) + " when refresh is on");
+            c.fail("dram.t_refi", "must be greater than dram.t_rfc = " + both + " when refresh is on");
+        c.fail("dram.t_rfc", "must be less than dram.t_refi - dram.t_rp = " + std::to_string(p.tRefi) + " - " +
+                                 std::to_string(p.tRp) + " when refresh is on");
     }
     return p;
 }

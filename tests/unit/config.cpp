@@ -270,6 +270,16 @@ TEST(Config, OtherCrossChecks)
               "x.toml:3: dram.t_ras: must be at least dram.t_rcd = 30 (got 20)");
     EXPECT_NE(fileError("[dram]\nrefresh = true\nt_rfc = 9000\n").find("dram.t_rfc"), std::string::npos);
     EXPECT_NE(fileError("[dram]\nbanks = 6\n").find("dram.banks: must be a power of two"), std::string::npos);
+    // Values the DRAM model refuses are refused here, with their origin, in every mode.
+    for (const char* k : {"t_rcd", "t_cl", "t_rp", "t_ras"}) {
+        const std::string e = fileError(std::string("[dram]\n") + k + " = 0\n");
+        EXPECT_EQ(e.rfind(std::string("x.toml:2: dram.") + k + ":", 0), 0u) << e;
+    }
+    // The model needs t_refi > t_rfc + t_rp (tRP to close the banks before each refresh).
+    const std::string r = fileError("[dram]\nrefresh = true\nt_rp = 12\nt_rfc = 100\nt_refi = 110\n");
+    EXPECT_TRUE(r.rfind("x.toml:4: dram.t_rfc:", 0) == 0 || r.rfind("x.toml:5: dram.t_refi:", 0) == 0) << r;
+    EXPECT_NE(r.find("dram.t_rp"), std::string::npos) << r;
+    EXPECT_EQ(fileError("[dram]\nrefresh = true\nt_rp = 12\nt_rfc = 100\nt_refi = 113\n"), "");
 }
 
 TEST(Config, UnknownKeysAreListedWithSuggestions)
