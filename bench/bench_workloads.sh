@@ -3,7 +3,10 @@
 # workload with the new binary and (with --vs) an older one back to back, so a
 # ratio comes from one run on one machine. Prints medians of REPS and the ratio.
 #
-#   bench/bench_workloads.sh [--vs OLD_BIN] [--reps N] [--only REGEX] [NEW_BIN]
+#   bench/bench_workloads.sh [--vs OLD_BIN] [--old-configs DIR] [--reps N] [--only REGEX] [NEW_BIN]
+#
+# --old-configs DIR: the old binary reads its configs from DIR (its checkout's
+# configs/), when the new configs carry keys it does not know.
 #
 # Workloads (paper-2009 = configs/paper-2009.toml, automatic framing):
 #   W1-grug    paper-2009, conference.glb, --mode at --scheme grug, 120x68
@@ -19,11 +22,12 @@
 # the process's wall time. Env: SCENES_DIR.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-new=$here/build/release/platform/grugsim old='' reps=3 only=''
+new=$here/build/release/platform/grugsim old='' reps=3 only='' oldcfg=''
 while [ $# -gt 0 ]; do
   case $1 in
     --vs) old=$(readlink -f "${2:?}"); shift ;;
     --reps) reps=${2:?}; shift ;;
+    --old-configs) oldcfg=$(readlink -f "${2:?}"); shift ;;
     --only) only=${2:?}; shift ;;
     -*) echo "usage: bench/bench_workloads.sh [--vs OLD_BIN] [--reps N] [--only REGEX] [NEW_BIN]" >&2; exit 2 ;;
     *) new=$(readlink -f "$1") ;;
@@ -60,8 +64,10 @@ measure() { # bin name
   [[ ${args[$name]} == *"--cache-dir none"* ]] && extra=()
   local t0 t1
   t0=$(date +%s.%N)
+  local a=${args[$name]}
+  [ "$bin" = "$old" ] && [ -n "$oldcfg" ] && a=${a//$here\/configs/$oldcfg}
   # shellcheck disable=SC2086
-  "$bin" run -q --out "$out" "${extra[@]}" ${args[$name]} >/dev/null
+  "$bin" run -q --out "$out" "${extra[@]}" $a >/dev/null
   t1=$(date +%s.%N)
   if [ -n "${whole[$name]:-}" ]; then
     echo "$t1 - $t0" | bc
@@ -73,8 +79,11 @@ median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 
 commit=$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown)
 echo "# bench_workloads: new = ${new_given} (checkout $commit)${old_given:+, old = $old_given}, medians of $reps, $(date -u +%Y-%m-%d)"
-# Warm each binary's image cache (not timed).
-for bin in "$new" ${old:+"$old"}; do measure "$bin" cached-1x1 >/dev/null; measure "$bin" W1-kd >/dev/null; done
+# Warm each binary's image cache (not timed): the 512^3 image and the paper-2009 one.
+for bin in "$new" ${old:+"$old"}; do
+  [ -z "$only" ] || [[ cached-1x1 =~ $only ]] && measure "$bin" cached-1x1 >/dev/null
+  [ -z "$only" ] || [[ W1-kd =~ $only ]] || [[ W2-lt =~ $only ]] && measure "$bin" W1-kd >/dev/null
+done
 if [ -n "$old" ]; then
   printf "| %-10s | %10s | %10s | %8s |\n|---|---:|---:|---:|\n" workload "old s" "new s" "old/new"
 else
