@@ -70,7 +70,7 @@ measure() { # bin name
   "$bin" run -q --out "$out" "${extra[@]}" $a >/dev/null
   t1=$(date +%s.%N)
   if [ -n "${whole[$name]:-}" ]; then
-    echo "$t1 - $t0" | bc
+    awk -v a="$t1" -v b="$t0" 'BEGIN{print a-b}'
   else
     /usr/bin/python3 -c "import json; t=json.load(open('$out/timing.json')); print(t.get('simulation_wall_seconds') or sum(s['wall_seconds'] for s in t['schemes'].values()))"
   fi
@@ -99,7 +99,7 @@ for name in "${order[@]}"; do
   n=$(median <"$work/t_new")
   if [ -n "$old" ]; then
     o=$(median <"$work/t_old")
-    printf "| %-10s | %10.3f | %10.3f | %7.1fx |\n" "$name" "$o" "$n" "$(echo "$o / $n" | bc -l)"
+    printf "| %-10s | %10.3f | %10.3f | %7.1fx |\n" "$name" "$o" "$n" "$(awk -v a="$o" -v b="$n" 'BEGIN{print a/b}')"
   else
     printf "| %-10s | %10.3f |\n" "$name" "$n"
   fi

@@ -97,7 +97,7 @@ run_case() { # which name args...
     echo "FAILED $which $name (exit $?): $(tail -3 "$work/$which/$name.log")"
     return 1
   fi
-  printf "%-24s %-4s %6.1f s\n" "$name" "$which" "$(echo "$(date +%s.%N) - $t0" | bc)"
+  printf "%-24s %-4s %6.1f s\n" "$name" "$which" "$(awk -v a="$(date +%s.%N)" -v b="$t0" 'BEGIN{print a-b}')"
 }
 export -f run_case
 export old new work here oldcfg

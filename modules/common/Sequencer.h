@@ -19,12 +19,12 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <algorithm>
+#include <functional>
 #include <tuple>
 #include <vector>
 
-#include <systemc>
+#include "Txn.h"
 
 namespace grug {
 
@@ -58,7 +58,7 @@ public:
     // Run decision `id` at timePs (not before the current time). An earlier pending request stands.
     void at(uint32_t id, uint64_t timePs)
     {
-        const uint64_t now = uint64_t(sc_core::sc_time_stamp().value());
+        const uint64_t now = nowPs();
         if (timePs < now) timePs = now;
         Entry& e = m_decisions[id];
         if (e.due <= timePs) return;
@@ -67,7 +67,7 @@ public:
         std::push_heap(m_queue.begin(), m_queue.end(), std::greater<>());
         arm(now);
     }
-    void now(uint32_t id) { at(id, uint64_t(sc_core::sc_time_stamp().value())); }
+    void now(uint32_t id) { at(id, nowPs()); }
 
 private:
     static constexpr uint64_t kNever = ~uint64_t(0);
@@ -94,12 +94,12 @@ private:
         const uint64_t t = std::get<0>(*m_queue.begin());
         // sc_event keeps the earliest of its pending notifications.
         if (t <= now) m_event.notify(sc_core::SC_ZERO_TIME);
-        else m_event.notify(sc_core::sc_time::from_value(t - now));
+        else m_event.notify(ps(t - now));
     }
 
     void run()
     {
-        const uint64_t now = uint64_t(sc_core::sc_time_stamp().value());
+        const uint64_t now = nowPs();
         if (sc_core::sc_pending_activity_at_current_time()) {
             m_event.notify(sc_core::SC_ZERO_TIME); // let the instant's other activity settle first
             return;

@@ -65,36 +65,31 @@ add_test(NAME golden_sweep_determinism COMMAND bash ${_golden_src}/sweep_determi
   ${PROJECT_SOURCE_DIR} ${_golden_bin}/work/sweep_determinism)
 set_tests_properties(golden_sweep_determinism PROPERTIES LABELS "golden" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
 
+# grug_golden_script(<test> <script.sh> <work subfolder> <labels> <timeout>): a shell
+# test that takes the grugsim binary and its own work folder.
+function(grug_golden_script name script work labels timeout)
+  add_test(NAME ${name} COMMAND bash ${_golden_src}/${script} $<TARGET_FILE:grugsim> ${_golden_bin}/work/${work})
+  set_tests_properties(${name} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout} WORKING_DIRECTORY ${_golden_bin})
+endfunction()
+
 # The fidelity ladder end to end: identical functional figures on every rung, and LT at
 # q = 10 and 100 ns within 6 % of the AT reference's cycles (docs/LADDER.md).
-add_test(NAME golden_ladder COMMAND bash ${_golden_src}/ladder_accuracy.sh $<TARGET_FILE:grugsim>
-  ${_golden_bin}/work/ladder)
-set_tests_properties(golden_ladder PROPERTIES LABELS "golden;integration" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
+grug_golden_script(golden_ladder ladder_accuracy.sh ladder "golden;integration" 300)
 
 # The hash table in DRAM: a lookup's wait is its whole round trip, the same in AT and LT
 # on an unloaded machine.
-add_test(NAME golden_table_in_dram COMMAND bash ${_golden_src}/table_in_dram.sh $<TARGET_FILE:grugsim>
-  ${_golden_bin}/work/table_in_dram)
-set_tests_properties(golden_table_in_dram PROPERTIES LABELS "golden;integration" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
+grug_golden_script(golden_table_in_dram table_in_dram.sh table_in_dram "golden;integration" 300)
 
 # The memory-image cache through the binary: mapped = built stats, list/prune, LRU under
 # the cap, damaged and old-format files rebuilt, bad settings exit 2, thread count inert.
-add_test(NAME golden_image_cache COMMAND bash ${_golden_src}/image_cache.sh $<TARGET_FILE:grugsim>
-  ${_golden_bin}/work/image_cache)
-set_tests_properties(golden_image_cache PROPERTIES LABELS "golden;integration" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
+grug_golden_script(golden_image_cache image_cache.sh image_cache "golden;integration" 300)
 
 # stats.max_windows bounds the per-window series: a tiny stats.window_ns stops with exit 2.
-add_test(NAME golden_stats_windows COMMAND bash ${_golden_src}/stats_windows.sh $<TARGET_FILE:grugsim>
-  ${_golden_bin}/work/stats_windows)
-set_tests_properties(golden_stats_windows PROPERTIES LABELS "golden" TIMEOUT 120 WORKING_DIRECTORY ${_golden_bin})
+grug_golden_script(golden_stats_windows stats_windows.sh stats_windows "golden" 120)
 
 # Output paths checked before any work (writable, not an input, not another output);
 # no stale results in a reused --out.
-add_test(NAME golden_output_paths COMMAND bash ${_golden_src}/output_paths.sh $<TARGET_FILE:grugsim>
-  ${_golden_bin}/work/output_paths)
-set_tests_properties(golden_output_paths PROPERTIES LABELS "golden" TIMEOUT 120 WORKING_DIRECTORY ${_golden_bin})
+grug_golden_script(golden_output_paths output_paths.sh output_paths "golden" 120)
 
 # Ray rates with fitting units; timing.json says when schemes shared one kernel.
-add_test(NAME golden_report_units COMMAND bash ${_golden_src}/report_units.sh $<TARGET_FILE:grugsim>
-  ${_golden_bin}/work/report_units)
-set_tests_properties(golden_report_units PROPERTIES LABELS "golden" TIMEOUT 120 WORKING_DIRECTORY ${_golden_bin})
+grug_golden_script(golden_report_units report_units.sh report_units "golden" 120)
