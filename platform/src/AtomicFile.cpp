@@ -113,6 +113,69 @@ void writeFileAtomic(const std::string& path, const std::string& bytes)
     syncDir(parentDir(path));
 }
 
+// Writes all of bytes to fd; returns 0 or the errno of the failure.
+static int writeAll(int fd, const char* p, size_t left)
+{
+    while (left > 0) {
+        const ssize_t n = ::write(fd, p, left);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            return errno;
+        }
+        p += n;
+        left -= static_cast<size_t>(n);
+    }
+    return 0;
+}
+
+AtomicStreamFile::AtomicStreamFile(const std::string& path) : m_path(path)
+{
+    if (!isSpecialTarget(path)) m_tmp = tempPathFor(path);
+    const std::string& open = m_tmp.empty() ? m_path : m_tmp;
+    m_fd = ::open(open.c_str(), O_WRONLY | O_CLOEXEC | (m_tmp.empty() ? 0 : O_CREAT | O_TRUNC), 0666);
+    if (m_fd < 0) fail(path, m_tmp.empty() ? "cannot open" : "cannot create temp file " + m_tmp, errno);
+}
+
+AtomicStreamFile::~AtomicStreamFile()
+{
+    if (m_fd < 0) return;
+    ::close(m_fd);
+    if (!m_tmp.empty()) std::remove(m_tmp.c_str());
+}
+
+void AtomicStreamFile::write(const char* bytes, size_t n)
+{
+    m_buffer.append(bytes, n);
+    if (m_buffer.size() >= (1u << 20)) flush();
+}
+
+void AtomicStreamFile::flush()
+{
+    if (const int err = writeAll(m_fd, m_buffer.data(), m_buffer.size()); err != 0) fail(m_path, "write failed", err);
+    m_buffer.clear();
+}
+
+void AtomicStreamFile::commit()
+{
+    flush();
+    const int fd = m_fd;
+    m_fd = -1;
+    if (m_tmp.empty()) {
+        ::close(fd);
+        return;
+    }
+    if (const int err = syncAndClose(fd); err != 0) {
+        std::remove(m_tmp.c_str());
+        fail(m_path, "fsync failed", err);
+    }
+    if (::rename(m_tmp.c_str(), m_path.c_str()) != 0) {
+        const int err = errno;
+        std::remove(m_tmp.c_str());
+        fail(m_path, "rename from " + m_tmp + " failed", err);
+    }
+    syncDir(parentDir(m_path));
+}
+
 void commitFileAtomic(const std::string& tmpPath, const std::string& finalPath)
 {
     // The writer has closed the file; reopening it is enough to fsync its data.

@@ -17,6 +17,26 @@ void writeFileAtomic(const std::string& path, const std::string& bytes);
 // removed then.
 void commitFileAtomic(const std::string& tmpPath, const std::string& finalPath);
 
+// A result written piece by piece (a hits file of any length), with the same rule: the
+// pieces go to the temp name and commit() renames it over `path`; a writer destroyed
+// before commit() removes its temp file, so a failed run leaves no half-written result.
+// A device or pipe (/dev/stdout) is written in place. Errors are InputErrors naming path.
+class AtomicStreamFile {
+public:
+    explicit AtomicStreamFile(const std::string& path);
+    ~AtomicStreamFile();
+    AtomicStreamFile(const AtomicStreamFile&) = delete;
+    AtomicStreamFile& operator=(const AtomicStreamFile&) = delete;
+    void write(const char* bytes, size_t n);
+    void commit();
+
+private:
+    void flush();
+    std::string m_path, m_tmp; // m_tmp empty: written in place
+    int m_fd = -1;
+    std::string m_buffer;
+};
+
 // The "<path>.tmp.<pid>" name. The pid keeps two runs writing the same result
 // from sharing a temp file.
 std::string tempPathFor(const std::string& finalPath);

@@ -454,3 +454,30 @@ TEST(AtomicFile, MissingDirectoryThrowsNamingThePath)
     EXPECT_FALSE(fs::exists(dir + "/missing"));
     EXPECT_TRUE(listDir(dir).empty());
 }
+
+TEST(AtomicFile, StreamFileAppearsOnlyWhenCommitted)
+{
+    const std::string dir = test::makeTempDir("atomic");
+    const std::string path = dir + "/hits.csv";
+    std::ofstream(path) << "old";
+    std::string want;
+    {
+        AtomicStreamFile f(path);
+        for (int i = 0; i < 200000; ++i) { // past the 1 MiB buffer, so it is written in pieces
+            const std::string line = std::to_string(i) + ",1,2.5\n";
+            f.write(line.data(), line.size());
+            want += line;
+        }
+        EXPECT_EQ(readBytes(path), "old") << "the old result stays until commit";
+        f.commit();
+    }
+    EXPECT_EQ(readBytes(path), want);
+    EXPECT_FALSE(hasTempFile(dir));
+    {
+        AtomicStreamFile f(path); // a run that fails before committing
+        f.write("partial", 7);
+    }
+    EXPECT_EQ(readBytes(path), want) << "an uncommitted stream leaves the old file";
+    EXPECT_FALSE(hasTempFile(dir)) << "and removes its temp file";
+    expectThrowsNaming([&] { AtomicStreamFile f(dir + "/missing/h.csv"); }, dir + "/missing/h.csv");
+}

@@ -72,3 +72,54 @@ TEST(RayFiles, HitsCsvRoundTripsFloats)
     ASSERT_NE(pos, std::string::npos);
     EXPECT_EQ(std::strtof(csv.c_str() + pos + 4, nullptr), 1.0f / 3.0f) << "9 digits round-trip a float";
 }
+
+TEST(RayFiles, ReaderStreamsTheSameRaysAndCountMatches)
+{
+    const std::string dir = test::makeTempDir("rays");
+    const std::string text = "ox,oy,oz,dx,dy,dz,tmin,tmax\r\n"
+                             "0.1,-2.5,3e-3,0,-0,1,0,inf\r\n"
+                             "\n"
+                             "\r\n"
+                             "1e-40, 2 ,3,nan,1,1,0.5,1e30\n"
+                             "1,2,3,4,5,6,7,8"; // no final newline
+    const auto p = writeFile(dir, "r.csv", text);
+    const auto all = readRaysCsv(p);
+    ASSERT_EQ(all.size(), 3u);
+    RaysCsvReader reader(p);
+    Ray r;
+    for (const Ray& want : all) {
+        ASSERT_TRUE(reader.next(r));
+        EXPECT_EQ(r.o, want.o);
+        EXPECT_EQ(std::isnan(r.d.x), std::isnan(want.d.x));
+        EXPECT_EQ(r.tmax, want.tmax);
+    }
+    EXPECT_FALSE(reader.next(r));
+    EXPECT_EQ(countRaysCsv(p), 3u) << "blank lines are not rays";
+    EXPECT_EQ(countRaysCsv(writeFile(dir, "h.csv", "ox,oy,oz,dx,dy,dz,tmin,tmax\n")), 0u);
+    EXPECT_EQ(countRaysCsv(writeFile(dir, "h2.csv", "ox,oy,oz,dx,dy,dz,tmin,tmax")), 0u) << "the header is no ray";
+    EXPECT_THROW(countRaysCsv(dir + "/missing.csv"), InputError);
+    // A bad line is found when the reader gets there, named by file:line.
+    RaysCsvReader bad(writeFile(dir, "bad.csv", "ox,oy,oz,dx,dy,dz,tmin,tmax\n1,2,3,4,5,6,7,8\n\n1,2\n"));
+    EXPECT_TRUE(bad.next(r));
+    try {
+        bad.next(r);
+        FAIL() << "a short line must be an error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("bad.csv:4: expected 8"), std::string::npos) << e.what();
+    }
+}
+
+TEST(RayFiles, HitsCsvLineIsHitsCsvsLine)
+{
+    std::vector<Hit> hits(3);
+    hits[0] = {5, 0.1f, 0, 0};
+    hits[2] = {7, 1.0f / 3.0f, 0, 0};
+    std::string lines = "ray,prim,t\n";
+    char buf[64];
+    for (size_t i = 0; i < hits.size(); ++i) lines.append(buf, size_t(hitsCsvLine(buf, i, hits[i])));
+    EXPECT_EQ(lines, hitsCsv(hits));
+    Hit far{2147483647, -3.40282347e+38f, 0, 0};
+    EXPECT_EQ(std::string(buf, size_t(hitsCsvLine(buf, 18446744073709551615ull, far))),
+              "18446744073709551615,2147483647,-3.40282347e+38\n")
+        << "the longest line fits the buffer";
+}
