@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "GrugTraversal.h"
+#include "geometry/Error.h"
 #include "KdTraversal.h"
 
 namespace grug {
@@ -66,6 +67,68 @@ SchemeStats runFunctional(const MemoryImage& img, Scheme scheme, const std::vect
     return runFunctionalJobs(img, scheme, jobs, nullptr, hits);
 }
 
+uint32_t CountHistogram::atRank(uint64_t rank) const
+{
+    uint64_t seen = 0;
+    for (size_t v = 0; v < m_dense.size(); ++v) {
+        seen += m_dense[v];
+        if (rank < seen) return uint32_t(v);
+    }
+    for (const auto& [v, n] : m_sparse) {
+        seen += n;
+        if (rank < seen) return v;
+    }
+    GRUG_CHECK(false, "histogram rank " << rank << " past its " << m_count << " values");
+    return 0;
+}
+
+uint32_t CountHistogram::max() const
+{
+    if (!m_sparse.empty()) return m_sparse.rbegin()->first;
+    for (size_t v = m_dense.size(); v-- > 0;)
+        if (m_dense[v]) return uint32_t(v);
+    return 0;
+}
+
+void traceJobs(Kernel& kernel, const MemoryImage& img, std::vector<RayJob>& jobs, const SecondaryRays* secondary,
+               SchemeStats& st, std::vector<Hit>& hits, std::vector<uint32_t>* traversalReads,
+               std::vector<uint32_t>* reads)
+{
+    for (size_t i = 0; i < jobs.size(); ++i) {
+        const RayJob job = jobs[i]; // copy: spawning below may reallocate jobs
+        kernel.start(job.ray, job.query);
+        if (rayIsValid(job.ray)) ++st.validRays;
+        const uint64_t triBefore = kernel.ops().triTests;
+        uint32_t trav = 0, all = 0;
+        uint64_t bytes = 0;
+        while (!kernel.done()) {
+            const MemRequest& rq = kernel.request();
+            const uint8_t* data = img.at(rq.region, rq.addr, rq.bytes);
+            ++st.reads[int(rq.region)];
+            st.bytes[int(rq.region)] += rq.bytes;
+            bytes += rq.bytes;
+            ++all;
+            if (isTraversalRegion(rq.region)) ++trav;
+            kernel.supply(data);
+        }
+        if (traversalReads) traversalReads->push_back(trav);
+        if (reads) reads->push_back(all);
+        st.traversalReadsHist.add(trav);
+        st.readsHist.add(all);
+        const Hit& h = kernel.hit();
+        if (h.valid()) ++st.hits;
+        TypeStats& ts = st.byType[int(job.type)];
+        ++ts.rays;
+        ts.hits += h.valid();
+        ts.reads += all;
+        ts.traversalReads += trav;
+        ts.bytes += bytes;
+        ts.triTests += kernel.ops().triTests - triBefore;
+        hits.push_back(h);
+        if (secondary) secondary->spawn(job, h, jobs);
+    }
+}
+
 SchemeStats runFunctionalJobs(const MemoryImage& img, Scheme scheme, std::vector<RayJob>& jobs,
                               const SecondaryRays* secondary, std::vector<Hit>* hits)
 {
@@ -76,37 +139,7 @@ SchemeStats runFunctionalJobs(const MemoryImage& img, Scheme scheme, std::vector
     std::vector<Hit>& out = hits ? *hits : local;
     out.clear();
     const auto t0 = std::chrono::steady_clock::now();
-    for (size_t i = 0; i < jobs.size(); ++i) {
-        const RayJob job = jobs[i]; // copy: spawning below may reallocate jobs
-        kernel->start(job.ray, job.query);
-        if (rayIsValid(job.ray)) ++st.validRays;
-        const uint64_t triBefore = kernel->ops().triTests;
-        uint32_t trav = 0, all = 0;
-        uint64_t bytes = 0;
-        while (!kernel->done()) {
-            const MemRequest& rq = kernel->request();
-            const uint8_t* data = img.at(rq.region, rq.addr, rq.bytes);
-            ++st.reads[int(rq.region)];
-            st.bytes[int(rq.region)] += rq.bytes;
-            bytes += rq.bytes;
-            ++all;
-            if (isTraversalRegion(rq.region)) ++trav;
-            kernel->supply(data);
-        }
-        st.traversalReadsPerRay.push_back(trav);
-        st.readsPerRay.push_back(all);
-        const Hit& h = kernel->hit();
-        if (h.valid()) ++st.hits;
-        TypeStats& ts = st.byType[int(job.type)];
-        ++ts.rays;
-        ts.hits += h.valid();
-        ts.reads += all;
-        ts.traversalReads += trav;
-        ts.bytes += bytes;
-        ts.triTests += kernel->ops().triTests - triBefore;
-        out.push_back(h);
-        if (secondary) secondary->spawn(job, h, jobs);
-    }
+    traceJobs(*kernel, img, jobs, secondary, st, out, &st.traversalReadsPerRay, &st.readsPerRay);
     st.rays = jobs.size();
     st.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     st.ops = kernel->ops();

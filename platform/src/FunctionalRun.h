@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,14 +28,43 @@ struct TypeStats {
     uint64_t cycles = 0; // timed modes: summed ray latencies in core cycles
 };
 
+// How often each value occurred: exact percentiles of per-ray counts without keeping
+// one entry per ray (a run of any length holds a few kilobytes here).
+class CountHistogram {
+public:
+    void add(uint32_t v)
+    {
+        if (v < kDense) {
+            if (v >= m_dense.size()) m_dense.resize(size_t(v) + 1, 0);
+            ++m_dense[v];
+        } else {
+            ++m_sparse[v];
+        }
+        ++m_count;
+        m_sum += v;
+    }
+    uint64_t count() const { return m_count; }
+    uint64_t sum() const { return m_sum; }
+    // The value at position `rank` (0-based) of the sorted values; rank < count().
+    uint32_t atRank(uint64_t rank) const;
+    uint32_t max() const;
+
+private:
+    static constexpr uint32_t kDense = 1u << 16;
+    std::vector<uint64_t> m_dense;
+    std::map<uint32_t, uint64_t> m_sparse;
+    uint64_t m_count = 0, m_sum = 0;
+};
+
 struct SchemeStats {
     Scheme scheme = Scheme::Kd;
     uint64_t rays = 0, validRays = 0, hits = 0;
     std::array<uint64_t, kRegionCount> reads{};
     std::array<uint64_t, kRegionCount> bytes{};
     OpCounts ops;
-    std::vector<uint32_t> traversalReadsPerRay; // excludes triangle reads, as the paper counts
-    std::vector<uint32_t> readsPerRay;          // every read
+    std::vector<uint32_t> traversalReadsPerRay; // excludes triangle reads, as the paper counts (not in streamed runs)
+    std::vector<uint32_t> readsPerRay;          // every read (not in streamed runs)
+    CountHistogram traversalReadsHist, readsHist; // the same counts, of every run: stats.json's distributions
     std::array<TypeStats, kRayTypeCount> byType{};
     double wallSeconds = 0.0;
 
@@ -49,5 +79,12 @@ SchemeStats runFunctional(const MemoryImage& img, Scheme scheme, const std::vect
 // children are appended to `jobs` and run too. Per-job vectors follow `jobs`.
 SchemeStats runFunctionalJobs(const MemoryImage& img, Scheme scheme, std::vector<RayJob>& jobs,
                               const SecondaryRays* secondary, std::vector<Hit>* hits);
+// The loop of runFunctionalJobs on a kernel of the caller's: traces jobs and their
+// children, adds reads, hits, valid rays, per-type figures and the histograms to `st`
+// (not st.rays, st.ops or the time), and appends each job's hit and read counts to
+// `hits` and to the optional per-job vectors.
+void traceJobs(Kernel& kernel, const MemoryImage& img, std::vector<RayJob>& jobs, const SecondaryRays* secondary,
+               SchemeStats& st, std::vector<Hit>& hits, std::vector<uint32_t>* traversalReads,
+               std::vector<uint32_t>* reads);
 
 } // namespace grug

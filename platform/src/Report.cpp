@@ -23,6 +23,21 @@ Distribution distribution(const std::vector<uint32_t>& v)
     return d;
 }
 
+Distribution distribution(const CountHistogram& h)
+{
+    Distribution d;
+    const uint64_t n = h.count();
+    if (n == 0) return d;
+    // As distribution(vector): the sum of integers is exact in a double below 2^53.
+    d.mean = double(h.sum()) / double(n);
+    auto q = [&](double f) { return h.atRank(std::min(n - 1, uint64_t(f * double(n)))); };
+    d.p50 = q(0.5);
+    d.p90 = q(0.9);
+    d.p99 = q(0.99);
+    d.max = h.max();
+    return d;
+}
+
 static nlohmann::json distJson(const Distribution& d)
 {
     return {{"mean", d.mean}, {"p50", d.p50}, {"p90", d.p90}, {"p99", d.p99}, {"max", d.max}};
@@ -44,8 +59,8 @@ nlohmann::json schemeStatsJson(const SchemeStats& st)
         {"reads", {{"total", st.totalReads()}, {"traversal", st.traversalReads()}, {"by_region", reads}}},
         {"bytes", {{"by_region", bytes}}},
         {"per_ray",
-         {{"traversal_reads", distJson(distribution(st.traversalReadsPerRay))},
-          {"reads", distJson(distribution(st.readsPerRay))},
+         {{"traversal_reads", distJson(distribution(st.traversalReadsHist))},
+          {"reads", distJson(distribution(st.readsHist))},
           {"node_visits_mean", double(st.ops.nodeVisits) * perRay},
           {"tri_tests_mean", double(st.ops.triTests) * perRay},
           {"hash_lookups_mean", double(st.ops.hashLookups) * perRay},
@@ -180,7 +195,7 @@ std::string summaryTable(const nlohmann::json& j, const std::vector<SchemeStats>
                   "trav.reads", "tri reads", "reads/ray", "p99", "tri/ray", "grp/ray", "dda/ray", "wall");
     os << buf;
     for (const auto& st : schemes) {
-        const Distribution d = distribution(st.traversalReadsPerRay);
+        const Distribution d = distribution(st.traversalReadsHist);
         const double n = st.rays ? double(st.rays) : 1.0;
         std::snprintf(buf, sizeof buf, "  %-6s %9llu %12llu %11llu %9.2f %7u %7.2f %7.2f %7.2f %14s\n",
                       schemeName(st.scheme), (unsigned long long)st.hits,

@@ -15,6 +15,7 @@ struct Distribution {
     uint32_t p50 = 0, p90 = 0, p99 = 0, max = 0;
 };
 Distribution distribution(const std::vector<uint32_t>& v);
+Distribution distribution(const CountHistogram& h); // the same figures from counts per value
 
 // Deterministic figures only: the same inputs give a bit-identical stats.json.
 nlohmann::json schemeStatsJson(const SchemeStats& st);

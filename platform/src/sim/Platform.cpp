@@ -79,6 +79,8 @@ SchemeStats SchemeMachine::functionalStats() const
         if (rayIsValid(jobs[i].ray)) ++st.validRays;
         st.readsPerRay[i] = r.reads;
         st.traversalReadsPerRay[i] = r.traversalReads;
+        st.readsHist.add(r.reads);
+        st.traversalReadsHist.add(r.traversalReads);
         TypeStats& ts = st.byType[int(jobs[i].type)];
         ++ts.rays;
         ts.hits += r.hit.valid();

@@ -6,19 +6,20 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <unordered_map>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "AtomicFile.h"
-#include "FunctionalRun.h"
-#include "ImageOutput.h"
-#include "Report.h"
 #include "Config.h"
-#include "Intersect.h"
+#include "FunctionalRun.h"
+#include "FunctionalStream.h"
+#include "ImageOutput.h"
 #include "Params.h"
+#include "Report.h"
 #include "SceneInfo.h"
 #include "SceneSource.h"
+#include "Shading.h"
 #include "TimedRun.h"
 #include "geometry/Error.h"
 #include "geometry/Hash.h"
@@ -135,74 +136,6 @@ TimedSpec timedSpecFrom(const Params& p)
     return t;
 }
 
-// Simple shading from the ray tree: a primary hit takes its material colour, lit by
-// its shadow rays (the unoccluded fraction) or, without shadow rays, by a headlight;
-// mirror and glass surfaces mix in the colour their reflection/refraction ray found.
-FrameLayers shade(const Scene& scene, const std::vector<RayJob>& jobs, const std::vector<Hit>& hits, int w, int h)
-{
-    FrameLayers f;
-    f.resize(w, h);
-    std::unordered_map<RayName, size_t, RayNameHash> byKey;
-    byKey.reserve(jobs.size());
-    for (size_t i = 0; i < jobs.size(); ++i) byKey[nameOf(jobs[i])] = i;
-    std::vector<glm::vec3> colour(jobs.size(), glm::vec3(0.05f));
-    std::vector<glm::vec3> normal(jobs.size(), glm::vec3(0.0f));
-    for (size_t k = jobs.size(); k-- > 0;) { // children come after their parents
-        const RayJob& job = jobs[k];
-        const Hit& hit = hits[k];
-        if (job.type == RayType::Shadow || job.type == RayType::Ao || !hit.valid()) continue;
-        const auto& tri = scene.triangles[size_t(hit.prim)];
-        const glm::vec3 a = scene.positions[tri[0]], b = scene.positions[tri[1]], c = scene.positions[tri[2]];
-        glm::vec3 n = glm::cross(b - a, c - a);
-        const float len = glm::length(n);
-        n = len > 0.0f ? n / len : glm::vec3(0, 1, 0);
-        normal[k] = n;
-        const Material& m = scene.materials[scene.triMaterial[size_t(hit.prim)]];
-        const float headlight = std::abs(glm::dot(n, glm::normalize(job.ray.d)));
-        int shadows = 0, lit = 0, aoRays = 0, aoOpen = 0;
-        glm::vec3 reflected(0.0f), refracted(0.0f);
-        bool hasReflection = false, hasRefraction = false;
-        for (uint64_t slot = 0; slot < 16; ++slot) {
-            const auto it = byKey.find(RayName{job.pixel, job.path * 16 + slot});
-            if (it == byKey.end()) continue;
-            const RayJob& ch = jobs[it->second];
-            const bool blocked = hits[it->second].valid();
-            if (ch.type == RayType::Shadow) {
-                ++shadows;
-                lit += !blocked;
-            } else if (ch.type == RayType::Ao) {
-                ++aoRays;
-                aoOpen += !blocked;
-            } else if (ch.type == RayType::Reflection) {
-                reflected = colour[it->second];
-                hasReflection = true;
-            } else if (ch.type == RayType::Refraction) {
-                refracted = colour[it->second];
-                hasRefraction = true;
-            }
-        }
-        float light = shadows ? 0.15f + 0.85f * float(lit) / float(shadows) * (0.3f + 0.7f * headlight)
-                              : 0.15f + 0.85f * headlight;
-        if (aoRays) light *= 0.4f + 0.6f * float(aoOpen) / float(aoRays);
-        glm::vec3 col = m.baseColor * light + m.emissive * m.emissiveStrength;
-        if (hasReflection) col = glm::mix(col, reflected * m.baseColor, std::min(1.0f, m.metallic));
-        if (hasRefraction) col = glm::mix(col, refracted, std::min(1.0f, m.transmission));
-        colour[k] = col;
-    }
-    const size_t pixels = size_t(w) * size_t(h);
-    for (size_t i = 0; i < pixels && i < jobs.size(); ++i) {
-        for (int c = 0; c < 3; ++c) {
-            f.color[3 * i + size_t(c)] = colour[i][c];
-            f.normal[3 * i + size_t(c)] = normal[i][c];
-        }
-        if (hits[i].valid()) {
-            f.depth[i] = hits[i].t;
-            f.primId[i] = uint32_t(hits[i].prim);
-        }
-    }
-    return f;
-}
-
 nlohmann::json typeStatsJson(const SchemeStats& st)
 {
     nlohmann::json j = nlohmann::json::object();
@@ -291,22 +224,229 @@ void removeStaleOutputs(const std::string& outDir, const std::vector<std::string
     }
 }
 
+// The explicit camera (workload.eye), the scene's, or an automatic frame.
+Camera runCamera(const Params& p, const Scene& scene)
+{
+    if (p.workload.eye.empty())
+        return chooseCamera(scene, p.workload.camera, float(p.workload.width) / float(p.workload.height));
+    Camera cam;
+    cam.name = "explicit";
+    cam.eye = {p.workload.eyeXyz[0], p.workload.eyeXyz[1], p.workload.eyeXyz[2]};
+    const glm::vec3 at{p.workload.lookAtXyz[0], p.workload.lookAtXyz[1], p.workload.lookAtXyz[2]};
+    cam.forward = glm::normalize(at - cam.eye);
+    glm::vec3 up(0, 1, 0);
+    if (std::abs(glm::dot(up, cam.forward)) > 0.999f) up = glm::vec3(0, 0, 1);
+    cam.up = glm::normalize(up - cam.forward * glm::dot(cam.forward, up));
+    cam.yfov = float(p.workload.fovDeg * 3.14159265358979 / 180.0);
+    return cam;
+}
+
+// What every mode works from.
+struct RunInputs {
+    const RunOptions& opt;
+    const Params& p;
+    const Scene& scene;
+    const MemoryImage& img;
+    std::vector<Scheme> schemes;
+    Query query = Query::Closest;
+    const SecondaryRays* secondary = nullptr;
+    bool cameraRays = true;
+    Camera cam;
+    PrimaryRays* stream = nullptr;        // functional: the rays, read as they are traced
+    std::vector<Ray>* timedRays = nullptr; // timed: every primary ray (freed once they are jobs)
+    bool frame() const { return cameraRays && !opt.outDir.empty(); } // the --out images
+};
+
+// What a run produced, whichever mode ran it.
+struct RunResults {
+    std::vector<SchemeStats> stats;
+    std::vector<nlohmann::json> timedReports;
+    double timedWall = 0;
+    uint64_t primaries = 0, mismatches = 0;
+    FrameLayers frame; // camera rays with --out: colour, depth, ids, normals, reads (and cycles) per scheme
+};
+
+// The frame's layers, with a reads layer per scheme (and a cycles layer, when timed) in
+// the order the EXR lists them.
+void startFrame(const RunInputs& in, bool timed, FrameLayers& f)
+{
+    f.resize(in.p.workload.width, in.p.workload.height);
+    for (Scheme s : in.schemes) {
+        f.addScalar(std::string("reads_") + schemeName(s));
+        if (timed) f.addScalar(std::string("cycles_") + schemeName(s));
+    }
+}
+
+void writeHitLines(AtomicStreamFile& out, uint64_t firstRay, const std::vector<Hit>& hits, size_t count)
+{
+    char buf[64];
+    for (size_t i = 0; i < count; ++i) out.write(buf, size_t(hitsCsvLine(buf, firstRay + i, hits[i])));
+}
+
+// Functional: the rays are streamed a chunk at a time (FunctionalStream.h), so the
+// memory held does not grow with their number; hits and frame layers are filled as
+// chunks finish.
+RunResults runFunctionalMode(const RunInputs& in)
+{
+    RunResults r;
+    std::unique_ptr<AtomicStreamFile> hits;
+    if (!in.opt.hitsFile.empty()) {
+        hits = std::make_unique<AtomicStreamFile>(in.opt.hitsFile);
+        hits->write("ray,prim,t\n", 11);
+    }
+    if (in.frame()) startFrame(in, false, r.frame);
+    StreamOptions so;
+    so.schemes = in.schemes;
+    so.query = in.query;
+    so.secondary = in.secondary;
+    StreamOutcome o = runFunctionalStream(in.img, *in.stream, so, [&](const ChunkResults& c) {
+        if (hits) writeHitLines(*hits, c.firstRay, c.hits[0], c.primaries); // the primary rays, in ray order
+        if (!in.frame()) return;
+        shadeRays(r.frame, in.scene, c.jobs[0], c.hits[0], c.firstRay, c.primaries);
+        for (size_t s = 0; s < in.schemes.size(); ++s)
+            for (size_t i = 0; i < c.primaries; ++i)
+                r.frame.scalars[s].second[size_t(c.firstRay + i)] = float(c.traversalReads[s][i]);
+    });
+    if (hits) hits->commit();
+    r.stats = std::move(o.stats);
+    r.primaries = o.primaries;
+    r.mismatches = o.mismatches;
+    return r;
+}
+
+// Timed: every ray is held for the whole simulation.
+RunResults runTimedMode(const RunInputs& in, const TimedSpec& spec)
+{
+    RunResults r;
+    std::vector<RayJob> primaries = primaryJobs(*in.timedRays, in.query);
+    *in.timedRays = {};
+    auto results = runTimed(in.img, in.schemes, primaries, in.secondary, spec, &r.timedWall);
+    r.primaries = primaries.size();
+    primaries = {};
+    std::vector<std::vector<RayJob>> jobs;
+    std::vector<std::vector<Hit>> hits;
+    for (TimedSchemeResult& t : results) {
+        r.stats.push_back(std::move(t.functional));
+        r.stats.back().wallSeconds = r.timedWall;
+        r.timedReports.push_back(std::move(t.report));
+        jobs.push_back(std::move(t.jobs));
+        hits.push_back(std::move(t.hits));
+    }
+    HitComparison compare(in.schemes);
+    compare.add(jobs, hits);
+    r.mismatches = compare.mismatches();
+    if (!in.opt.hitsFile.empty()) { // the primary rays: the first jobs, in ray order
+        AtomicStreamFile out(in.opt.hitsFile);
+        out.write("ray,prim,t\n", 11);
+        writeHitLines(out, 0, hits[0], size_t(r.primaries));
+        out.commit();
+    }
+    if (!in.frame()) return r;
+    startFrame(in, true, r.frame);
+    shadeRays(r.frame, in.scene, jobs[0], hits[0], 0, size_t(r.primaries));
+    for (size_t s = 0; s < in.schemes.size(); ++s) {
+        const auto& reads = r.stats[s].traversalReadsPerRay;
+        const auto& cycles = results[s].cyclesPerRay;
+        for (size_t i = 0; i < size_t(r.primaries); ++i) {
+            r.frame.scalars[2 * s].second[i] = float(reads[i]);
+            r.frame.scalars[2 * s + 1].second[i] = float(cycles[i]);
+        }
+    }
+    return r;
+}
+
+nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResult& img, const RunResults& r,
+                         const EffectReport& fx, nlohmann::json& timing)
+{
+    const Params& p = in.p;
+    const bool timed = p.run.mode != RunParams::Mode::Functional;
+    const std::string sceneName = p.workload.scene.empty() ? "proc:default" : p.workload.scene;
+    nlohmann::json j;
+    j["schema_version"] = kStatsSchemaVersion;
+    j["grugsim_version"] = GRUGSIM_VERSION;
+    j["config"] = cfg.resolvedJson();
+    j["warnings"] = p.dram.warnings; // of the configuration (the scene's are under scene)
+    const Aabb sb = in.scene.bounds();
+    j["scene"] = {{"source", sceneName},
+                  {"name", in.scene.name},
+                  {"content_hash", hex64(in.scene.contentHash())},
+                  {"triangles", in.scene.triangles.size()},
+                  {"bounds", {{sb.lo.x, sb.lo.y, sb.lo.z}, {sb.hi.x, sb.hi.y, sb.hi.z}}},
+                  {"warnings", in.scene.warnings}};
+    j["image"] = img.image.describe();
+    j["image"]["cache_key"] = img.key;
+    j["memory_mb"] = figure5Json(img.image);
+    timing["image"] = {{"from_cache", img.fromCache}, {"seconds", img.buildSeconds}};
+    j["workload"] = {{"kind", in.cameraRays ? "camera" : "file"},
+                     {"camera", in.cameraRays ? in.cam.name : ""},
+                     {"rays", r.primaries},
+                     {"query", queryName(p.run.query)},
+                     {"mode", modeName(p.run.mode)}};
+    for (size_t s = 0; s < r.stats.size(); ++s) {
+        const auto& st = r.stats[s];
+        j["schemes"][schemeName(st.scheme)] = schemeStatsJson(st);
+        j["schemes"][schemeName(st.scheme)]["by_ray_type"] = typeStatsJson(st);
+        if (timed) j["schemes"][schemeName(st.scheme)]["timed"] = r.timedReports[s];
+        timing["schemes"][schemeName(st.scheme)] = schemeTimingJson(st);
+    }
+    if (timed) {
+        timing["simulation_wall_seconds"] = r.timedWall;
+        // The timed schemes run side by side in one kernel: their wall_seconds is one
+        // shared figure, not a time per scheme.
+        timing["shared_kernel"] = in.schemes.size() > 1;
+        for (size_t s = 0; s < r.stats.size() && in.schemes.size() > 1; ++s)
+            timing["schemes"][schemeName(r.stats[s].scheme)]["shared_kernel"] = true;
+    }
+    j["effects"] = effectReportJson(fx);
+    j["hits_agree"] = r.mismatches == 0;
+    j["hit_mismatches"] = r.mismatches;
+    return j;
+}
+
+void writeOutputs(const RunInputs& in, const Config& cfg, const nlohmann::json& j, const nlohmann::json& timing,
+                  const RunResults& r)
+{
+    const std::string& outDir = in.opt.outDir;
+    const bool timed = in.p.run.mode != RunParams::Mode::Functional;
+    std::vector<std::string> written = {"config.resolved.toml", "stats.json", "timing.json"};
+    if (in.cameraRays) {
+        written.insert(written.end(), {"frame.exr", "color.png", "reads.png"});
+        if (timed) written.push_back("cycles.png");
+    }
+    removeStaleOutputs(outDir, written);
+    writeFileAtomic((fs::path(outDir) / "config.resolved.toml").string(), cfg.resolvedToml());
+    writeFileAtomic((fs::path(outDir) / "stats.json").string(), j.dump(2) + "\n");
+    writeFileAtomic((fs::path(outDir) / "timing.json").string(), timing.dump(2) + "\n");
+    if (!in.cameraRays) return;
+    const FrameLayers& f = r.frame;
+    const int width = in.p.workload.width, height = in.p.workload.height;
+    writeExr((fs::path(outDir) / "frame.exr").string(), f);
+    writePngColor((fs::path(outDir) / "color.png").string(), f);
+    writePngFalseColor((fs::path(outDir) / "reads.png").string(), width, height, f.scalars.front().second);
+    if (timed) writePngFalseColor((fs::path(outDir) / "cycles.png").string(), width, height, f.scalars[1].second);
+}
+
+// The configuration of `grugsim run`, validated: --config, flags, --set.
+Params loadParams(const RunOptions& opt, Config& cfg)
+{
+    if (!opt.configFile.empty()) cfg.load(opt.configFile);
+    for (const auto& [key, value] : opt.flagOverrides) cfg.set(key, value);
+    for (const auto& s : opt.sets) cfg.setAssignment(s);
+    Params p = Params::fromConfig(cfg);
+    cfg.checkAllRead();
+    for (const std::string& w : p.dram.warnings) std::fprintf(stderr, "grugsim: warning: %s\n", w.c_str());
+    return p;
+}
+
 } // namespace
 
 int runCommand(const RunOptions& opt)
 {
     Config cfg;
-    if (!opt.configFile.empty()) cfg.load(opt.configFile);
-    for (const auto& [key, value] : opt.flagOverrides) cfg.set(key, value);
-    for (const auto& s : opt.sets) cfg.setAssignment(s);
-    const Params p = Params::fromConfig(cfg);
-    cfg.checkAllRead();
-    for (const std::string& w : p.dram.warnings) std::fprintf(stderr, "grugsim: warning: %s\n", w.c_str());
-
+    const Params p = loadParams(opt, cfg);
     std::vector<Scheme> schemes;
     if (p.run.scheme != RunParams::Scheme::Grug) schemes.push_back(Scheme::Kd);
     if (p.run.scheme != RunParams::Scheme::Kd) schemes.push_back(Scheme::Grug);
-    const Query query = p.run.query == RunParams::Query::Any ? Query::Any : Query::Closest;
     const bool timed = p.run.mode != RunParams::Mode::Functional;
     const ImageBuildParams bp = buildParamsFrom(p, p.run.scheme != RunParams::Scheme::Grug,
                                                 p.run.scheme != RunParams::Scheme::Kd);
@@ -316,185 +456,50 @@ int runCommand(const RunOptions& opt)
     if (timed) spec = timedSpecFrom(p);
     spec.quiet = opt.quiet;
 
-    const std::string sceneName = p.workload.scene.empty() ? "proc:default" : p.workload.scene;
     const Scene scene = loadSceneSpec(p.workload.scene, p.workload.camera);
-    scene.validate(sceneName);
-
-    std::vector<Ray> rays;
-    Camera cam;
+    scene.validate(p.workload.scene.empty() ? "proc:default" : p.workload.scene);
     const bool cameraRays = p.workload.raysFile.empty();
-    const int width = p.workload.width, height = p.workload.height;
-    if (cameraRays) {
-        if (!p.workload.eye.empty()) {
-            cam.name = "explicit";
-            cam.eye = {p.workload.eyeXyz[0], p.workload.eyeXyz[1], p.workload.eyeXyz[2]};
-            const glm::vec3 at{p.workload.lookAtXyz[0], p.workload.lookAtXyz[1], p.workload.lookAtXyz[2]};
-            cam.forward = glm::normalize(at - cam.eye);
-            glm::vec3 up(0, 1, 0);
-            if (std::abs(glm::dot(up, cam.forward)) > 0.999f) up = glm::vec3(0, 0, 1);
-            cam.up = glm::normalize(up - cam.forward * glm::dot(cam.forward, up));
-            cam.yfov = float(p.workload.fovDeg * 3.14159265358979 / 180.0);
-        } else {
-            cam = chooseCamera(scene, p.workload.camera, float(width) / float(height));
-        }
-        rays = primaryRays(cam, width, height);
+    const Camera cam = cameraRays ? runCamera(p, scene) : Camera{};
+    // The rays file is opened (and, for a timed run, read) before the image is built.
+    std::unique_ptr<PrimaryRays> stream;
+    std::vector<Ray> timedRays;
+    if (timed) {
+        timedRays = cameraRays ? primaryRays(cam, p.workload.width, p.workload.height) : readRaysCsv(p.workload.raysFile);
     } else {
-        rays = readRaysCsv(p.workload.raysFile);
+        if (cameraRays) stream = std::make_unique<CameraPrimaries>(cam, p.workload.width, p.workload.height);
+        else stream = std::make_unique<FilePrimaries>(p.workload.raysFile);
     }
 
     // Only the effects the scene calls for (and the config allows) make rays.
     const EffectPolicy policy = effectPolicyFrom(p.effects);
     const EffectReport fx = analyseEffects(scene, policy);
     const SecondaryRays generator(scene, fx, policy, p.run.seed);
-    const SecondaryRays* secondary = generator.any() ? &generator : nullptr;
-    const std::vector<RayJob> primaries = primaryJobs(rays, query);
 
     if (!opt.outDir.empty()) {
         std::error_code ec;
         fs::create_directories(opt.outDir, ec);
         if (ec) throw InputError("--out " + opt.outDir + ": cannot create folder: " + ec.message());
     }
-
     const std::string cacheDir = opt.cacheDir == "none" ? "" : (opt.cacheDir.empty() ? defaultCacheDir() : opt.cacheDir);
     const CacheResult img = buildOrLoadImage(scene, bp, cacheDir);
 
-    std::vector<SchemeStats> stats;
-    std::vector<std::vector<Hit>> hits(schemes.size());
-    std::vector<std::vector<RayJob>> jobs(schemes.size());
-    std::vector<std::vector<uint32_t>> cycles(schemes.size());
-    std::vector<nlohmann::json> timedReports(schemes.size());
-    double timedWall = 0;
-    if (timed) {
-        auto results = runTimed(img.image, schemes, primaries, secondary, spec, &timedWall);
-        for (size_t s = 0; s < schemes.size(); ++s) {
-            stats.push_back(results[s].functional);
-            stats.back().wallSeconds = timedWall;
-            hits[s] = std::move(results[s].hits);
-            jobs[s] = std::move(results[s].jobs);
-            cycles[s] = std::move(results[s].cyclesPerRay);
-            timedReports[s] = std::move(results[s].report);
-        }
-    } else {
-        for (size_t s = 0; s < schemes.size(); ++s) {
-            jobs[s] = primaries;
-            stats.push_back(runFunctionalJobs(img.image, schemes[s], jobs[s], secondary, &hits[s]));
-        }
-    }
-
-    // Every scheme must agree with the first, ray for ray, matched by the rays' keys
-    // (secondary rays finish in different orders in different machines).
-    uint64_t mismatches = 0;
-    {
-        std::unordered_map<RayName, size_t, RayNameHash> first;
-        for (size_t i = 0; i < jobs[0].size(); ++i) first[nameOf(jobs[0][i])] = i;
-        for (size_t s = 1; s < schemes.size(); ++s) {
-            if (jobs[s].size() != jobs[0].size()) ++mismatches;
-            for (size_t i = 0; i < jobs[s].size(); ++i) {
-                const auto it = first.find(nameOf(jobs[s][i]));
-                if (it == first.end()) {
-                    ++mismatches;
-                    continue;
-                }
-                const Hit& a = hits[0][it->second];
-                const Hit& b = hits[s][i];
-                const bool same = jobs[s][i].query == Query::Closest ? sameHit(a, b) : a.valid() == b.valid();
-                if (!same && mismatches++ == 0) {
-                    const RayJob& jb = jobs[s][i];
-                    std::fprintf(stderr,
-                                 "grugsim: first disagreement: %s ray (pixel %u) o=(%.9g,%.9g,%.9g) d=(%.9g,%.9g,%.9g) "
-                                 "[%.9g,%.9g]: %s prim %d t=%.9g, %s prim %d t=%.9g\n",
-                                 rayTypeName(jb.type), jb.pixel, double(jb.ray.o.x), double(jb.ray.o.y), double(jb.ray.o.z),
-                                 double(jb.ray.d.x), double(jb.ray.d.y), double(jb.ray.d.z), double(jb.ray.tmin),
-                                 double(jb.ray.tmax), schemeName(schemes[0]), a.prim, double(a.t), schemeName(schemes[s]),
-                                 b.prim, double(b.t));
-                }
-            }
-        }
-    }
-
-    if (!opt.hitsFile.empty()) // the primary rays: the first jobs, in ray order, in every mode
-        writeFileAtomic(opt.hitsFile, hitsCsv(std::vector<Hit>(hits[0].begin(), hits[0].begin() + std::ptrdiff_t(rays.size()))));
-
-    nlohmann::json j;
-    j["schema_version"] = kStatsSchemaVersion;
-    j["grugsim_version"] = GRUGSIM_VERSION;
-    j["config"] = cfg.resolvedJson();
-    j["warnings"] = p.dram.warnings; // of the configuration (the scene's are under scene)
-    const Aabb sb = scene.bounds();
-    j["scene"] = {{"source", sceneName},
-                  {"name", scene.name},
-                  {"content_hash", hex64(scene.contentHash())},
-                  {"triangles", scene.triangles.size()},
-                  {"bounds", {{sb.lo.x, sb.lo.y, sb.lo.z}, {sb.hi.x, sb.hi.y, sb.hi.z}}},
-                  {"warnings", scene.warnings}};
-    j["image"] = img.image.describe();
-    j["image"]["cache_key"] = img.key;
-    j["memory_mb"] = figure5Json(img.image);
+    const Query query = p.run.query == RunParams::Query::Any ? Query::Any : Query::Closest;
+    const RunInputs in{opt,       p,   scene,        img.image,  schemes, query, generator.any() ? &generator : nullptr,
+                       cameraRays, cam, stream.get(), &timedRays};
+    const RunResults r = timed ? runTimedMode(in, spec) : runFunctionalMode(in);
     nlohmann::json timing;
-    timing["image"] = {{"from_cache", img.fromCache}, {"seconds", img.buildSeconds}};
-    j["workload"] = {{"kind", cameraRays ? "camera" : "file"},
-                     {"camera", cameraRays ? cam.name : ""},
-                     {"rays", rays.size()},
-                     {"query", queryName(p.run.query)},
-                     {"mode", modeName(p.run.mode)}};
-    for (size_t s = 0; s < stats.size(); ++s) {
-        const auto& st = stats[s];
-        j["schemes"][schemeName(st.scheme)] = schemeStatsJson(st);
-        j["schemes"][schemeName(st.scheme)]["by_ray_type"] = typeStatsJson(st);
-        if (timed) j["schemes"][schemeName(st.scheme)]["timed"] = timedReports[s];
-        timing["schemes"][schemeName(st.scheme)] = schemeTimingJson(st);
-    }
-    if (timed) {
-        timing["simulation_wall_seconds"] = timedWall;
-        // The timed schemes run side by side in one kernel: their wall_seconds is one
-        // shared figure, not a time per scheme.
-        timing["shared_kernel"] = schemes.size() > 1;
-        for (size_t s = 0; s < stats.size() && schemes.size() > 1; ++s)
-            timing["schemes"][schemeName(stats[s].scheme)]["shared_kernel"] = true;
-    }
-    j["effects"] = effectReportJson(fx);
-    j["hits_agree"] = mismatches == 0;
-    j["hit_mismatches"] = mismatches;
-
-    if (!opt.outDir.empty()) {
-        std::vector<std::string> written = {"config.resolved.toml", "stats.json", "timing.json"};
-        if (cameraRays) {
-            written.insert(written.end(), {"frame.exr", "color.png", "reads.png"});
-            if (timed) written.push_back("cycles.png");
-        }
-        removeStaleOutputs(opt.outDir, written);
-        writeFileAtomic((fs::path(opt.outDir) / "config.resolved.toml").string(), cfg.resolvedToml());
-        writeFileAtomic((fs::path(opt.outDir) / "stats.json").string(), j.dump(2) + "\n");
-        writeFileAtomic((fs::path(opt.outDir) / "timing.json").string(), timing.dump(2) + "\n");
-        if (cameraRays) {
-            FrameLayers f = shade(scene, jobs[0], hits[0], width, height);
-            for (size_t s = 0; s < stats.size(); ++s) {
-                const auto& st = stats[s];
-                const auto& per = st.traversalReadsPerRay;
-                const auto pix = std::ptrdiff_t(rays.size()); // the primary rays are the first jobs
-                f.scalars.push_back({std::string("reads_") + schemeName(st.scheme),
-                                     std::vector<float>(per.begin(), per.begin() + pix)});
-                if (timed)
-                    f.scalars.push_back({std::string("cycles_") + schemeName(st.scheme),
-                                         std::vector<float>(cycles[s].begin(), cycles[s].begin() + pix)});
-            }
-            writeExr((fs::path(opt.outDir) / "frame.exr").string(), f);
-            writePngColor((fs::path(opt.outDir) / "color.png").string(), f);
-            writePngFalseColor((fs::path(opt.outDir) / "reads.png").string(), width, height, f.scalars.front().second);
-            if (timed)
-                writePngFalseColor((fs::path(opt.outDir) / "cycles.png").string(), width, height, f.scalars[1].second);
-        }
-    }
+    const nlohmann::json j = statsJson(in, cfg, img, r, fx, timing);
+    if (!opt.outDir.empty()) writeOutputs(in, cfg, j, timing, r);
 
     if (!opt.quiet) {
-        std::cout << summaryTable(j, stats);
+        std::cout << summaryTable(j, r.stats);
         std::cout << rayTypeTable(j);
         if (timed) std::cout << timedSummary(j);
         std::cout << "  image " << (img.fromCache ? "loaded from cache" : "built") << " in " << img.buildSeconds
                   << " s" << (opt.outDir.empty() ? "" : "; results in " + opt.outDir) << "\n";
     }
-    if (mismatches) {
-        std::cerr << "grugsim: " << mismatches << " rays got different hits from different schemes (model bug)\n";
+    if (r.mismatches) {
+        std::cerr << "grugsim: " << r.mismatches << " rays got different hits from different schemes (model bug)\n";
         return 3;
     }
     return 0;
