@@ -68,6 +68,9 @@ RunParams RunParams::fromConfig(Config& c)
     p.query = choice<Query>(c, "run.query", "closest", {"closest", "any"},
                             "Ray query: closest hit, or any hit (occlusion, ends at the first hit found).");
     p.seed = uint64_t(c.getInt("run.seed", 1, 0, INT64_MAX, "Seed of every random choice in the run (ray sampling, effects)."));
+    p.maxMemoryMb = c.getInt("run.max_memory_mb", 0, 0, int64_t(1) << 40,
+                             "Refuse a run whose estimated memory (frame, rays a timed run holds, GrUG table) "
+                             "exceeds this many MB (10^6 bytes); 0 = auto, 3/4 of physical memory.");
     return p;
 }
 

@@ -24,6 +24,7 @@ struct RunParams {
     Scheme scheme = Scheme::Both;
     Query query = Query::Closest;
     uint64_t seed = 1;
+    int64_t maxMemoryMb = 0; // bound on the memory a run may need (MemoryBudget.h); 0 = auto
 
     static RunParams fromConfig(Config& c);
 };

@@ -93,3 +93,13 @@ grug_golden_script(golden_output_paths output_paths.sh output_paths "golden" 120
 
 # Ray rates with fitting units; timing.json says when schemes shared one kernel.
 grug_golden_script(golden_report_units report_units.sh report_units "golden" 120)
+
+# Memory bounds: a functional run streams its rays (bytes per input ray, with and
+# without effects); a frame or a timed run's rays over run.max_memory_mb exit 2 at once.
+grug_golden_script(golden_memory_bounds memory_bounds.sh memory_bounds "golden" 300)
+
+# Ten million input rays on cornell_box.glb under 1 GB (issue 15). Label slow.
+add_test(NAME golden_memory_10m COMMAND bash ${_golden_src}/memory_10m.sh $<TARGET_FILE:grugsim> ${GRUG_SCENES_DIR}
+  ${_golden_bin}/work/memory_10m)
+set_tests_properties(golden_memory_10m PROPERTIES
+  LABELS "slow;golden;scenes" SKIP_RETURN_CODE 77 TIMEOUT 1800 RUN_SERIAL TRUE WORKING_DIRECTORY ${_golden_bin})

@@ -15,6 +15,7 @@
 #include "FunctionalRun.h"
 #include "FunctionalStream.h"
 #include "ImageOutput.h"
+#include "MemoryBudget.h"
 #include "Params.h"
 #include "Report.h"
 #include "SceneInfo.h"
@@ -224,6 +225,23 @@ void removeStaleOutputs(const std::string& outDir, const std::vector<std::string
     }
 }
 
+// Before any work: the frame, the rays a timed run holds and the GrUG table must fit
+// run.max_memory_mb (MemoryBudget.h).
+void checkMemory(const RunOptions& opt, const Params& p, size_t schemes, bool timed)
+{
+    RunShape shape;
+    shape.timed = timed;
+    shape.schemes = int(schemes);
+    shape.grug = p.run.scheme != RunParams::Scheme::Kd;
+    shape.cameraRays = p.workload.raysFile.empty();
+    // A frame is held only for the --out images; a timed run holds its rays in any case.
+    shape.pixels = shape.cameraRays && (timed || !opt.outDir.empty())
+                       ? uint64_t(p.workload.width) * uint64_t(p.workload.height)
+                       : 0;
+    if (!shape.cameraRays && timed) shape.fileRays = countRaysCsv(p.workload.raysFile);
+    checkRunMemory(p, shape, memoryBound(p.run.maxMemoryMb, physicalMemoryBytes()));
+}
+
 // The explicit camera (workload.eye), the scene's, or an automatic frame.
 Camera runCamera(const Params& p, const Scene& scene)
 {
@@ -314,7 +332,7 @@ RunResults runFunctionalMode(const RunInputs& in)
     return r;
 }
 
-// Timed: every ray is held for the whole simulation.
+// Timed: every ray is held for the whole simulation (checkMemory counted them).
 RunResults runTimedMode(const RunInputs& in, const TimedSpec& spec)
 {
     RunResults r;
@@ -452,6 +470,7 @@ int runCommand(const RunOptions& opt)
                                                 p.run.scheme != RunParams::Scheme::Kd);
     rejectUnmodelled(p, cfg, timed);
     checkOutputs(opt, p, cfg);
+    checkMemory(opt, p, schemes.size(), timed);
     TimedSpec spec;
     if (timed) spec = timedSpecFrom(p);
     spec.quiet = opt.quiet;

@@ -5,10 +5,14 @@
 #include <sstream>
 
 #include "AtomicFile.h"
+#include "MemoryBudget.h"
 #include "Progress.h"
 #include "geometry/Error.h"
 
 namespace grug {
+
+// MemoryBudget.cpp counts a timed run's results with this size.
+static_assert(sizeof(RayResult) <= kTimedResultBytes, "update kTimedResultBytes in MemoryBudget.h");
 
 std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vector<Scheme>& schemes,
                                         const std::vector<Ray>& rays, Query q, const TimedSpec& spec,

@@ -1,0 +1,64 @@
+// The memory a run will hold, estimated before any work from the frame size, the
+// number of rays a timed run keeps and the GrUG hash table, against the bound
+// run.max_memory_mb (0 = auto: 3/4 of the machine's physical memory, or of a lower
+// cgroup limit). A run over the bound stops at once with an InputError (exit 2)
+// that names the keys to change, instead of failing with std::bad_alloc later.
+//
+// What is counted (bytes per unit; the constants are the sizes of the structures the
+// run holds, see MemoryBudget.cpp):
+//  * camera rays: the frame's layers (colour, depth, id, normal, reads and cycles per
+//    scheme) and the PNG buffers, per pixel;
+//  * a timed run: every primary ray, its job and its result in each machine, for the
+//    whole simulation (secondary rays add to this as they are spawned);
+//  * a functional run streams its rays in chunks: a fixed buffer, whatever the count;
+//  * GrUG: the hash table, grid_cells^3 entries of 4 bytes.
+// The scene and the rest of its memory image are not known before loading and are
+// not counted.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace grug {
+
+struct Params;
+
+// Bytes of a timed run's result per ray (RayResult in modules/core/engine/CoreEngine.h;
+// TimedRun.cpp checks the size at compile time).
+constexpr uint64_t kTimedResultBytes = 48;
+
+// Physical memory of the machine, or the cgroup limit when lower; 0 when unknown.
+uint64_t physicalMemoryBytes();
+
+// The bound in bytes of run.max_memory_mb (0 = auto), and how it was chosen.
+struct MemoryBound {
+    uint64_t bytes = 0;
+    std::string why; // "run.max_memory_mb = 512" or "run.max_memory_mb = 0 (auto: 3/4 of 23.5 GB ...)"
+};
+MemoryBound memoryBound(int64_t maxMemoryMb, uint64_t physicalBytes);
+
+struct RunShape {
+    bool timed = false;
+    int schemes = 1;
+    bool grug = false;          // the hash table is built and held
+    bool cameraRays = true;
+    uint64_t pixels = 0;        // camera rays: width * height
+    uint64_t fileRays = 0;      // a timed run from a rays file: rays in it
+};
+
+struct MemoryEstimate {
+    uint64_t frameBytes = 0, rayBytes = 0, tableBytes = 0, bufferBytes = 0;
+    uint64_t bytesPerPixel = 0, bytesPerRay = 0;
+    uint64_t total() const { return frameBytes + rayBytes + tableBytes + bufferBytes; }
+};
+MemoryEstimate estimateRunMemory(const RunShape& shape, uint32_t gridCells);
+
+// Throws InputError when the estimate exceeds the bound, naming what to change:
+// workload.width/height for a frame, workload.rays_file (and run.mode) for a timed
+// run's rays, build.grug.grid_cells for the table, and always run.max_memory_mb.
+void checkRunMemory(const Params& p, const RunShape& shape, const MemoryBound& bound);
+
+// "1.50 GB" (10^9 bytes), "12.0 MB", "800 kB", "12 B".
+std::string bytesText(uint64_t bytes);
+
+} // namespace grug
