@@ -261,6 +261,9 @@ TraceParams TraceParams::fromConfig(Config& c)
                          "with both schemes the scheme goes before the extension; \"\" = off.");
     p.maxMb = c.getDouble("trace.max_mb", 512, 0.001, 1e6,
                           "Bound on the DRAM trace file, MB; past it the trace stops (a warning says where).");
+    p.vcdMaxMb = c.getDouble("trace.vcd_max_mb", 256, 0.001, 1e6,
+                             "Bound on the VCD file, MB (10^6 bytes); there the VCD stops (a warning says when) "
+                             "and the run goes on.");
     p.rayBegin = uint64_t(c.getInt("trace.ray_begin", 0, 0, kMaxCount, "First ray index traced."));
     p.rayEnd = uint64_t(c.getInt("trace.ray_end", 0, 0, kMaxCount, "Ray index after the last one traced; 0 = ray_begin + 1000."));
     p.timeBeginNs = c.getDouble("trace.time_begin_ns", 0, 0, 1e15, "Simulated time (ns) at which tracing starts.");

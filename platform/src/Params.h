@@ -158,6 +158,7 @@ struct LtParams {
 struct TraceParams {
     std::string vcd, chrome, dram; // output paths; "" = off
     double maxMb = 512;            // bound on the DRAM trace
+    double vcdMaxMb = 256;         // bound on the VCD trace (VcdBound.h)
     uint64_t rayBegin = 0, rayEnd = 0; // rays [rayBegin, rayEnd); rayEnd 0 = rayBegin + 1000
     double timeBeginNs = 0, timeEndNs = 0; // timeEndNs 0 = unbounded
 

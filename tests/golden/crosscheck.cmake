@@ -103,3 +103,6 @@ add_test(NAME golden_memory_10m COMMAND bash ${_golden_src}/memory_10m.sh $<TARG
   ${_golden_bin}/work/memory_10m)
 set_tests_properties(golden_memory_10m PROPERTIES
   LABELS "slow;golden;scenes" SKIP_RETURN_CODE 77 TIMEOUT 1800 RUN_SERIAL TRUE WORKING_DIRECTORY ${_golden_bin})
+
+# trace.vcd_max_mb stops the VCD at its bound with a warning; the results are complete.
+grug_golden_script(golden_trace_bounds trace_bounds.sh trace_bounds "golden" 300)

@@ -88,6 +88,8 @@ public:
     void onMore(std::function<void(uint64_t)> f) { m_listeners.push_back(std::move(f)); }
     const std::vector<RayJob>& jobs() const { return m_jobs; }
     const std::vector<RayResult>& results() const { return m_results; }
+    // Moves the jobs out after the run (jobs() is empty then; results() stays).
+    std::vector<RayJob> takeJobs() { return std::move(m_jobs); }
 
 private:
     std::vector<RayJob> m_jobs;

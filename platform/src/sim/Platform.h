@@ -34,6 +34,8 @@ struct TimedSpec {
     // Traces and progress.
     TraceWindowSpec trace;      // Chrome trace-event JSON
     std::string vcdPath;        // "" = no VCD
+    uint64_t vcdMaxBytes = UINT64_MAX; // the VCD stops there (VcdBound)
+    double vcdMaxMb = 0;        // the same, as configured (for the warning)
     bool quiet = false;
 };
 
@@ -44,6 +46,8 @@ public:
     Scheme scheme() const { return m_scheme; }
     const std::vector<RayResult>& results() const { return m_source.results(); }
     const std::vector<RayJob>& jobs() const { return m_source.jobs(); }
+    // The jobs, moved out once the run is over and reported (jobs() is empty then).
+    std::vector<RayJob> takeJobs() { return m_source.takeJobs(); }
     bool allRaysFinished() const { return m_source.exhausted(); }
     // Functional figures (reads by region, ops, hits) summed over the cores.
     SchemeStats functionalStats() const;

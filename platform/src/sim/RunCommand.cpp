@@ -134,6 +134,8 @@ TimedSpec timedSpecFrom(const Params& p)
     t.trace.timeBeginPs = uint64_t(p.trace.timeBeginNs * 1000.0);
     t.trace.timeEndPs = p.trace.timeEndNs > 0 ? uint64_t(p.trace.timeEndNs * 1000.0) : UINT64_MAX;
     t.vcdPath = p.trace.vcd;
+    t.vcdMaxBytes = uint64_t(p.trace.vcdMaxMb * 1e6);
+    t.vcdMaxMb = p.trace.vcdMaxMb;
     return t;
 }
 
@@ -282,6 +284,7 @@ struct RunResults {
     double timedWall = 0;
     uint64_t primaries = 0, mismatches = 0;
     FrameLayers frame; // camera rays with --out: colour, depth, ids, normals, reads (and cycles) per scheme
+    std::vector<std::string> warnings;
 };
 
 // The frame's layers, with a reads layer per scheme (and a cycles layer, when timed) in
@@ -338,7 +341,7 @@ RunResults runTimedMode(const RunInputs& in, const TimedSpec& spec)
     RunResults r;
     std::vector<RayJob> primaries = primaryJobs(*in.timedRays, in.query);
     *in.timedRays = {};
-    auto results = runTimed(in.img, in.schemes, primaries, in.secondary, spec, &r.timedWall);
+    auto results = runTimed(in.img, in.schemes, primaries, in.secondary, spec, &r.timedWall, &r.warnings);
     r.primaries = primaries.size();
     primaries = {};
     std::vector<std::vector<RayJob>> jobs;
@@ -383,7 +386,8 @@ nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResu
     j["schema_version"] = kStatsSchemaVersion;
     j["grugsim_version"] = GRUGSIM_VERSION;
     j["config"] = cfg.resolvedJson();
-    j["warnings"] = p.dram.warnings; // of the configuration (the scene's are under scene)
+    j["warnings"] = p.dram.warnings; // of the configuration and the run (the scene's are under scene)
+    for (const std::string& w : r.warnings) j["warnings"].push_back(w);
     const Aabb sb = in.scene.bounds();
     j["scene"] = {{"source", sceneName},
                   {"name", in.scene.name},
@@ -506,6 +510,7 @@ int runCommand(const RunOptions& opt)
     const RunInputs in{opt,       p,   scene,        img.image,  schemes, query, generator.any() ? &generator : nullptr,
                        cameraRays, cam, stream.get(), &timedRays};
     const RunResults r = timed ? runTimedMode(in, spec) : runFunctionalMode(in);
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "grugsim: warning: %s\n", w.c_str());
     nlohmann::json timing;
     const nlohmann::json j = statsJson(in, cfg, img, r, fx, timing);
     if (!opt.outDir.empty()) writeOutputs(in, cfg, j, timing, r);

@@ -27,6 +27,7 @@ std::string event(const std::string& name, const std::string& pid, uint32_t tid,
 void RunObserver::memory(uint32_t core, uint32_t slot, uint32_t ray, const MemRequest& r, uint64_t issuePs,
                          uint64_t respPs)
 {
+    if (m_vcd) m_vcd->poll();
     if (m_w.chromePath.empty() || m_events.size() >= m_limit || !inWindow(ray, issuePs, respPs)) return;
     char args[160];
     std::snprintf(args, sizeof args, "\"ray\":%u,\"addr\":\"0x%llx\",\"bytes\":%u", ray, (unsigned long long)r.addr,
@@ -43,6 +44,7 @@ void RunObserver::dda(uint32_t core, uint32_t ray, uint64_t startPs, uint64_t en
 void RunObserver::rayDone(uint32_t core, uint32_t slot, uint32_t ray, uint64_t startPs, uint64_t endPs, bool hit)
 {
     if (m_progress) m_progress->tick();
+    if (m_vcd) m_vcd->poll();
     if (m_w.chromePath.empty() || m_events.size() >= m_limit || !inWindow(ray, startPs, endPs)) return;
     m_events.push_back(event("ray " + std::to_string(ray), m_scheme, core * 1000 + slot + 1, startPs, endPs,
                              std::string("\"hit\":") + (hit ? "true" : "false")));

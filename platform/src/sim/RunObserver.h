@@ -9,6 +9,7 @@
 
 #include "CoreEngine.h"
 #include "Progress.h"
+#include "VcdBound.h"
 
 namespace grug {
 
@@ -21,6 +22,8 @@ struct TraceWindowSpec {
 class RunObserver : public EngineSink {
 public:
     RunObserver(const std::string& scheme, const TraceWindowSpec& w, Progress* progress);
+    // Polls the VCD's size bound on every read and finished ray.
+    void watchVcd(VcdBound* bound) { m_vcd = bound; }
     void memory(uint32_t core, uint32_t slot, uint32_t ray, const MemRequest& r, uint64_t issuePs,
                 uint64_t respPs) override;
     void dda(uint32_t core, uint32_t ray, uint64_t startPs, uint64_t endPs) override;
@@ -38,6 +41,7 @@ private:
     std::string m_scheme;
     TraceWindowSpec m_w;
     Progress* m_progress;
+    VcdBound* m_vcd = nullptr;
     std::vector<std::string> m_events;
     size_t m_limit = 2000000; // events kept at most, whatever the window says
 };

@@ -7,6 +7,7 @@
 #include "AtomicFile.h"
 #include "MemoryBudget.h"
 #include "Progress.h"
+#include "VcdBound.h"
 #include "geometry/Error.h"
 
 namespace grug {
@@ -21,9 +22,106 @@ std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vecto
     return runTimed(img, schemes, primaryJobs(rays, q), nullptr, spec, wallSeconds);
 }
 
+namespace {
+
+using Machines = std::vector<std::unique_ptr<SchemeMachine>>;
+
+// The VCD of every machine, written to its temp name (SystemC adds ".vcd") and watched
+// by `bound`; committed or removed by the caller.
+class VcdTrace {
+public:
+    VcdTrace(const TimedSpec& spec, const Machines& machines)
+        : m_final(spec.vcdPath), m_tmp(tempPathFor(spec.vcdPath)), m_bound(m_tmp + ".vcd", spec.vcdMaxBytes),
+          m_maxMb(spec.vcdMaxMb)
+    {
+        g_traceWindow = {spec.trace.timeBeginPs, spec.trace.timeEndPs};
+        m_file = sc_core::sc_create_vcd_trace_file(m_tmp.c_str());
+        m_file->set_time_unit(1, sc_core::SC_PS);
+        for (auto& m : machines) m->traceVcd(m_file);
+    }
+    ~VcdTrace() { discard(); } // a run that failed leaves no half-written trace
+    VcdTrace(const VcdTrace&) = delete;
+    VcdTrace& operator=(const VcdTrace&) = delete;
+    VcdBound* bound() { return &m_bound; }
+    // Closes the file and renames it into place; the warning of a stopped trace, or "".
+    std::string commit()
+    {
+        sc_core::sc_close_vcd_trace_file(m_file);
+        m_file = nullptr;
+        commitFileAtomic(m_tmp + ".vcd", m_final);
+        return m_bound.warning(m_final, m_maxMb);
+    }
+    void discard()
+    {
+        if (!m_file) return;
+        sc_core::sc_close_vcd_trace_file(m_file);
+        m_file = nullptr;
+        std::remove((m_tmp + ".vcd").c_str());
+    }
+
+private:
+    std::string m_final, m_tmp;
+    VcdBound m_bound;
+    double m_maxMb;
+    sc_core::sc_trace_file* m_file = nullptr;
+};
+
+// Runs the kernel until every ray is done. Every per-window series grows with simulated
+// time, which is unknown up front: run up to the time its bound allows, and stop there
+// if rays are still running (exit on starvation keeps the end time where sc_start()
+// would leave it). False when the bound stopped the run.
+bool simulate(const TimedSpec& spec, const Machines& machines, uint64_t& limitPs)
+{
+    limitPs = spec.maxWindows && spec.windowPs && spec.windowPs <= UINT64_MAX / spec.maxWindows
+                  ? spec.maxWindows * spec.windowPs
+                  : 0;
+    if (!limitPs) {
+        sc_core::sc_start();
+        return true;
+    }
+    sc_core::sc_start(sc_core::sc_time::from_value(limitPs), sc_core::SC_EXIT_ON_STARVATION);
+    bool finished = true;
+    for (const auto& m : machines) finished = finished && m->allRaysFinished();
+    if (!finished && sc_core::sc_pending_activity()) return false;
+    if (sc_core::sc_pending_activity()) sc_core::sc_start(); // rays done; let trailing activity settle as before
+    return true;
+}
+
+[[noreturn]] void failWindows(const TimedSpec& spec, uint64_t limitPs)
+{
+    std::ostringstream msg;
+    msg << "stats.max_windows = " << spec.maxWindows << ": the run simulated past " << double(limitPs) * 1e-3
+        << " ns (" << spec.maxWindows << " windows of stats.window_ns = " << double(spec.windowPs) * 1e-3
+        << ") with rays still running; set a larger stats.window_ns (or raise stats.max_windows)";
+    throw InputError(msg.str());
+}
+
+std::vector<TimedSchemeResult> collect(const Machines& machines, const TimedSpec& spec, size_t primaries)
+{
+    std::vector<TimedSchemeResult> out;
+    for (const auto& m : machines) {
+        TimedSchemeResult r;
+        r.functional = m->functionalStats();
+        r.report = m->report();
+        r.hits.reserve(m->results().size());
+        r.cyclesPerRay.reserve(m->results().size());
+        for (const RayResult& rr : m->results()) {
+            r.hits.push_back(rr.hit);
+            r.cyclesPerRay.push_back(uint32_t((rr.endPs - rr.startPs) / spec.timing.corePeriodPs));
+        }
+        GRUG_CHECK(m->allRaysFinished(), m->name() << ": the simulation ended with rays unfinished");
+        r.jobs = m->takeJobs();
+        GRUG_CHECK(r.functional.rays == r.jobs.size() && r.jobs.size() >= primaries, "not every ray finished");
+        out.push_back(std::move(r));
+    }
+    return out;
+}
+
+} // namespace
+
 std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vector<Scheme>& schemes,
                                         const std::vector<RayJob>& jobs, const SecondaryRays* secondary,
-                                        const TimedSpec& spec, double* wallSeconds)
+                                        const TimedSpec& spec, double* wallSeconds, std::vector<std::string>* warnings)
 {
     static bool used = false;
     GRUG_CHECK(!used, "SystemC allows one simulation per process");
@@ -32,77 +130,36 @@ std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vecto
                "the models count time in picoseconds: the SystemC time resolution must be 1 ps");
     sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
     sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
-    std::vector<std::unique_ptr<SchemeMachine>> machines;
+    Machines machines;
     for (Scheme s : schemes) machines.push_back(std::make_unique<SchemeMachine>(schemeName(s), s, spec, img, jobs, secondary));
     Progress progress(jobs.size() * schemes.size(), "simulating", spec.quiet);
+    std::unique_ptr<VcdTrace> vcd;
+    if (!spec.vcdPath.empty()) vcd = std::make_unique<VcdTrace>(spec, machines);
     std::vector<std::unique_ptr<RunObserver>> observers;
     for (auto& m : machines) {
         observers.push_back(std::make_unique<RunObserver>(m->name(), spec.trace, &progress));
+        if (vcd) observers.back()->watchVcd(vcd->bound());
         m->observe(observers.back().get());
     }
-    sc_core::sc_trace_file* vcd = nullptr;
-    const std::string vcdTmp = spec.vcdPath.empty() ? "" : tempPathFor(spec.vcdPath);
-    if (!spec.vcdPath.empty()) {
-        g_traceWindow = {spec.trace.timeBeginPs, spec.trace.timeEndPs};
-        vcd = sc_core::sc_create_vcd_trace_file(vcdTmp.c_str());
-        vcd->set_time_unit(1, sc_core::SC_PS);
-        for (auto& m : machines) m->traceVcd(vcd);
-    }
     const auto t0 = std::chrono::steady_clock::now();
-    // Every per-window series grows with simulated time, which is unknown up front:
-    // run up to the time its bound allows, and stop there if rays are still running.
-    // (Exit on starvation keeps the end time where sc_start() would leave it.)
-    const uint64_t limitPs = spec.maxWindows && spec.windowPs && spec.windowPs <= UINT64_MAX / spec.maxWindows
-                                 ? spec.maxWindows * spec.windowPs
-                                 : 0;
-    if (limitPs) {
-        sc_core::sc_start(sc_core::sc_time::from_value(limitPs), sc_core::SC_EXIT_ON_STARVATION);
-        bool finished = true;
-        for (const auto& m : machines) finished = finished && m->allRaysFinished();
-        if (!finished && sc_core::sc_pending_activity()) {
-            progress.finish();
-            if (vcd) {
-                sc_core::sc_close_vcd_trace_file(vcd);
-                std::remove((vcdTmp + ".vcd").c_str());
-            }
-            std::ostringstream msg;
-            msg << "stats.max_windows = " << spec.maxWindows << ": the run simulated past "
-                << double(limitPs) * 1e-3 << " ns (" << spec.maxWindows << " windows of stats.window_ns = "
-                << double(spec.windowPs) * 1e-3 << ") with rays still running; set a larger stats.window_ns "
-                << "(or raise stats.max_windows)";
-            throw InputError(msg.str());
-        }
-        if (sc_core::sc_pending_activity()) sc_core::sc_start(); // rays done; let trailing activity settle as before
-    } else {
-        sc_core::sc_start();
+    uint64_t limitPs = 0;
+    if (!simulate(spec, machines, limitPs)) {
+        progress.finish();
+        if (vcd) vcd->discard();
+        failWindows(spec, limitPs);
     }
     if (wallSeconds) *wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     progress.finish();
     if (vcd) {
-        sc_core::sc_close_vcd_trace_file(vcd);
-        commitFileAtomic(vcdTmp + ".vcd", spec.vcdPath);
+        const std::string w = vcd->commit();
+        if (!w.empty() && warnings) warnings->push_back(w);
     }
     if (!spec.trace.chromePath.empty()) {
         std::vector<const RunObserver*> obs;
         for (const auto& o : observers) obs.push_back(o.get());
         RunObserver::writeChromeTrace(spec.trace.chromePath, obs, "{\"tool\":\"grugsim\"}");
     }
-
-    std::vector<TimedSchemeResult> out;
-    for (const auto& m : machines) {
-        TimedSchemeResult r;
-        r.functional = m->functionalStats();
-        r.report = m->report();
-        for (const RayResult& rr : m->results()) {
-            r.hits.push_back(rr.hit);
-            r.cyclesPerRay.push_back(uint32_t((rr.endPs - rr.startPs) / spec.timing.corePeriodPs));
-        }
-        r.jobs = m->jobs();
-        GRUG_CHECK(m->allRaysFinished(), m->name() << ": the simulation ended with rays unfinished");
-        GRUG_CHECK(r.functional.rays == r.jobs.size() && r.jobs.size() >= jobs.size(), "not every ray finished");
-        out.push_back(std::move(r));
-    }
-    return out;
+    return collect(machines, spec, jobs.size());
 }
 
 } // namespace grug

@@ -3,6 +3,7 @@
 // SystemC allows one elaboration per process: call this at most once.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "Platform.h"
@@ -17,9 +18,11 @@ struct TimedSchemeResult {
     nlohmann::json report;               // bandwidth, contention, overlap, ...
 };
 
+// `warnings` (optional) receives what the run had to say (a VCD stopped at its bound).
 std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vector<Scheme>& schemes,
                                         const std::vector<RayJob>& jobs, const SecondaryRays* secondary,
-                                        const TimedSpec& spec, double* wallSeconds = nullptr);
+                                        const TimedSpec& spec, double* wallSeconds = nullptr,
+                                        std::vector<std::string>* warnings = nullptr);
 // Primary rays only.
 std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vector<Scheme>& schemes,
                                         const std::vector<Ray>& rays, Query q, const TimedSpec& spec,
