@@ -9,6 +9,13 @@ target_include_directories(grug_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/s
 target_link_libraries(grug_testsupport PUBLIC GTest::gtest grug::workloads grug::core_kernel grug_platform)
 target_compile_definitions(grug_testsupport PRIVATE GRUG_SCENES_DIR="${GRUG_SCENES_DIR}")
 
+# One target per label that builds every test executable of it (`tests_unit`,
+# `tests_hard`, ...), so a build can make just what `ctest -L <label>` runs (.ci/run
+# does for its sanitizer pass).
+foreach(_label unit integration hard)
+  add_custom_target(tests_${_label})
+endforeach()
+
 # grug_gtest(<label> <file.cpp> LIBS <targets...>)
 function(grug_gtest label file)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
@@ -16,6 +23,7 @@ function(grug_gtest label file)
   set(name ${label}_${stem})
   add_executable(${name} ${file})
   target_link_libraries(${name} PRIVATE grug_testsupport GTest::gtest_main grug_warnings ${ARG_LIBS})
+  add_dependencies(tests_${label} ${name})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/modules/common)
   gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
@@ -27,6 +35,7 @@ function(grug_sc_test label file)
   set(name ${label}_${stem})
   add_executable(${name} ${file} ${PROJECT_SOURCE_DIR}/tests/support/ScMain.cpp)
   target_link_libraries(${name} PRIVATE grug_testsupport grug_platform_timed GTest::gtest grug_warnings)
+  add_dependencies(tests_${label} ${name})
   gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60 TIMEOUT 300
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
