@@ -51,7 +51,19 @@ target_include_directories(fuzz_gltf_loader PUBLIC ${GRUG_ROOT}/workloads)
 target_compile_definitions(fuzz_gltf_loader PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE)
 target_link_libraries(fuzz_gltf_loader PUBLIC fuzz_grug)
 
-foreach(t fuzz_gltf fuzz_rays_hits)
+# The config and sweep-spec path: Config, Params (with the DRAM table and dram.import's
+# DRAMsim3 reader), SweepSpec. toml++ is used header-only here (Debian's CMake package
+# would link its uninstrumented shared library), so the TOML parser is instrumented too.
+set(_dram ${GRUG_ROOT}/modules/dram/kernel/Dramsim3Ini.cpp ${GRUG_ROOT}/modules/dram/kernel/DramConfig.cpp
+    ${GRUG_ROOT}/modules/dram/kernel/AddressDecoder.cpp)
+add_library(fuzz_config_lib STATIC ${GRUG_ROOT}/platform/src/Config.cpp ${GRUG_ROOT}/platform/src/ConfigOutput.cpp
+            ${GRUG_ROOT}/platform/src/Params.cpp ${GRUG_ROOT}/platform/src/ParamsDram.cpp
+            ${GRUG_ROOT}/platform/src/SweepSpec.cpp ${GRUG_ROOT}/platform/src/TomlText.cpp ${_dram})
+target_include_directories(fuzz_config_lib PUBLIC ${GRUG_ROOT}/modules/dram/kernel)
+target_compile_definitions(fuzz_config_lib PUBLIC TOML_HEADER_ONLY=1)
+target_link_libraries(fuzz_config_lib PUBLIC fuzz_grug)
+
+foreach(t fuzz_gltf fuzz_rays_hits fuzz_config)
   add_executable(${t} ${t}.cpp)
   target_compile_options(${t} PRIVATE -fsanitize=fuzzer)
   target_link_options(${t} PRIVATE -fsanitize=fuzzer)
@@ -59,3 +71,5 @@ foreach(t fuzz_gltf fuzz_rays_hits)
 endforeach()
 target_link_libraries(fuzz_gltf PRIVATE fuzz_gltf_loader)
 target_link_libraries(fuzz_rays_hits PRIVATE fuzz_grug)
+target_link_libraries(fuzz_config PRIVATE fuzz_config_lib)
+target_compile_definitions(fuzz_config PRIVATE GRUG_ROOT="${GRUG_ROOT}")

@@ -3,6 +3,7 @@
 
   fuzz/seeds.py gltf OUT_DIR [--scenes-dir DIR]   small .gltf/.glb files covering the loader's features
   fuzz/seeds.py rays OUT_DIR                      a few decoded scenes for fuzz_rays_hits
+  fuzz/seeds.py config OUT_DIR                    configs and sweep specs for fuzz_config
 
 The glTF seeds are tiny on purpose: libFuzzer mutates small inputs far faster, and
 each one reaches a different part of the loader (indices of each width, strips and
@@ -152,15 +153,49 @@ def rays_seeds(out):
             f.write(bytes(b))
 
 
+CONFIG_SEEDS = {
+    "include.toml": 'include = ["small.toml", "base.toml"]\n[run]\nmode = "lt"\n',
+    "presets.toml": '[workload]\npreset = "paper-1080p"\n[dram]\npreset = "gddr6"\nt_rcd = 30\n',
+    "import.toml": '[dram]\nimport = "d.ini"\nbank_groups = 4\n',
+    "cross.toml": '[build.grug]\ngrid_cells = 1024\nfixed_bits = 10\n[trace]\nray_begin = 5\nray_end = 9\n',
+    "zip.toml": 'base = "small.toml"\ncombine = "zip"\n[[axis]]\nkey = "core.count"\nvalues = [1, 2]\n'
+                '[[axis]]\nkey = "lt.quantum_ns"\nrange = {from = 0.1, to = 0.2, step = 0.1}\n'
+                '[constraints]\nrequire = ["log2(core.count) < lt.quantum_ns", "core.count >= 1"]\n'
+                '[set]\n"run.mode" = "at"\n',
+}
+
+
+def config_seeds(out):
+    """configs/*.toml and the sweep specs (their base renamed to the fuzzer's base.toml),
+    plus a few small inputs for includes, presets, dram.import, cross-checks and zip sweeps."""
+    os.makedirs(out, exist_ok=True)
+    here = os.path.dirname(os.path.abspath(__file__))
+    configs = os.path.join(here, "..", "configs")
+    for folder, prefix in ((configs, "cfg-"), (os.path.join(configs, "sweeps"), "sweep-")):
+        for name in sorted(os.listdir(folder)):
+            if not name.endswith(".toml"):
+                continue
+            text = open(os.path.join(folder, name)).read()
+            text = text.replace('include = "base.toml"', 'include = "small.toml"')
+            text = "\n".join('base = "base.toml"' if l.startswith("base = ") else l for l in text.split("\n"))
+            with open(os.path.join(out, prefix + name), "w") as f:
+                f.write(text)
+    for name, text in CONFIG_SEEDS.items():
+        with open(os.path.join(out, name), "w") as f:
+            f.write(text)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("kind", choices=["gltf", "rays"])
+    ap.add_argument("kind", choices=["gltf", "rays", "config"])
     ap.add_argument("out")
     here = os.path.dirname(os.path.abspath(__file__))
     ap.add_argument("--scenes-dir", default=os.path.join(here, "..", "..", "shared", "scenes"))
     a = ap.parse_args()
     if a.kind == "gltf":
         gltf_seeds(a.out, a.scenes_dir)
+    elif a.kind == "config":
+        config_seeds(a.out)
     else:
         rays_seeds(a.out)
     return 0

@@ -2,6 +2,8 @@
 # Installs the Debian packages grugsim needs to build, test and plot.
 # Idempotent: packages that are already present are not reinstalled, and
 # when everything is present this does nothing and needs no network.
+#   scripts/setup.sh          the build, tests and plots (gcc)
+#   scripts/setup.sh --fuzz   also clang and its runtime (libFuzzer), for fuzz/ only
 set -euo pipefail
 
 pkgs=(
@@ -10,6 +12,11 @@ pkgs=(
   libgtest-dev libbenchmark-dev libtomlplusplus-dev nlohmann-json3-dev
   libcli11-dev libpng-dev zlib1g-dev libembree-dev python3-matplotlib
 )
+case "${1:-}" in
+  "") ;;
+  --fuzz) pkgs+=(clang libclang-rt-14-dev) ;; # the normal build stays on gcc
+  *) echo "usage: scripts/setup.sh [--fuzz]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${pkgs[@]}"; do
