@@ -3,6 +3,7 @@
 #include "Config.h"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,7 @@
 
 #include <toml++/toml.h>
 
+#include "TomlText.h"
 #include "geometry/Error.h"
 
 namespace fs = std::filesystem;
@@ -55,6 +57,35 @@ std::string quoteToml(const std::string& s)
     return out + "\"";
 }
 
+// TOML text of a node: arrays and inline tables rendered here, not by toml++'s
+// formatter, whose line-width estimate casts log10 of a float below 1 to size_t
+// (undefined behaviour, found by fuzz_config: any array holding 0.5).
+std::string tomlText(const toml::node& n)
+{
+    if (auto* i = n.as_integer()) return std::to_string(i->get());
+    if (auto* f = n.as_floating_point()) return formatDouble(f->get());
+    if (auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+    if (auto* s = n.as_string()) return quoteToml(s->get());
+    std::string out;
+    if (auto* a = n.as_array()) {
+        for (const toml::node& e : *a) out += (out.empty() ? "" : ", ") + tomlText(e);
+        return "[" + out + "]";
+    }
+    if (auto* t = n.as_table()) {
+        for (auto&& [k, v] : *t) {
+            const std::string key(k.str());
+            const bool bare = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
+                return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+            });
+            out += (out.empty() ? "" : ", ") + (bare ? key : quoteToml(key)) + " = " + tomlText(v);
+        }
+        return "{" + out + "}";
+    }
+    std::ostringstream os; // dates and times
+    n.visit([&](auto&& node) { os << node; });
+    return os.str();
+}
+
 Config::Value valueOf(const toml::node& n)
 {
     Config::Value v;
@@ -71,10 +102,8 @@ Config::Value valueOf(const toml::node& n)
         v.kind = Config::Value::Kind::String;
         v.s = s->get();
     } else {
-        std::ostringstream os;
-        n.visit([&](auto&& node) { os << node; });
         v.kind = Config::Value::Kind::Other;
-        v.s = os.str();
+        v.s = tomlText(n);
     }
     return v;
 }
@@ -112,6 +141,7 @@ Config::Value stringValue(const std::string& s)
 // TOML value (bare words, "a = b", garbage) is the string itself.
 Config::Value parseValueText(const std::string& text)
 {
+    if (!screenTomlText("v = " + text).ok) return stringValue(text); // toml++ could not parse it safely
     try {
         toml::table t = toml::parse("v = " + text);
         if (t.size() == 1) {
@@ -192,9 +222,10 @@ void Config::loadFile(const std::string& path, std::vector<std::pair<std::string
 {
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) throw InputError(path + ": cannot open config file");
+    const std::string text = readTomlFile(path, "config file");
     toml::table tbl;
     try {
-        tbl = toml::parse_file(path);
+        tbl = toml::parse(text, path);
     } catch (const toml::parse_error& e) {
         throw InputError(path + ":" + std::to_string(e.source().begin.line) + ":" +
                          std::to_string(e.source().begin.column) + ": TOML syntax error: " +

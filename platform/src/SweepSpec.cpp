@@ -16,6 +16,7 @@
 
 #include "Config.h"
 #include "Params.h"
+#include "TomlText.h"
 #include "geometry/Error.h"
 #include "geometry/Hash.h"
 
@@ -226,9 +227,10 @@ SweepSpec SweepSpec::fromFile(const std::string& path)
 {
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) throw InputError(path + ": cannot open sweep spec");
+    const std::string text = readTomlFile(path, "sweep spec");
     toml::table tbl;
     try {
-        tbl = toml::parse_file(path);
+        tbl = toml::parse(text, path);
     } catch (const toml::parse_error& e) {
         throw InputError(path + ":" + std::to_string(e.source().begin.line) + ":" +
                          std::to_string(e.source().begin.column) + ": TOML syntax error: " + std::string(e.description()));

@@ -228,6 +228,18 @@ TEST(Config, ErrorMessagesCarryFileLineKeyAndValue)
     EXPECT_EQ(fileError("[core]\ncount = [1, 2]\n").rfind("x.toml:2: core.count: expected an integer", 0), 0u);
 }
 
+// fuzz_config's first finding: an array or inline table holding a float below 1 went
+// through toml++'s formatter, whose width estimate casts a negative log10 to size_t
+// (undefined behaviour; UBSan stops the run). Such values are now rendered by Config.
+TEST(Config, ArrayAndTableValuesAreShownAsTomlInErrors)
+{
+    EXPECT_EQ(fileError("[workload]\neye = [0.5, -0.25, 1e-300]\n"),
+              "x.toml:2: workload.eye: expected a string (got [0.5, -0.25, 1e-300])");
+    EXPECT_EQ(fileError("[core]\ncount = [[0.1], {a = 0.2, \"b c\" = [true, \"x\"]}]\n"),
+              "x.toml:2: core.count: expected an integer (got [[0.1], {a = 0.2, \"b c\" = [true, \"x\"]}])");
+    EXPECT_EQ(fileError("[core]\ncount = 1979-05-27\n"), "x.toml:2: core.count: expected an integer (got 1979-05-27)");
+}
+
 TEST(Config, ZeroCoresMessage)
 {
     const std::string m = fileError("[core]\ncount = 0\n");
