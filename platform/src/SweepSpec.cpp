@@ -317,8 +317,15 @@ std::vector<SweepPoint> SweepSpec::expand() const
     if (combine == Combine::Zip) {
         for (size_t i = 0; i < axes[0].toml.size(); ++i) tuples.push_back(std::vector<size_t>(axes.size(), i));
     } else {
+        // A product past kMaxPoints is refused before it is formed (and before it overflows).
+        constexpr size_t kMaxPoints = 1000000;
         size_t total = 1;
-        for (const SweepAxis& a : axes) total *= a.toml.size();
+        for (const SweepAxis& a : axes) {
+            if (a.toml.size() > kMaxPoints / total)
+                throw InputError(file + ":" + std::to_string(a.line) + ": axis " + a.key + ": the product of the axes " +
+                                 "exceeds " + std::to_string(kMaxPoints) + " points; split the sweep");
+            total *= a.toml.size();
+        }
         for (size_t n = 0; n < total; ++n) {
             std::vector<size_t> idx(axes.size());
             size_t r = n;

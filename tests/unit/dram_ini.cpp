@@ -434,4 +434,13 @@ TEST(DramIni, UnreadableFileNamesThePath)
     } catch (const InputError& e) {
         EXPECT_EQ(std::string(e.what()), "/nonexistent/dev.ini: cannot open the DRAMsim3 device file");
     }
+    // A device or a folder is refused before reading: /dev/zero would never end.
+    for (const char* path : {"/dev/zero", "/tmp"}) {
+        try {
+            importDramsim3Ini(path);
+            FAIL() << path << ": no error";
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.what()), std::string(path) + ": not a regular file (a DRAMsim3 device file is expected)");
+        }
+    }
 }

@@ -262,3 +262,20 @@ TEST(SweepSpec, ShippedSweepsExpand)
         EXPECT_NO_THROW(EXPECT_GT(SweepSpec::fromFile((src / name).string()).expand().size(), 1u));
     }
 }
+
+// A product of axes past a million points is refused before it is formed: seven
+// ranges of 100000 values each multiply to 10^35, which overflowed size_t and
+// expanded into a wrong, smaller sweep.
+TEST(SweepSpec, ProductOfAxesIsBounded)
+{
+    SpecDir d;
+    std::string text = "base = \"base.toml\"\n";
+    const char* keys[] = {"core.cycles_node", "core.cycles_leaf", "core.cycles_triangle", "core.cycles_push",
+                          "core.cycles_pop", "core.cycles_ray_setup", "grug_unit.hash_cycles"};
+    for (const char* k : keys)
+        text += std::string("[[axis]]\nkey = \"") + k + "\"\nrange = {from = 1, to = 100000, step = 1}\n";
+    const std::string e = errorOf(d.spec(text), true);
+    EXPECT_NE(e.find("s.toml:6: axis core.cycles_leaf: the product of the axes exceeds 1000000 points"),
+              std::string::npos)
+        << e;
+}

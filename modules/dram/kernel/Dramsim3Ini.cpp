@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <set>
@@ -493,6 +494,10 @@ Dramsim3Import importDramsim3IniText(const std::string& text, const std::string&
 
 Dramsim3Import importDramsim3Ini(const std::string& path)
 {
+    // A device file is a regular file: /dev/zero or a FIFO would be read for ever.
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+        throw InputError(path + ": not a regular file (a DRAMsim3 device file is expected)");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open the DRAMsim3 device file");
     std::ostringstream text;
