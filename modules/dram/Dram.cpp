@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "DramEnergy.h"
 #include "Sequencer.h"
 
 namespace grug {
@@ -10,7 +11,7 @@ using namespace sc_core;
 
 Dram::Dram(const sc_module_name& name, const DramConfig& cfg, bool ltContention, const MemoryImage& img,
            uint64_t windowPs)
-    : sc_module(name), tSocket("tSocket"), m_cfg(cfg), m_img(img), m_model(cfg), m_reservation(cfg, ltContention),
+    : sc_module(name), tSocket("tSocket"), m_cfg(cfg), m_img(img), m_front(cfg), m_reservation(cfg, ltContention),
       m_occ(windowPs), m_windowPs(windowPs)
 {
     tSocket.register_nb_transport_fw(this, &Dram::nbFw);
@@ -40,7 +41,10 @@ tlm::tlm_sync_enum Dram::nbFw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, s
 {
     if (ph != tlm::BEGIN_REQ) return tlm::TLM_COMPLETED;
     info(p).arrivePs = nowPs() + uint64_t(d.value());
-    m_backlog.push_back(&p);
+    const uint64_t id = m_nextId++;
+    m_inFlight[id] = &p;
+    m_front.push(DramRequest{id, p.get_address(), p.get_data_length(), info(p).arrivePs, info(p).requester});
+    if (m_trace) m_trace->record(p.get_address(), p.get_data_length(), info(p).arrivePs);
     m_occ.change(nowPs(), +1);
     traceSet(queueDepth, int(m_occ.level()));
     Sequencer::get().at(m_decision, info(p).arrivePs);
@@ -51,10 +55,10 @@ tlm::tlm_sync_enum Dram::nbFw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, s
 void Dram::controllerMethod()
 {
     const uint64_t now = nowPs();
-    admit(now);
+    m_front.admit(now);
     std::vector<DramCompletion>& done = m_done;
     done.clear();
-    m_model.advanceTo(now, done);
+    m_front.advance(now, done);
     for (const DramCompletion& c : done) {
         tlm::tlm_generic_payload* p = m_inFlight.at(c.id);
         m_inFlight.erase(c.id);
@@ -67,27 +71,10 @@ void Dram::controllerMethod()
         tSocket->nb_transport_bw(*p, ph, zero);
     }
     // Queue space freed by the bursts read now takes the next waiting requests now.
-    admit(now);
+    m_front.admit(now);
     done.clear();
-    uint64_t next = m_model.nextEventPs();
-    // A waiting request that has arrived waits for queue space, which frees only at a
-    // model event; one that has not arrived wakes the controller when it does.
-    if (!m_backlog.empty() && info(*m_backlog.front()).arrivePs > now)
-        next = std::min(next, info(*m_backlog.front()).arrivePs);
-    if (next != UINT64_MAX) Sequencer::get().at(m_decision, next);
-}
-
-void Dram::admit(uint64_t now)
-{
-    while (!m_backlog.empty() && info(*m_backlog.front()).arrivePs <= now &&
-           m_model.canAccept(m_backlog.front()->get_address(), m_backlog.front()->get_data_length())) {
-        tlm::tlm_generic_payload* p = m_backlog.front();
-        m_backlog.pop_front();
-        const uint64_t id = m_nextId++;
-        m_inFlight[id] = p;
-        const TxnInfo& t = info(*p);
-        m_model.enqueue(DramRequest{id, p->get_address(), p->get_data_length(), now, t.requester});
-    }
+    const uint64_t next = m_front.nextEventPs(now);
+    if (next != kNeverPs) Sequencer::get().at(m_decision, next);
 }
 
 void Dram::bTransport(tlm::tlm_generic_payload& p, sc_time& d)
@@ -96,9 +83,60 @@ void Dram::bTransport(tlm::tlm_generic_payload& p, sc_time& d)
     info(p).arrivePs = arrive;
     m_reservation.prune(nowPs()); // no core's local time is behind the kernel's
     const uint64_t finish = m_reservation.reserve(p.get_address(), p.get_data_length(), arrive);
+    if (m_trace) m_trace->record(p.get_address(), p.get_data_length(), arrive);
     serve(p);
     account(p, finish);
     d = ps(finish - nowPs());
+}
+
+// The IDD method per channel (DramEnergy.h): command counts from the controller (AT)
+// or the reservations (LT), residency from their bank-open intervals.
+nlohmann::json Dram::energyJson(uint64_t endPs, bool at) const
+{
+    const auto out = [endPs](const DramEnergyPj& e) {
+        const double seconds = double(endPs) * 1e-12;
+        return nlohmann::json{{"activate_pj", e.activate},
+                              {"read_pj", e.read},
+                              {"refresh_pj", e.refresh},
+                              {"active_standby_pj", e.activeStandby},
+                              {"precharged_standby_pj", e.prechargedStandby},
+                              {"total_pj", e.total()},
+                              {"average_power_mw", seconds > 0 ? e.total() * 1e-12 / seconds * 1e3 : 0.0}};
+    };
+    if (m_cfg.model == DramModelKind::Fixed) {
+        uint64_t bytes = 0;
+        for (uint64_t b : m_regionBytes) bytes += b;
+        DramEnergyPj e;
+        e.read = double(bytes) * m_cfg.power.pjPerByte;
+        nlohmann::json j = out(e);
+        j["method"] = "fixed model: bytes x dram.power.pj_per_byte";
+        return j;
+    }
+    const bool residency = at || m_reservation.contention();
+    DramEnergyPj total;
+    nlohmann::json channels = nlohmann::json::array();
+    for (uint32_t c = 0; c < m_front.model().channelCount(); ++c) {
+        const DramStats s = at ? m_front.model().channel(c).stats() : m_reservation.stats(c);
+        DramActivity a;
+        a.activates = s.rowMisses + s.rowEmpties; // every miss or empty opened its row with one ACT
+        a.readBursts = s.bursts;
+        a.refreshes = s.refreshes;
+        if (residency) {
+            a.activePs = at ? m_front.model().channel(c).activeResidencyPs(endPs) : m_reservation.activeResidencyPs(c, endPs);
+            a.prechargedPs = endPs - std::min(endPs, a.activePs);
+        }
+        const DramEnergyPj e = dramEnergy(m_cfg.power, m_cfg, a);
+        total += e;
+        nlohmann::json cj = out(e);
+        cj["activates"] = a.activates;
+        cj["active_ns"] = double(a.activePs) * 1e-3;
+        channels.push_back(cj);
+    }
+    nlohmann::json j = out(total);
+    j["method"] = residency ? "IDD: activates, read bursts, refreshes, active and precharged standby (docs/ENERGY.md)"
+                            : "IDD without standby: lt.contention = false keeps no bank state over time";
+    j["channels"] = channels;
+    return j;
 }
 
 nlohmann::json Dram::stats(uint64_t endPs) const
@@ -112,7 +150,7 @@ nlohmann::json Dram::stats(uint64_t endPs) const
             regions[regionName(Region(i))] = {{"bytes", m_regionBytes[size_t(i)]},
                                               {"gbps", seconds > 0 ? double(m_regionBytes[size_t(i)]) / seconds * 1e-9 : 0.0}};
     }
-    const double peak = m_model.peakBytesPerSecond();
+    const double peak = m_front.model().peakBytesPerSecond();
     const double gbps = seconds > 0 ? double(bytes) / seconds * 1e-9 : 0.0;
     std::vector<double> series;
     for (uint64_t b : m_windowBytes) series.push_back(double(b) / (double(m_windowPs) * 1e-12) * 1e-9);
@@ -127,17 +165,18 @@ nlohmann::json Dram::stats(uint64_t endPs) const
                         {"bandwidth_series_gbps", series},
                         {"queue_series", m_occ.windows()}};
     // Controller figures: the queued model in AT, the reservation model in LT.
-    const bool at = m_model.stats().reads > 0;
+    const bool at = m_front.model().stats().reads > 0;
     nlohmann::json channels = nlohmann::json::array();
     const double chPeak = m_cfg.channelPeakBytesPerSecond();
-    for (uint32_t c = 0; c < m_model.channelCount(); ++c) {
-        const DramStats st = at ? m_model.channel(c).stats() : m_reservation.stats(c);
+    for (uint32_t c = 0; c < m_front.model().channelCount(); ++c) {
+        const DramStats st = at ? m_front.model().channel(c).stats() : m_reservation.stats(c);
         const double g = seconds > 0 ? double(st.bytes) / seconds * 1e-9 : 0.0;
         channels.push_back({{"bytes", st.bytes},
                             {"bandwidth_gbps", g},
                             {"percent_of_peak", chPeak > 0 ? 100.0 * g * 1e9 / chPeak : 0.0}});
     }
-    const DramStats st = at ? m_model.stats() : m_reservation.stats();
+    const DramStats st = at ? m_front.model().stats() : m_reservation.stats();
+    j["energy"] = energyJson(endPs, at);
     const uint64_t bursts = st.rowHits + st.rowMisses + st.rowEmpties;
     j["channels"] = channels;
     j["controller"] = {{"model", at ? "queued" : "reservation"},

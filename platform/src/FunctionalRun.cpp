@@ -92,7 +92,7 @@ uint32_t CountHistogram::max() const
 
 void traceJobs(Kernel& kernel, const MemoryImage& img, std::vector<RayJob>& jobs, const SecondaryRays* secondary,
                SchemeStats& st, std::vector<Hit>& hits, std::vector<uint32_t>* traversalReads,
-               std::vector<uint32_t>* reads)
+               std::vector<uint32_t>* reads, Progress* progress)
 {
     for (size_t i = 0; i < jobs.size(); ++i) {
         const RayJob job = jobs[i]; // copy: spawning below may reallocate jobs
@@ -126,11 +126,12 @@ void traceJobs(Kernel& kernel, const MemoryImage& img, std::vector<RayJob>& jobs
         ts.triTests += kernel.ops().triTests - triBefore;
         hits.push_back(h);
         if (secondary) secondary->spawn(job, h, jobs);
+        if (progress) progress->tick();
     }
 }
 
 SchemeStats runFunctionalJobs(const MemoryImage& img, Scheme scheme, std::vector<RayJob>& jobs,
-                              const SecondaryRays* secondary, std::vector<Hit>* hits)
+                              const SecondaryRays* secondary, std::vector<Hit>* hits, Progress* progress)
 {
     SchemeStats st;
     st.scheme = scheme;
@@ -139,7 +140,7 @@ SchemeStats runFunctionalJobs(const MemoryImage& img, Scheme scheme, std::vector
     std::vector<Hit>& out = hits ? *hits : local;
     out.clear();
     const auto t0 = std::chrono::steady_clock::now();
-    traceJobs(*kernel, img, jobs, secondary, st, out, &st.traversalReadsPerRay, &st.readsPerRay);
+    traceJobs(*kernel, img, jobs, secondary, st, out, &st.traversalReadsPerRay, &st.readsPerRay, progress);
     st.rays = jobs.size();
     st.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     st.ops = kernel->ops();

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "Kernel.h"
+#include "Progress.h"
 #include "image/MemoryImage.h"
 #include "rays/RayJobs.h"
 
@@ -77,14 +78,15 @@ SchemeStats runFunctional(const MemoryImage& img, Scheme scheme, const std::vect
                           std::vector<Hit>* hits);
 // Runs ray jobs to completion, in queue order; with `secondary`, each finished job's
 // children are appended to `jobs` and run too. Per-job vectors follow `jobs`.
+// `progress` (optional) is ticked once per job.
 SchemeStats runFunctionalJobs(const MemoryImage& img, Scheme scheme, std::vector<RayJob>& jobs,
-                              const SecondaryRays* secondary, std::vector<Hit>* hits);
+                              const SecondaryRays* secondary, std::vector<Hit>* hits, Progress* progress = nullptr);
 // The loop of runFunctionalJobs on a kernel of the caller's: traces jobs and their
 // children, adds reads, hits, valid rays, per-type figures and the histograms to `st`
 // (not st.rays, st.ops or the time), and appends each job's hit and read counts to
-// `hits` and to the optional per-job vectors.
+// `hits` and to the optional per-job vectors; `progress` (optional) ticks once per job.
 void traceJobs(Kernel& kernel, const MemoryImage& img, std::vector<RayJob>& jobs, const SecondaryRays* secondary,
                SchemeStats& st, std::vector<Hit>& hits, std::vector<uint32_t>* traversalReads,
-               std::vector<uint32_t>* reads);
+               std::vector<uint32_t>* reads, Progress* progress = nullptr);
 
 } // namespace grug

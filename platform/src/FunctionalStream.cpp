@@ -104,6 +104,17 @@ StreamOutcome runFunctionalStream(const MemoryImage& img, PrimaryRays& rays, con
     c.hits.resize(schemes);
     c.traversalReads.resize(schemes);
     std::vector<Ray> chunk;
+    uint64_t spawned = 0; // secondary jobs so far, every scheme
+    if (opt.progress) opt.progress->setTotal([&] { return opt.expectedPrimaries * schemes + spawned; });
+    struct Finish { // also when an error ends the stream: the total reads `spawned`, which ends here
+        Progress* p;
+        ~Finish()
+        {
+            if (!p) return;
+            p->finish();
+            p->setTotal({});
+        }
+    } finish{opt.progress};
     while (rays.next(chunk, opt.chunkRays)) {
         if (out.primaries + chunk.size() > UINT32_MAX)
             throw InputError("more than " + std::to_string(UINT32_MAX) + " primary rays: rays are named by a 32-bit index");
@@ -115,9 +126,11 @@ StreamOutcome runFunctionalStream(const MemoryImage& img, PrimaryRays& rays, con
             c.hits[s].clear();
             c.traversalReads[s].clear();
             const auto t0 = std::chrono::steady_clock::now();
-            traceJobs(*kernels[s], img, c.jobs[s], opt.secondary, st, c.hits[s], &c.traversalReads[s], nullptr);
+            traceJobs(*kernels[s], img, c.jobs[s], opt.secondary, st, c.hits[s], &c.traversalReads[s], nullptr,
+                      opt.progress);
             st.wallSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             st.rays += c.jobs[s].size();
+            spawned += c.jobs[s].size() - chunk.size();
         }
         compare.add(c.jobs, c.hits);
         if (onChunk) onChunk(c);

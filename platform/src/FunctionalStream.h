@@ -84,6 +84,10 @@ struct StreamOptions {
     Query query = Query::Closest;
     const SecondaryRays* secondary = nullptr;
     size_t chunkRays = kStreamChunkRays;
+    // Optional: ticks once per job traced; its total is expectedPrimaries per scheme plus
+    // the secondary rays spawned so far. It is finished when the stream ends.
+    Progress* progress = nullptr;
+    uint64_t expectedPrimaries = 0;
 };
 
 struct StreamOutcome {

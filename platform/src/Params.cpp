@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "Config.h"
 
@@ -35,6 +36,24 @@ int log2Exact(uint64_t pow2)
 }
 
 } // namespace
+
+bool parseXyz(const std::string& text, float out[3])
+{
+    const char* p = text.c_str();
+    for (int i = 0; i < 3; ++i) {
+        char* end = nullptr;
+        const float f = std::strtof(p, &end);
+        if (end == p || !std::isfinite(f)) return false;
+        out[i] = f;
+        p = end;
+        while (*p == ' ' || *p == '\t') ++p;
+        if (i < 2) {
+            if (*p != ',') return false;
+            ++p;
+        }
+    }
+    return *p == '\0'; // a fourth number (or anything else) after the third is an error
+}
 
 const char* modeName(RunParams::Mode m)
 {
@@ -71,6 +90,10 @@ RunParams RunParams::fromConfig(Config& c)
     p.maxMemoryMb = c.getInt("run.max_memory_mb", 0, 0, int64_t(1) << 40,
                              "Refuse a run whose estimated memory (frame, rays a timed run holds, GrUG table) "
                              "exceeds this many MB (10^6 bytes); 0 = auto, 3/4 of physical memory.");
+    p.progressIntervalS = c.getDouble("run.progress_interval_s", 10, 0, 86400,
+                                      "Seconds between progress lines (rays done/total, rate, ETA) when stderr is not a "
+                                      "terminal (pipes, batch logs); 0 = none. A terminal gets a bar redrawn in place; "
+                                      "--quiet silences both.");
     return p;
 }
 
@@ -91,10 +114,7 @@ WorkloadParams WorkloadParams::fromConfig(Config& c)
     if (p.eye.empty() != p.lookAt.empty())
         c.fail(p.eye.empty() ? "workload.eye" : "workload.look_at", "workload.eye and workload.look_at go together");
     auto parse3 = [&c](const std::string& key, const std::string& v, float out[3]) {
-        if (v.empty()) return;
-        if (std::sscanf(v.c_str(), "%f,%f,%f", &out[0], &out[1], &out[2]) != 3 || !std::isfinite(out[0]) ||
-            !std::isfinite(out[1]) || !std::isfinite(out[2]))
-            c.fail(key, "must be three finite numbers \"x,y,z\" (got \"" + v + "\")");
+        if (!v.empty() && !parseXyz(v, out)) c.fail(key, "must be exactly 3 finite numbers \"x,y,z\"");
     };
     parse3("workload.eye", p.eye, p.eyeXyz);
     parse3("workload.look_at", p.lookAt, p.lookAtXyz);
@@ -296,12 +316,15 @@ EffectsParams EffectsParams::fromConfig(Config& c)
     const std::vector<std::string> modes = {"auto", "off", "on"};
     EffectsParams p;
     p.shadows = choice<Mode>(c, "effects.shadows", "auto", modes, "Shadow rays to the lights; auto = when the scene has lights.");
-    p.reflections = choice<Mode>(c, "effects.reflections", "auto", modes, "Reflection rays; auto = when the scene has metallic materials.");
+    p.reflections = choice<Mode>(c, "effects.reflections", "auto", modes, "Reflection rays; auto = when the scene has mirror (smooth metallic) materials.");
     p.refractions = choice<Mode>(c, "effects.refractions", "auto", modes, "Refraction rays; auto = when the scene has transmissive materials.");
     p.ao = choice<Mode>(c, "effects.ao", "off", modes, "Ambient-occlusion rays; a scene never calls for them, so auto = off; on runs them.");
     p.aoRays = int(c.getInt("effects.ao_rays", 4, 1, 1024, "Ambient-occlusion rays per primary hit."));
     p.metallicThreshold = c.getDouble("effects.metallic_threshold", 0.5, 0, 1,
-                                      "A material at least this metallic spawns reflection rays.");
+                                      "A material at least this metallic, and smooth (mirror_max_roughness), spawns reflection rays.");
+    p.mirrorMaxRoughness = c.getDouble("effects.mirror_max_roughness", 0.1, 0, 1,
+                                       "A metal is a mirror (one reflection ray per hit) only up to this roughness; a rougher "
+                                       "metal spawns none (glossy reflection is not modelled, docs/EFFECTS.md).");
     p.maxDepth = int(c.getInt("effects.max_depth", 2, 0, 14, "Maximum bounces of reflection/refraction rays."));
     p.areaLightSamples = int(c.getInt("effects.area_light_samples", 1, 1, 1024, "Shadow rays per area light per hit."));
     return p;

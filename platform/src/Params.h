@@ -9,6 +9,7 @@
 #include <map>
 #include <string>
 
+#include "DramConfig.h"
 #include "build/GrugBuilder.h"
 #include "build/KdBuilder.h"
 
@@ -25,6 +26,7 @@ struct RunParams {
     Query query = Query::Closest;
     uint64_t seed = 1;
     int64_t maxMemoryMb = 0; // bound on the memory a run may need (MemoryBudget.h); 0 = auto
+    double progressIntervalS = 10.0; // progress lines on a non-terminal stderr; 0 = none
 
     static RunParams fromConfig(Config& c);
 };
@@ -44,6 +46,8 @@ struct WorkloadParams {
 
     static WorkloadParams fromConfig(Config& c);
 };
+// "x,y,z": exactly three finite numbers separated by commas (spaces allowed around them).
+bool parseXyz(const std::string& text, float out[3]);
 
 struct KdBuildCfg {
     double traversalCost = 15.0, intersectCost = 20.0, emptyBonus = 0.2;
@@ -141,8 +145,10 @@ struct DramParams {
     int tRefi = 7800, tRfc = 160;
     int queueDepth = 32;
     double fixedLatencyNs = 100, fixedGbps = 64; // model = fixed
+    DramPower power; // dram.power.*: the energy model's currents and voltage
 
-    double clockPeriodNs() const { return 1000.0 / clockMhz; }
+    // The DRAM model's configuration (validated).
+    DramConfig toConfig() const;
     // Peak data bandwidth of all channels, GB/s (1e9 bytes per second).
     double peakGbps() const { return double(channels) * burstBytes / tBurst * clockMhz * 1e-3; }
     static DramParams fromConfig(Config& c);
@@ -178,6 +184,7 @@ struct EffectsParams {
     Mode shadows = Mode::Auto, reflections = Mode::Auto, refractions = Mode::Auto, ao = Mode::Off;
     int aoRays = 4;
     double metallicThreshold = 0.5;
+    double mirrorMaxRoughness = 0.1;
     int maxDepth = 2;
     int areaLightSamples = 1;
 

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "Intersect.h"
+
 namespace grug {
 
 Distribution distribution(const std::vector<uint32_t>& v)
@@ -148,7 +150,8 @@ std::string rateText(double raysPerSecond)
         ++u;
     }
     char buf[48];
-    std::snprintf(buf, sizeof buf, v >= 100.0 || u == 0 ? "%.0f %s" : "%.3g %s", v, units[u]);
+    // Three significant digits below 100 in every unit: a run at 0.154 rays/s is not "0 rays/s".
+    std::snprintf(buf, sizeof buf, v >= 100.0 ? "%.0f %s" : "%.3g %s", v, units[u]);
     return buf;
 }
 
@@ -182,7 +185,7 @@ std::string timedSummary(const nlohmann::json& j)
     return os.str();
 }
 
-std::string summaryTable(const nlohmann::json& j, const std::vector<SchemeStats>& schemes)
+std::string summaryTable(const nlohmann::json& j, const std::vector<SchemeStats>& schemes, bool sharedWall)
 {
     std::ostringstream os;
     char buf[256];
@@ -206,11 +209,20 @@ std::string summaryTable(const nlohmann::json& j, const std::vector<SchemeStats>
                       st.wallSeconds > 0 ? rateText(double(st.rays) / st.wallSeconds).c_str() : "-");
         os << buf;
     }
-    if (schemes.size() > 1 && j["workload"]["mode"].get<std::string>() != "functional")
-        os << "  (timed schemes run side by side in one SystemC kernel: the wall rate is each scheme's rays over "
-              "the shared wall time)\n";
+    if (sharedWall)
+        os << "  (a trace keeps the timed schemes side by side in one SystemC kernel: the wall rate is each "
+              "scheme's rays over the shared wall time)\n";
     if (schemes.size() > 1)
         os << "  hits agree across schemes: " << (j["hits_agree"].get<bool>() ? "yes" : "NO") << "\n";
+    if (j["workload"].contains("invalid_rays")) { // in rayFault's order, as the warning says them
+        std::string bad;
+        const auto& counts = j["workload"]["invalid_rays"];
+        for (int f = 1; f < kRayFaultCount; ++f) {
+            const uint64_t n = counts.value(rayFaultName(RayFault(f)), uint64_t(0));
+            if (n) bad += (bad.empty() ? "" : ", ") + std::to_string(n) + " " + rayFaultName(RayFault(f));
+        }
+        if (!bad.empty()) os << "  invalid input rays (traced as misses): " << bad << "\n";
+    }
     os << figure5Table(j["scene"]["name"].get<std::string>(), j["scene"]["triangles"].get<uint64_t>(),
                        j["memory_mb"]);
     return os.str();

@@ -91,7 +91,8 @@ grug_golden_script(golden_stats_windows stats_windows.sh stats_windows "golden" 
 # no stale results in a reused --out.
 grug_golden_script(golden_output_paths output_paths.sh output_paths "golden" 120)
 
-# Ray rates with fitting units; timing.json says when schemes shared one kernel.
+# Ray rates with fitting units; timing.json gives each scheme of a timed --scheme both run its
+# own wall time, and says when a trace made the schemes share one kernel.
 grug_golden_script(golden_report_units report_units.sh report_units "golden" 120)
 
 # Memory bounds: a functional run streams its rays (bytes per input ray, with and
@@ -106,3 +107,22 @@ set_tests_properties(golden_memory_10m PROPERTIES
 
 # trace.vcd_max_mb stops the VCD at its bound with a warning; the results are complete.
 grug_golden_script(golden_trace_bounds trace_bounds.sh trace_bounds "golden" 300)
+
+
+# trace.dram written by AT and LT runs, replayed by `grugsim dram replay` within 1 %
+# of the run's DRAM latencies; bad traces exit 2; an import warns once.
+grug_golden_script(golden_dram_trace dram_trace.sh dram_trace "golden;integration" 300)
+
+# Error messages name what the user wrote: the flag, a duplicate flag, a bad eye/look_at,
+# a leaf where a table is, a cache folder that is a file, a failed ladder rung.
+grug_golden_script(golden_cli_messages cli_messages.sh cli_messages "golden" 300)
+
+# A run is not silent in a batch log: progress lines, invalid input rays by reason, a
+# scene without triangles or outside the supported coordinate range (and none at its ends).
+grug_golden_script(golden_run_warnings run_warnings.sh run_warnings "golden" 300)
+
+# What a sweep tells a batch log: its ETA, why a point failed; no-point constraints exit 2;
+# float ranges in the decimals meant.
+add_test(NAME golden_sweep_messages COMMAND bash ${_golden_src}/sweep_messages.sh $<TARGET_FILE:grugsim>
+  ${PROJECT_SOURCE_DIR} ${_golden_bin}/work/sweep_messages)
+set_tests_properties(golden_sweep_messages PROPERTIES LABELS "golden" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})

@@ -41,6 +41,18 @@ void DramReservation::prune(uint64_t t)
         q.erase(std::remove_if(q.begin(), q.end(), [t](const Queued& e) { return e.exit <= t; }), q.end());
 }
 
+std::vector<DramBankCounts> DramReservation::bankCounts(uint32_t channel) const
+{
+    if (!m_contention || m_cfg.model != DramModelKind::Banked) return {};
+    return m_calendar.bankCounts(channel);
+}
+
+uint64_t DramReservation::activeResidencyPs(uint32_t channel, uint64_t endPs) const
+{
+    if (!m_contention || m_cfg.model != DramModelKind::Banked) return 0;
+    return m_calendar.activeResidencyPs(channel, endPs);
+}
+
 DramStats DramReservation::stats() const
 {
     DramStats s;

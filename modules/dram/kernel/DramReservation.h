@@ -33,6 +33,10 @@ public:
     // Per channel; queueing and occupancy figures stay zero (there is no queue).
     const DramStats& stats(uint32_t channel) const { return m_stats.at(channel); }
     DramStats stats() const;
+    // Per bank of a channel (contention on; empty otherwise).
+    std::vector<DramBankCounts> bankCounts(uint32_t channel) const;
+    // Time in [0, endPs) with a row open or refreshing (contention on; 0 otherwise).
+    uint64_t activeResidencyPs(uint32_t channel, uint64_t endPs) const;
     bool contention() const { return m_contention; }
 
 private:

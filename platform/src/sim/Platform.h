@@ -36,7 +36,10 @@ struct TimedSpec {
     std::string vcdPath;        // "" = no VCD
     uint64_t vcdMaxBytes = UINT64_MAX; // the VCD stops there (VcdBound)
     double vcdMaxMb = 0;        // the same, as configured (for the warning)
+    std::string dramTracePath;  // trace.dram; "" = off (see dramTracePathFor)
+    uint64_t dramTraceMaxBytes = 0;
     bool quiet = false;
+    double progressIntervalS = 10.0; // progress lines on a non-terminal stderr; 0 = none
 };
 
 class SchemeMachine : public sc_core::sc_module {
@@ -55,6 +58,7 @@ public:
     uint64_t endPs() const;
     void observe(EngineSink* sink);
     void traceVcd(sc_core::sc_trace_file* tf) const;
+    Dram& dram() { return *m_dram; }
 
 private:
     Scheme m_scheme;

@@ -11,10 +11,12 @@
 #include <nlohmann/json.hpp>
 
 #include "AtomicFile.h"
+#include "CacheCommand.h"
 #include "Config.h"
 #include "FunctionalRun.h"
 #include "FunctionalStream.h"
 #include "ImageOutput.h"
+#include "InputChecks.h"
 #include "MemoryBudget.h"
 #include "Params.h"
 #include "Report.h"
@@ -45,49 +47,18 @@ ImageBuildParams buildParamsFrom(const Params& p, bool kd, bool grug)
     return bp;
 }
 
-DramConfig dramConfigFrom(const DramParams& d)
-{
-    DramConfig c;
-    c.model = d.model == DramParams::Model::Fixed ? DramModelKind::Fixed : DramModelKind::Banked;
-    c.channels = d.channels;
-    c.banks = d.banks;
-    c.rowBytes = d.rowBytes;
-    c.burstBytes = d.burstBytes;
-    c.clockMHz = d.clockMhz;
-    c.tRcd = uint32_t(d.tRcd);
-    c.tCl = uint32_t(d.tCl);
-    c.tRp = uint32_t(d.tRp);
-    c.tRas = uint32_t(d.tRas);
-    c.tBurst = uint32_t(d.tBurst);
-    c.bankGroups = d.bankGroups;
-    c.tCcdS = uint32_t(d.tCcdS);
-    c.tCcdL = uint32_t(d.tCcdL);
-    c.tRrdS = uint32_t(d.tRrdS);
-    c.tRrdL = uint32_t(d.tRrdL);
-    c.tFaw = uint32_t(d.tFaw);
-    c.tRtp = uint32_t(d.tRtp);
-    c.addressMapping = d.addressMapping;
-    c.rows = d.rows;
-    c.scheduler = d.scheduler == DramParams::Scheduler::Fcfs ? DramScheduler::Fcfs : DramScheduler::FrFcfs;
-    c.pagePolicy = d.pagePolicy == DramParams::PagePolicy::Closed ? DramPagePolicy::Closed : DramPagePolicy::Open;
-    c.refresh = d.refresh;
-    c.tRefi = uint32_t(d.tRefi);
-    c.tRfc = uint32_t(d.tRfc);
-    c.queueDepth = uint32_t(d.queueDepth);
-    c.fixedLatencyPs = uint64_t(d.fixedLatencyNs * 1000.0 + 0.5);
-    c.fixedBytesPerSecond = uint64_t(d.fixedGbps * 1e9);
-    c.validate();
-    return c;
-}
-
 // Keys for parts of the model that do not exist yet are refused, never ignored.
 void rejectUnmodelled(const Params& p, Config& cfg, bool timed)
 {
     if (p.l1.enabled) cfg.fail("cache.l1.enabled", "caches are not modelled yet; leave it false");
     if (p.l2.enabled) cfg.fail("cache.l2.enabled", "caches are not modelled yet; leave it false");
     if (p.table.cacheKib > 0) cfg.fail("table_memory.cache_kib", "the table cache is not modelled yet; use 0");
-    if (!timed && (!p.trace.vcd.empty() || !p.trace.chrome.empty()))
-        cfg.fail(p.trace.vcd.empty() ? "trace.chrome" : "trace.vcd", "traces need a timed mode (run.mode = lt or at)");
+    for (const auto& [key, path] : {std::pair<const char*, const std::string&>{"trace.vcd", p.trace.vcd},
+                                    {"trace.chrome", p.trace.chrome},
+                                    {"trace.dram", p.trace.dram}})
+        if (!timed && !path.empty()) cfg.fail(key, "traces need a timed mode (run.mode = lt or at)");
+    if (!p.trace.dram.empty() && p.dram.model == DramParams::Model::Fixed)
+        cfg.fail("trace.dram", "needs dram.model = \"banked\" (a fixed-latency DRAM has no bursts to trace)");
 }
 
 TimedSpec timedSpecFrom(const Params& p)
@@ -127,7 +98,7 @@ TimedSpec timedSpecFrom(const Params& p)
     t.table.ports = uint32_t(p.table.ports);
     t.table.latencyCycles = uint32_t(p.table.latencyCycles);
     t.table.windowPs = t.windowPs;
-    t.dram = dramConfigFrom(p.dram);
+    t.dram = p.dram.toConfig();
     t.trace.chromePath = p.trace.chrome;
     t.trace.rayBegin = p.trace.rayBegin;
     t.trace.rayEnd = p.trace.effectiveRayEnd();
@@ -136,6 +107,8 @@ TimedSpec timedSpecFrom(const Params& p)
     t.vcdPath = p.trace.vcd;
     t.vcdMaxBytes = uint64_t(p.trace.vcdMaxMb * 1e6);
     t.vcdMaxMb = p.trace.vcdMaxMb;
+    t.dramTracePath = p.trace.dram;
+    t.dramTraceMaxBytes = uint64_t(p.trace.maxMb * 1e6);
     return t;
 }
 
@@ -177,6 +150,14 @@ bool samePath(const std::string& a, const std::string& b)
     return fs::exists(ca, ec) && fs::exists(cb, ec) && fs::equivalent(ca, cb, ec); // hard links
 }
 
+std::vector<Scheme> runSchemes(const Params& p)
+{
+    std::vector<Scheme> schemes;
+    if (p.run.scheme != RunParams::Scheme::Grug) schemes.push_back(Scheme::Kd);
+    if (p.run.scheme != RunParams::Scheme::Kd) schemes.push_back(Scheme::Grug);
+    return schemes;
+}
+
 // Before any work: every output can be written, and none of them is an input (or
 // another output). A run that could only fail at the end fails here instead.
 void checkOutputs(const RunOptions& opt, const Params& p, const Config& cfg)
@@ -195,6 +176,12 @@ void checkOutputs(const RunOptions& opt, const Params& p, const Config& cfg)
     if (!opt.hitsFile.empty()) outputs.emplace_back("--hits", opt.hitsFile);
     if (!p.trace.vcd.empty()) outputs.emplace_back("trace.vcd", p.trace.vcd);
     if (!p.trace.chrome.empty()) outputs.emplace_back("trace.chrome", p.trace.chrome);
+    if (!p.trace.dram.empty())
+        for (Scheme s : runSchemes(p)) {
+            const std::string f = dramTracePathFor(p.trace.dram, s, runSchemes(p).size());
+            outputs.emplace_back("trace.dram", f);
+            outputs.emplace_back("trace.dram sidecar", f + ".json");
+        }
     for (size_t i = 0; i < outputs.size(); ++i) {
         const auto& [what, path] = outputs[i];
         for (const auto& [inWhat, inPath] : inputs)
@@ -225,6 +212,29 @@ void removeStaleOutputs(const std::string& outDir, const std::vector<std::string
             throw InputError("--out " + outDir + ": cannot remove stale " + f.string() + " of an earlier run: " +
                              ec.message());
     }
+}
+
+// The timed results, each scheme's wallSeconds its own: with several schemes each is
+// simulated alone (runTimedApart). A trace (VCD or Chrome) holds every scheme in one
+// file, so it keeps them side by side in one kernel; then `shared` is set and every
+// scheme's wallSeconds is that kernel's. `total` is the wall time of all simulation.
+std::vector<TimedSchemeResult> simulate(const MemoryImage& img, const std::vector<Scheme>& schemes,
+                                        const std::vector<RayJob>& primaries, const SecondaryRays* secondary,
+                                        const TimedSpec& spec, double* total, bool* shared,
+                                        std::vector<std::string>* warnings)
+{
+    *shared = schemes.size() > 1 && (!spec.vcdPath.empty() || !spec.trace.chromePath.empty());
+    std::vector<TimedSchemeResult> results;
+    if (schemes.size() > 1 && !*shared) {
+        std::vector<double> walls;
+        results = runTimedApart(img, schemes, primaries, secondary, spec, &walls);
+        *total = 0;
+        for (double w : walls) *total += w;
+        return results;
+    }
+    results = runTimed(img, schemes, primaries, secondary, spec, total, warnings);
+    for (TimedSchemeResult& r : results) r.functional.wallSeconds = *total;
+    return results;
 }
 
 // Before any work: the frame, the rays a timed run holds and the GrUG table must fit
@@ -283,8 +293,10 @@ struct RunResults {
     std::vector<nlohmann::json> timedReports;
     double timedWall = 0;
     uint64_t primaries = 0, mismatches = 0;
+    bool sharedKernel = false; // timed: the schemes ran side by side in one kernel (a trace holds both)
+    InvalidRays invalid;       // the primary rays by fault
     FrameLayers frame; // camera rays with --out: colour, depth, ids, normals, reads (and cycles) per scheme
-    std::vector<std::string> warnings;
+    std::vector<std::string> warnings; // of the simulation (a VCD stopped at its bound)
 };
 
 // The frame's layers, with a reads layer per scheme (and a cycles layer, when timed) in
@@ -320,7 +332,16 @@ RunResults runFunctionalMode(const RunInputs& in)
     so.schemes = in.schemes;
     so.query = in.query;
     so.secondary = in.secondary;
+    // Progress over every scheme's rays: the primaries (counted in a rays file without
+    // parsing it), then the secondary rays as they spawn.
+    std::string label = "tracing ";
+    for (size_t i = 0; i < in.schemes.size(); ++i) label += (i ? "+" : "") + std::string(schemeName(in.schemes[i]));
+    so.expectedPrimaries = in.cameraRays ? uint64_t(in.p.workload.width) * uint64_t(in.p.workload.height)
+                                         : countRaysCsv(in.p.workload.raysFile);
+    Progress progress(so.expectedPrimaries * in.schemes.size(), label, in.opt.quiet, in.p.run.progressIntervalS);
+    so.progress = &progress;
     StreamOutcome o = runFunctionalStream(in.img, *in.stream, so, [&](const ChunkResults& c) {
+        for (size_t i = 0; i < c.primaries; ++i) r.invalid.add(c.jobs[0][i].ray);
         if (hits) writeHitLines(*hits, c.firstRay, c.hits[0], c.primaries); // the primary rays, in ray order
         if (!in.frame()) return;
         shadeRays(r.frame, in.scene, c.jobs[0], c.hits[0], c.firstRay, c.primaries);
@@ -341,14 +362,14 @@ RunResults runTimedMode(const RunInputs& in, const TimedSpec& spec)
     RunResults r;
     std::vector<RayJob> primaries = primaryJobs(*in.timedRays, in.query);
     *in.timedRays = {};
-    auto results = runTimed(in.img, in.schemes, primaries, in.secondary, spec, &r.timedWall, &r.warnings);
+    auto results = simulate(in.img, in.schemes, primaries, in.secondary, spec, &r.timedWall, &r.sharedKernel,
+                            &r.warnings);
     r.primaries = primaries.size();
     primaries = {};
     std::vector<std::vector<RayJob>> jobs;
     std::vector<std::vector<Hit>> hits;
     for (TimedSchemeResult& t : results) {
         r.stats.push_back(std::move(t.functional));
-        r.stats.back().wallSeconds = r.timedWall;
         r.timedReports.push_back(std::move(t.report));
         jobs.push_back(std::move(t.jobs));
         hits.push_back(std::move(t.hits));
@@ -377,7 +398,7 @@ RunResults runTimedMode(const RunInputs& in, const TimedSpec& spec)
 }
 
 nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResult& img, const RunResults& r,
-                         const EffectReport& fx, nlohmann::json& timing)
+                         const EffectReport& fx, const std::vector<std::string>& warnings, nlohmann::json& timing)
 {
     const Params& p = in.p;
     const bool timed = p.run.mode != RunParams::Mode::Functional;
@@ -386,8 +407,7 @@ nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResu
     j["schema_version"] = kStatsSchemaVersion;
     j["grugsim_version"] = GRUGSIM_VERSION;
     j["config"] = cfg.resolvedJson();
-    j["warnings"] = p.dram.warnings; // of the configuration and the run (the scene's are under scene)
-    for (const std::string& w : r.warnings) j["warnings"].push_back(w);
+    j["warnings"] = warnings; // of the run: configuration, scene range, input rays, traces (the loader's are under scene)
     const Aabb sb = in.scene.bounds();
     j["scene"] = {{"source", sceneName},
                   {"name", in.scene.name},
@@ -402,6 +422,7 @@ nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResu
     j["workload"] = {{"kind", in.cameraRays ? "camera" : "file"},
                      {"camera", in.cameraRays ? in.cam.name : ""},
                      {"rays", r.primaries},
+                     {"invalid_rays", r.invalid.json()},
                      {"query", queryName(p.run.query)},
                      {"mode", modeName(p.run.mode)}};
     for (size_t s = 0; s < r.stats.size(); ++s) {
@@ -412,12 +433,12 @@ nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResu
         timing["schemes"][schemeName(st.scheme)] = schemeTimingJson(st);
     }
     if (timed) {
-        timing["simulation_wall_seconds"] = r.timedWall;
-        // The timed schemes run side by side in one kernel: their wall_seconds is one
-        // shared figure, not a time per scheme.
-        timing["shared_kernel"] = in.schemes.size() > 1;
+        timing["simulation_wall_seconds"] = r.timedWall; // every scheme's simulation
+        // Each scheme's wall_seconds is its own simulation's, unless a trace made the
+        // schemes share one kernel: then it is that kernel's, one figure for all.
+        timing["shared_kernel"] = r.sharedKernel;
         for (size_t s = 0; s < r.stats.size() && in.schemes.size() > 1; ++s)
-            timing["schemes"][schemeName(r.stats[s].scheme)]["shared_kernel"] = true;
+            timing["schemes"][schemeName(r.stats[s].scheme)]["shared_kernel"] = r.sharedKernel;
     }
     j["effects"] = effectReportJson(fx);
     j["hits_agree"] = r.mismatches == 0;
@@ -448,15 +469,39 @@ void writeOutputs(const RunInputs& in, const Config& cfg, const nlohmann::json& 
     if (timed) writePngFalseColor((fs::path(outDir) / "cycles.png").string(), width, height, f.scalars[1].second);
 }
 
+// The primary rays, opened before the image is built: a stream for a functional run;
+// for a timed run every ray, read at once, and their faults.
+struct Primaries {
+    std::unique_ptr<PrimaryRays> stream;
+    std::vector<Ray> timed;
+    InvalidRays timedInvalid;
+};
+
+Primaries openPrimaries(const Params& p, const Camera& cam, bool timed)
+{
+    Primaries r;
+    const bool cameraRays = p.workload.raysFile.empty();
+    if (timed) {
+        r.timed = cameraRays ? primaryRays(cam, p.workload.width, p.workload.height) : readRaysCsv(p.workload.raysFile);
+        for (const Ray& ray : r.timed) r.timedInvalid.add(ray);
+    } else if (cameraRays) {
+        r.stream = std::make_unique<CameraPrimaries>(cam, p.workload.width, p.workload.height);
+    } else {
+        r.stream = std::make_unique<FilePrimaries>(p.workload.raysFile);
+    }
+    return r;
+}
+
+std::string raySource(const Params& p) { return p.workload.raysFile.empty() ? "the camera" : p.workload.raysFile; }
+
 // The configuration of `grugsim run`, validated: --config, flags, --set.
 Params loadParams(const RunOptions& opt, Config& cfg)
 {
     if (!opt.configFile.empty()) cfg.load(opt.configFile);
-    for (const auto& [key, value] : opt.flagOverrides) cfg.set(key, value);
+    for (const FlagOverride& f : opt.flagOverrides) cfg.set(f.key, f.value, f.flag);
     for (const auto& s : opt.sets) cfg.setAssignment(s);
     Params p = Params::fromConfig(cfg);
     cfg.checkAllRead();
-    for (const std::string& w : p.dram.warnings) std::fprintf(stderr, "grugsim: warning: %s\n", w.c_str());
     return p;
 }
 
@@ -466,32 +511,35 @@ int runCommand(const RunOptions& opt)
 {
     Config cfg;
     const Params p = loadParams(opt, cfg);
-    std::vector<Scheme> schemes;
-    if (p.run.scheme != RunParams::Scheme::Grug) schemes.push_back(Scheme::Kd);
-    if (p.run.scheme != RunParams::Scheme::Kd) schemes.push_back(Scheme::Grug);
+    // Every warning of the run: printed when found, and listed in stats.json.
+    std::vector<std::string> warnings;
+    auto warn = [&warnings](const std::string& w) {
+        std::fprintf(stderr, "grugsim: warning: %s\n", w.c_str());
+        warnings.push_back(w);
+    };
+    for (const std::string& w : p.dram.warnings) warn(w);
+    const std::vector<Scheme> schemes = runSchemes(p);
     const bool timed = p.run.mode != RunParams::Mode::Functional;
     const ImageBuildParams bp = buildParamsFrom(p, p.run.scheme != RunParams::Scheme::Grug,
                                                 p.run.scheme != RunParams::Scheme::Kd);
     rejectUnmodelled(p, cfg, timed);
     checkOutputs(opt, p, cfg);
+    const std::string cacheDir = resolveCacheDir(opt.cacheDir); // before any work, like the outputs
     checkMemory(opt, p, schemes.size(), timed);
     TimedSpec spec;
     if (timed) spec = timedSpecFrom(p);
     spec.quiet = opt.quiet;
+    spec.progressIntervalS = p.run.progressIntervalS;
 
+    const std::string sceneName = p.workload.scene.empty() ? "proc:default" : p.workload.scene;
     const Scene scene = loadSceneSpec(p.workload.scene, p.workload.camera);
-    scene.validate(p.workload.scene.empty() ? "proc:default" : p.workload.scene);
+    scene.validate(sceneName);
+    for (const std::string& w : sceneWarnings(scene, sceneName)) warn(w);
     const bool cameraRays = p.workload.raysFile.empty();
     const Camera cam = cameraRays ? runCamera(p, scene) : Camera{};
-    // The rays file is opened (and, for a timed run, read) before the image is built.
-    std::unique_ptr<PrimaryRays> stream;
-    std::vector<Ray> timedRays;
-    if (timed) {
-        timedRays = cameraRays ? primaryRays(cam, p.workload.width, p.workload.height) : readRaysCsv(p.workload.raysFile);
-    } else {
-        if (cameraRays) stream = std::make_unique<CameraPrimaries>(cam, p.workload.width, p.workload.height);
-        else stream = std::make_unique<FilePrimaries>(p.workload.raysFile);
-    }
+    Primaries rays = openPrimaries(p, cam, timed);
+    if (timed)
+        if (const std::string w = rays.timedInvalid.warning(raySource(p)); !w.empty()) warn(w);
 
     // Only the effects the scene calls for (and the config allows) make rays.
     const EffectPolicy policy = effectPolicyFrom(p.effects);
@@ -503,20 +551,22 @@ int runCommand(const RunOptions& opt)
         fs::create_directories(opt.outDir, ec);
         if (ec) throw InputError("--out " + opt.outDir + ": cannot create folder: " + ec.message());
     }
-    const std::string cacheDir = opt.cacheDir == "none" ? "" : (opt.cacheDir.empty() ? defaultCacheDir() : opt.cacheDir);
     const CacheResult img = buildOrLoadImage(scene, bp, cacheDir);
 
     const Query query = p.run.query == RunParams::Query::Any ? Query::Any : Query::Closest;
     const RunInputs in{opt,       p,   scene,        img.image,  schemes, query, generator.any() ? &generator : nullptr,
-                       cameraRays, cam, stream.get(), &timedRays};
-    const RunResults r = timed ? runTimedMode(in, spec) : runFunctionalMode(in);
-    for (const std::string& w : r.warnings) std::fprintf(stderr, "grugsim: warning: %s\n", w.c_str());
+                       cameraRays, cam, rays.stream.get(), &rays.timed};
+    RunResults r = timed ? runTimedMode(in, spec) : runFunctionalMode(in);
+    if (timed) r.invalid = rays.timedInvalid;
+    else if (const std::string w = r.invalid.warning(raySource(p)); !w.empty())
+        warn(w); // a streamed run knows its rays only once they are traced
+    for (const std::string& w : r.warnings) warn(w);
     nlohmann::json timing;
-    const nlohmann::json j = statsJson(in, cfg, img, r, fx, timing);
+    const nlohmann::json j = statsJson(in, cfg, img, r, fx, warnings, timing);
     if (!opt.outDir.empty()) writeOutputs(in, cfg, j, timing, r);
 
     if (!opt.quiet) {
-        std::cout << summaryTable(j, r.stats);
+        std::cout << summaryTable(j, r.stats, r.sharedKernel);
         std::cout << rayTypeTable(j);
         if (timed) std::cout << timedSummary(j);
         std::cout << "  image " << (img.fromCache ? "loaded from cache" : "built") << " in " << img.buildSeconds

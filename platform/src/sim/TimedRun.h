@@ -10,6 +10,11 @@
 
 namespace grug {
 
+// trace.dram's file for one scheme: the path itself when one scheme runs, else the
+// scheme's name before the extension (dram.trace -> dram.kd.trace, dram.grug.trace).
+// The sidecar is that path + ".json".
+std::string dramTracePathFor(const std::string& path, Scheme s, size_t schemeCount);
+
 struct TimedSchemeResult {
     SchemeStats functional;              // same figures the functional mode reports
     std::vector<RayJob> jobs;            // every ray traced, primaries first, in completion order after
@@ -23,6 +28,13 @@ std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vecto
                                         const std::vector<RayJob>& jobs, const SecondaryRays* secondary,
                                         const TimedSpec& spec, double* wallSeconds = nullptr,
                                         std::vector<std::string>* warnings = nullptr);
+// The same results, each scheme simulated alone in a child process of its own, one
+// after the other (SystemC allows one simulation per process), so that each has its
+// own wall time (`wallSeconds`, per scheme). The models share nothing, so every figure
+// equals the side-by-side run's. Errors of a child are rethrown (InputError: exit 2).
+std::vector<TimedSchemeResult> runTimedApart(const MemoryImage& img, const std::vector<Scheme>& schemes,
+                                             const std::vector<RayJob>& jobs, const SecondaryRays* secondary,
+                                             const TimedSpec& spec, std::vector<double>* wallSeconds);
 // Primary rays only.
 std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vector<Scheme>& schemes,
                                         const std::vector<Ray>& rays, Query q, const TimedSpec& spec,
