@@ -1,5 +1,6 @@
 #include "FunctionalStream.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <unordered_map>
@@ -104,8 +105,9 @@ StreamOutcome runFunctionalStream(const MemoryImage& img, PrimaryRays& rays, con
     c.hits.resize(schemes);
     c.traversalReads.resize(schemes);
     std::vector<Ray> chunk;
-    uint64_t spawned = 0; // secondary jobs so far, every scheme
-    if (opt.progress) opt.progress->setTotal([&] { return opt.expectedPrimaries * schemes + spawned; });
+    uint64_t spawned = 0, traced = 0; // secondary jobs so far, and jobs of finished chunks, every scheme
+    if (opt.progress) // an unknown count of primaries (a pipe) is 0: the total is then what is known so far
+        opt.progress->setTotal([&] { return std::max(opt.expectedPrimaries * schemes + spawned, traced); });
     struct Finish { // also when an error ends the stream: the total reads `spawned`, which ends here
         Progress* p;
         ~Finish()
@@ -131,6 +133,7 @@ StreamOutcome runFunctionalStream(const MemoryImage& img, PrimaryRays& rays, con
             st.wallSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             st.rays += c.jobs[s].size();
             spawned += c.jobs[s].size() - chunk.size();
+            traced += c.jobs[s].size();
         }
         compare.add(c.jobs, c.hits);
         if (onChunk) onChunk(c);

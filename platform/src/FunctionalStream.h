@@ -85,7 +85,8 @@ struct StreamOptions {
     const SecondaryRays* secondary = nullptr;
     size_t chunkRays = kStreamChunkRays;
     // Optional: ticks once per job traced; its total is expectedPrimaries per scheme plus
-    // the secondary rays spawned so far. It is finished when the stream ends.
+    // the secondary rays spawned so far (0 = unknown: the jobs traced so far). It is
+    // finished when the stream ends.
     Progress* progress = nullptr;
     uint64_t expectedPrimaries = 0;
 };

@@ -13,7 +13,7 @@
 //  * a functional run streams its rays in chunks: a fixed buffer, whatever the count;
 //  * GrUG: the hash table, grid_cells^3 entries of 4 bytes.
 // The scene and the rest of its memory image are not known before loading and are
-// not counted.
+// not counted; nor are the rays of a rays file that is a pipe (read once, by the run).
 #pragma once
 
 #include <cstdint>

@@ -48,6 +48,22 @@ elif ! grep -q '"ao"' "$work/fxbig.d/stats.json" || ! grep -q '"shadow"' "$work/
 elif awk -v b="$b" 'BEGIN { exit !(b > 8) }'; then fail "effects on: $b B per ray (${small} kB -> ${big} kB), want <= 8"
 else echo "ok: both schemes, shadows and AO: $b B per input ray (${small} kB -> ${big} kB)"; fi
 
+# A rays file that is a pipe is read once, by the run (it is not counted first): the
+# same hits as from the file, functional and timed.
+"$grugsim" run -q --cache-dir "$work/cache" --rays <(cat "$work/r100000.csv") --scheme kd $noeff \
+  --hits "$work/pipe.csv" > "$work/pipe.out" 2> "$work/pipe.err"
+rc=$?
+head -1001 "$work/r100000.csv" > "$work/r1000.csv"
+"$grugsim" run -q --cache-dir "$work/cache" --rays "$work/r1000.csv" --scheme kd --mode lt $noeff \
+  --hits "$work/lt-file.csv" > /dev/null 2>&1
+"$grugsim" run -q --cache-dir "$work/cache" --rays <(cat "$work/r1000.csv") --scheme kd --mode lt $noeff \
+  --hits "$work/lt-pipe.csv" > "$work/lt-pipe.out" 2> "$work/lt-pipe.err"
+rc2=$?
+if [ $rc -ne 0 ] || ! cmp -s "$work/pipe.csv" "$work/h100000.csv"; then fail "functional from a pipe ($rc): $(cat "$work/pipe.err")"
+elif [ $rc2 -ne 0 ] || ! cmp -s "$work/lt-pipe.csv" "$work/lt-file.csv" || [ "$(wc -l < "$work/lt-pipe.csv")" != 1001 ]; then
+  fail "lt from a pipe ($rc2): $(cat "$work/lt-pipe.err")"
+else echo "ok: rays from a pipe give the file's hits (functional and lt)"; fi
+
 # refused NAME PHRASE... ARGS (after --): exit 2 within 20 s, every phrase on stderr, nothing written.
 refused() {
   local name=$1; shift

@@ -237,6 +237,14 @@ std::vector<TimedSchemeResult> simulate(const MemoryImage& img, const std::vecto
     return results;
 }
 
+// The rays of a rays file, counted without parsing; 0 (unknown) for a pipe or device,
+// which can be read only once: by the run.
+uint64_t raysInFile(const std::string& path)
+{
+    std::error_code ec;
+    return fs::is_regular_file(path, ec) ? countRaysCsv(path) : 0;
+}
+
 // Before any work: the frame, the rays a timed run holds and the GrUG table must fit
 // run.max_memory_mb (MemoryBudget.h).
 void checkMemory(const RunOptions& opt, const Params& p, size_t schemes, bool timed)
@@ -250,7 +258,7 @@ void checkMemory(const RunOptions& opt, const Params& p, size_t schemes, bool ti
     shape.pixels = shape.cameraRays && (timed || !opt.outDir.empty())
                        ? uint64_t(p.workload.width) * uint64_t(p.workload.height)
                        : 0;
-    if (!shape.cameraRays && timed) shape.fileRays = countRaysCsv(p.workload.raysFile);
+    if (!shape.cameraRays && timed) shape.fileRays = raysInFile(p.workload.raysFile);
     checkRunMemory(p, shape, memoryBound(p.run.maxMemoryMb, physicalMemoryBytes()));
 }
 
@@ -337,7 +345,7 @@ RunResults runFunctionalMode(const RunInputs& in)
     std::string label = "tracing ";
     for (size_t i = 0; i < in.schemes.size(); ++i) label += (i ? "+" : "") + std::string(schemeName(in.schemes[i]));
     so.expectedPrimaries = in.cameraRays ? uint64_t(in.p.workload.width) * uint64_t(in.p.workload.height)
-                                         : countRaysCsv(in.p.workload.raysFile);
+                                         : raysInFile(in.p.workload.raysFile);
     Progress progress(so.expectedPrimaries * in.schemes.size(), label, in.opt.quiet, in.p.run.progressIntervalS);
     so.progress = &progress;
     StreamOutcome o = runFunctionalStream(in.img, *in.stream, so, [&](const ChunkResults& c) {
