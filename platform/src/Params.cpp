@@ -87,6 +87,9 @@ RunParams RunParams::fromConfig(Config& c)
     p.query = choice<Query>(c, "run.query", "closest", {"closest", "any"},
                             "Ray query: closest hit, or any hit (occlusion, ends at the first hit found).");
     p.seed = uint64_t(c.getInt("run.seed", 1, 0, INT64_MAX, "Seed of every random choice in the run (ray sampling, effects)."));
+    p.maxMemoryMb = c.getInt("run.max_memory_mb", 0, 0, int64_t(1) << 40,
+                             "Refuse a run whose estimated memory (frame, rays a timed run holds, GrUG table) "
+                             "exceeds this many MB (10^6 bytes); 0 = auto, 3/4 of physical memory.");
     p.progressIntervalS = c.getDouble("run.progress_interval_s", 10, 0, 86400,
                                       "Seconds between progress lines (rays done/total, rate, ETA) when stderr is not a "
                                       "terminal (pipes, batch logs); 0 = none. A terminal gets a bar redrawn in place; "
@@ -278,6 +281,9 @@ TraceParams TraceParams::fromConfig(Config& c)
                          "with both schemes the scheme goes before the extension; \"\" = off.");
     p.maxMb = c.getDouble("trace.max_mb", 512, 0.001, 1e6,
                           "Bound on the DRAM trace file, MB; past it the trace stops (a warning says where).");
+    p.vcdMaxMb = c.getDouble("trace.vcd_max_mb", 256, 0.001, 1e6,
+                             "Bound on the VCD file, MB (10^6 bytes); there the VCD stops (a warning says when) "
+                             "and the run goes on.");
     p.rayBegin = uint64_t(c.getInt("trace.ray_begin", 0, 0, kMaxCount, "First ray index traced."));
     p.rayEnd = uint64_t(c.getInt("trace.ray_end", 0, 0, kMaxCount, "Ray index after the last one traced; 0 = ray_begin + 1000."));
     p.timeBeginNs = c.getDouble("trace.time_begin_ns", 0, 0, 1e15, "Simulated time (ns) at which tracing starts.");

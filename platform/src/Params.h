@@ -25,6 +25,7 @@ struct RunParams {
     Scheme scheme = Scheme::Both;
     Query query = Query::Closest;
     uint64_t seed = 1;
+    int64_t maxMemoryMb = 0; // bound on the memory a run may need (MemoryBudget.h); 0 = auto
     double progressIntervalS = 10.0; // progress lines on a non-terminal stderr; 0 = none
 
     static RunParams fromConfig(Config& c);
@@ -162,6 +163,7 @@ struct LtParams {
 struct TraceParams {
     std::string vcd, chrome, dram; // output paths; "" = off
     double maxMb = 512;            // bound on the DRAM trace
+    double vcdMaxMb = 256;         // bound on the VCD trace (VcdBound.h)
     uint64_t rayBegin = 0, rayEnd = 0; // rays [rayBegin, rayEnd); rayEnd 0 = rayBegin + 1000
     double timeBeginNs = 0, timeEndNs = 0; // timeEndNs 0 = unbounded
 

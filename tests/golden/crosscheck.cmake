@@ -95,6 +95,20 @@ grug_golden_script(golden_output_paths output_paths.sh output_paths "golden" 120
 # own wall time, and says when a trace made the schemes share one kernel.
 grug_golden_script(golden_report_units report_units.sh report_units "golden" 120)
 
+# Memory bounds: a functional run streams its rays (bytes per input ray, with and
+# without effects); a frame or a timed run's rays over run.max_memory_mb exit 2 at once.
+grug_golden_script(golden_memory_bounds memory_bounds.sh memory_bounds "golden" 300)
+
+# Ten million input rays on cornell_box.glb under 1 GB (issue 15). Label slow.
+add_test(NAME golden_memory_10m COMMAND bash ${_golden_src}/memory_10m.sh $<TARGET_FILE:grugsim> ${GRUG_SCENES_DIR}
+  ${_golden_bin}/work/memory_10m)
+set_tests_properties(golden_memory_10m PROPERTIES
+  LABELS "slow;golden;scenes" SKIP_RETURN_CODE 77 TIMEOUT 1800 RUN_SERIAL TRUE WORKING_DIRECTORY ${_golden_bin})
+
+# trace.vcd_max_mb stops the VCD at its bound with a warning; the results are complete.
+grug_golden_script(golden_trace_bounds trace_bounds.sh trace_bounds "golden" 300)
+
+
 # trace.dram written by AT and LT runs, replayed by `grugsim dram replay` within 1 %
 # of the run's DRAM latencies; bad traces exit 2; an import warns once.
 grug_golden_script(golden_dram_trace dram_trace.sh dram_trace "golden;integration" 300)

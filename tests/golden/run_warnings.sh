@@ -11,10 +11,11 @@ fails=0
 fail() { echo "FAIL: $1"; [ -f "${2:-}" ] && cat "$2"; fails=$((fails+1)); }
 py() { /usr/bin/python3 - "$@"; }
 
-# Progress reaches a non-terminal stderr as plain lines: done/total, rate, ETA.
+# Progress reaches a non-terminal stderr as plain lines: done/total, rate, ETA. (Both
+# schemes trace each chunk of rays in turn, so one line counts both: "tracing kd+grug".)
 "$grugsim" run --cache-dir none --width 96 --height 96 --set run.progress_interval_s=0.001 \
   > "$work/p.out" 2> "$work/p.err" || fail "functional run" "$work/p.err"
-if grep -qE '^tracing (kd|grug): [0-9]+/[0-9]+ rays \([0-9.]+%\), [0-9.]+ [kMG]?rays/s, (ETA [0-9hms?]+|done in [0-9hms]+)$' "$work/p.err" \
+if grep -qE '^tracing (kd|grug|kd\+grug): [0-9]+/[0-9]+ rays \([0-9.]+%\), [0-9.]+ [kMG]?rays/s, (ETA [0-9hms?]+|done in [0-9hms]+)$' "$work/p.err" \
    && ! grep -q $'\r' "$work/p.err"; then echo "ok: functional progress lines"; else fail "no plain progress lines" "$work/p.err"; fi
 "$grugsim" run --cache-dir none --mode lt --width 64 --height 64 --set run.progress_interval_s=0.001 \
   > "$work/t.out" 2> "$work/t.err" || fail "lt run" "$work/t.err"

@@ -6,21 +6,23 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <unordered_map>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "AtomicFile.h"
 #include "CacheCommand.h"
+#include "Config.h"
 #include "FunctionalRun.h"
+#include "FunctionalStream.h"
 #include "ImageOutput.h"
 #include "InputChecks.h"
-#include "Report.h"
-#include "Config.h"
-#include "Intersect.h"
+#include "MemoryBudget.h"
 #include "Params.h"
+#include "Report.h"
 #include "SceneInfo.h"
 #include "SceneSource.h"
+#include "Shading.h"
 #include "TimedRun.h"
 #include "geometry/Error.h"
 #include "geometry/Hash.h"
@@ -44,7 +46,6 @@ ImageBuildParams buildParamsFrom(const Params& p, bool kd, bool grug)
     bp.buildGrug = grug;
     return bp;
 }
-
 
 // Keys for parts of the model that do not exist yet are refused, never ignored.
 void rejectUnmodelled(const Params& p, Config& cfg, bool timed)
@@ -104,77 +105,11 @@ TimedSpec timedSpecFrom(const Params& p)
     t.trace.timeBeginPs = uint64_t(p.trace.timeBeginNs * 1000.0);
     t.trace.timeEndPs = p.trace.timeEndNs > 0 ? uint64_t(p.trace.timeEndNs * 1000.0) : UINT64_MAX;
     t.vcdPath = p.trace.vcd;
+    t.vcdMaxBytes = uint64_t(p.trace.vcdMaxMb * 1e6);
+    t.vcdMaxMb = p.trace.vcdMaxMb;
     t.dramTracePath = p.trace.dram;
     t.dramTraceMaxBytes = uint64_t(p.trace.maxMb * 1e6);
     return t;
-}
-
-// Simple shading from the ray tree: a primary hit takes its material colour, lit by
-// its shadow rays (the unoccluded fraction) or, without shadow rays, by a headlight;
-// mirror and glass surfaces mix in the colour their reflection/refraction ray found.
-FrameLayers shade(const Scene& scene, const std::vector<RayJob>& jobs, const std::vector<Hit>& hits, int w, int h)
-{
-    FrameLayers f;
-    f.resize(w, h);
-    std::unordered_map<RayName, size_t, RayNameHash> byKey;
-    byKey.reserve(jobs.size());
-    for (size_t i = 0; i < jobs.size(); ++i) byKey[nameOf(jobs[i])] = i;
-    std::vector<glm::vec3> colour(jobs.size(), glm::vec3(0.05f));
-    std::vector<glm::vec3> normal(jobs.size(), glm::vec3(0.0f));
-    for (size_t k = jobs.size(); k-- > 0;) { // children come after their parents
-        const RayJob& job = jobs[k];
-        const Hit& hit = hits[k];
-        if (job.type == RayType::Shadow || job.type == RayType::Ao || !hit.valid()) continue;
-        const auto& tri = scene.triangles[size_t(hit.prim)];
-        const glm::vec3 a = scene.positions[tri[0]], b = scene.positions[tri[1]], c = scene.positions[tri[2]];
-        glm::vec3 n = glm::cross(b - a, c - a);
-        const float len = glm::length(n);
-        n = len > 0.0f ? n / len : glm::vec3(0, 1, 0);
-        normal[k] = n;
-        const Material& m = scene.materials[scene.triMaterial[size_t(hit.prim)]];
-        const float headlight = std::abs(glm::dot(n, glm::normalize(job.ray.d)));
-        int shadows = 0, lit = 0, aoRays = 0, aoOpen = 0;
-        glm::vec3 reflected(0.0f), refracted(0.0f);
-        bool hasReflection = false, hasRefraction = false;
-        for (uint64_t slot = 0; slot < 16; ++slot) {
-            const auto it = byKey.find(RayName{job.pixel, job.path * 16 + slot});
-            if (it == byKey.end()) continue;
-            const RayJob& ch = jobs[it->second];
-            const bool blocked = hits[it->second].valid();
-            if (ch.type == RayType::Shadow) {
-                ++shadows;
-                lit += !blocked;
-            } else if (ch.type == RayType::Ao) {
-                ++aoRays;
-                aoOpen += !blocked;
-            } else if (ch.type == RayType::Reflection) {
-                reflected = colour[it->second];
-                hasReflection = true;
-            } else if (ch.type == RayType::Refraction) {
-                refracted = colour[it->second];
-                hasRefraction = true;
-            }
-        }
-        float light = shadows ? 0.15f + 0.85f * float(lit) / float(shadows) * (0.3f + 0.7f * headlight)
-                              : 0.15f + 0.85f * headlight;
-        if (aoRays) light *= 0.4f + 0.6f * float(aoOpen) / float(aoRays);
-        glm::vec3 col = m.baseColor * light + m.emissive * m.emissiveStrength;
-        if (hasReflection) col = glm::mix(col, reflected * m.baseColor, std::min(1.0f, m.metallic));
-        if (hasRefraction) col = glm::mix(col, refracted, std::min(1.0f, m.transmission));
-        colour[k] = col;
-    }
-    const size_t pixels = size_t(w) * size_t(h);
-    for (size_t i = 0; i < pixels && i < jobs.size(); ++i) {
-        for (int c = 0; c < 3; ++c) {
-            f.color[3 * i + size_t(c)] = colour[i][c];
-            f.normal[3 * i + size_t(c)] = normal[i][c];
-        }
-        if (hits[i].valid()) {
-            f.depth[i] = hits[i].t;
-            f.primId[i] = uint32_t(hits[i].prim);
-        }
-    }
-    return f;
 }
 
 nlohmann::json typeStatsJson(const SchemeStats& st)
@@ -285,7 +220,8 @@ void removeStaleOutputs(const std::string& outDir, const std::vector<std::string
 // scheme's wallSeconds is that kernel's. `total` is the wall time of all simulation.
 std::vector<TimedSchemeResult> simulate(const MemoryImage& img, const std::vector<Scheme>& schemes,
                                         const std::vector<RayJob>& primaries, const SecondaryRays* secondary,
-                                        const TimedSpec& spec, double* total, bool* shared)
+                                        const TimedSpec& spec, double* total, bool* shared,
+                                        std::vector<std::string>* warnings)
 {
     *shared = schemes.size() > 1 && (!spec.vcdPath.empty() || !spec.trace.chromePath.empty());
     std::vector<TimedSchemeResult> results;
@@ -296,9 +232,285 @@ std::vector<TimedSchemeResult> simulate(const MemoryImage& img, const std::vecto
         for (double w : walls) *total += w;
         return results;
     }
-    results = runTimed(img, schemes, primaries, secondary, spec, total);
+    results = runTimed(img, schemes, primaries, secondary, spec, total, warnings);
     for (TimedSchemeResult& r : results) r.functional.wallSeconds = *total;
     return results;
+}
+
+// The rays of a rays file, counted without parsing; 0 (unknown) for a pipe or device,
+// which can be read only once: by the run.
+uint64_t raysInFile(const std::string& path)
+{
+    std::error_code ec;
+    return fs::is_regular_file(path, ec) ? countRaysCsv(path) : 0;
+}
+
+// Before any work: the frame, the rays a timed run holds and the GrUG table must fit
+// run.max_memory_mb (MemoryBudget.h).
+void checkMemory(const RunOptions& opt, const Params& p, size_t schemes, bool timed)
+{
+    RunShape shape;
+    shape.timed = timed;
+    shape.schemes = int(schemes);
+    shape.grug = p.run.scheme != RunParams::Scheme::Kd;
+    shape.cameraRays = p.workload.raysFile.empty();
+    // A frame is held only for the --out images; a timed run holds its rays in any case.
+    shape.pixels = shape.cameraRays && (timed || !opt.outDir.empty())
+                       ? uint64_t(p.workload.width) * uint64_t(p.workload.height)
+                       : 0;
+    if (!shape.cameraRays && timed) shape.fileRays = raysInFile(p.workload.raysFile);
+    checkRunMemory(p, shape, memoryBound(p.run.maxMemoryMb, physicalMemoryBytes()));
+}
+
+// The explicit camera (workload.eye), the scene's, or an automatic frame.
+Camera runCamera(const Params& p, const Scene& scene)
+{
+    if (p.workload.eye.empty())
+        return chooseCamera(scene, p.workload.camera, float(p.workload.width) / float(p.workload.height));
+    Camera cam;
+    cam.name = "explicit";
+    cam.eye = {p.workload.eyeXyz[0], p.workload.eyeXyz[1], p.workload.eyeXyz[2]};
+    const glm::vec3 at{p.workload.lookAtXyz[0], p.workload.lookAtXyz[1], p.workload.lookAtXyz[2]};
+    cam.forward = glm::normalize(at - cam.eye);
+    glm::vec3 up(0, 1, 0);
+    if (std::abs(glm::dot(up, cam.forward)) > 0.999f) up = glm::vec3(0, 0, 1);
+    cam.up = glm::normalize(up - cam.forward * glm::dot(cam.forward, up));
+    cam.yfov = float(p.workload.fovDeg * 3.14159265358979 / 180.0);
+    return cam;
+}
+
+// What every mode works from.
+struct RunInputs {
+    const RunOptions& opt;
+    const Params& p;
+    const Scene& scene;
+    const MemoryImage& img;
+    std::vector<Scheme> schemes;
+    Query query = Query::Closest;
+    const SecondaryRays* secondary = nullptr;
+    bool cameraRays = true;
+    Camera cam;
+    PrimaryRays* stream = nullptr;        // functional: the rays, read as they are traced
+    std::vector<Ray>* timedRays = nullptr; // timed: every primary ray (freed once they are jobs)
+    bool frame() const { return cameraRays && !opt.outDir.empty(); } // the --out images
+};
+
+// What a run produced, whichever mode ran it.
+struct RunResults {
+    std::vector<SchemeStats> stats;
+    std::vector<nlohmann::json> timedReports;
+    double timedWall = 0;
+    uint64_t primaries = 0, mismatches = 0;
+    bool sharedKernel = false; // timed: the schemes ran side by side in one kernel (a trace holds both)
+    InvalidRays invalid;       // the primary rays by fault
+    FrameLayers frame; // camera rays with --out: colour, depth, ids, normals, reads (and cycles) per scheme
+    std::vector<std::string> warnings; // of the simulation (a VCD stopped at its bound)
+};
+
+// The frame's layers, with a reads layer per scheme (and a cycles layer, when timed) in
+// the order the EXR lists them.
+void startFrame(const RunInputs& in, bool timed, FrameLayers& f)
+{
+    f.resize(in.p.workload.width, in.p.workload.height);
+    for (Scheme s : in.schemes) {
+        f.addScalar(std::string("reads_") + schemeName(s));
+        if (timed) f.addScalar(std::string("cycles_") + schemeName(s));
+    }
+}
+
+void writeHitLines(AtomicStreamFile& out, uint64_t firstRay, const std::vector<Hit>& hits, size_t count)
+{
+    char buf[64];
+    for (size_t i = 0; i < count; ++i) out.write(buf, size_t(hitsCsvLine(buf, firstRay + i, hits[i])));
+}
+
+// Functional: the rays are streamed a chunk at a time (FunctionalStream.h), so the
+// memory held does not grow with their number; hits and frame layers are filled as
+// chunks finish.
+RunResults runFunctionalMode(const RunInputs& in)
+{
+    RunResults r;
+    std::unique_ptr<AtomicStreamFile> hits;
+    if (!in.opt.hitsFile.empty()) {
+        hits = std::make_unique<AtomicStreamFile>(in.opt.hitsFile);
+        hits->write("ray,prim,t\n", 11);
+    }
+    if (in.frame()) startFrame(in, false, r.frame);
+    StreamOptions so;
+    so.schemes = in.schemes;
+    so.query = in.query;
+    so.secondary = in.secondary;
+    // Progress over every scheme's rays: the primaries (counted in a rays file without
+    // parsing it), then the secondary rays as they spawn.
+    std::string label = "tracing ";
+    for (size_t i = 0; i < in.schemes.size(); ++i) label += (i ? "+" : "") + std::string(schemeName(in.schemes[i]));
+    so.expectedPrimaries = in.cameraRays ? uint64_t(in.p.workload.width) * uint64_t(in.p.workload.height)
+                                         : raysInFile(in.p.workload.raysFile);
+    Progress progress(so.expectedPrimaries * in.schemes.size(), label, in.opt.quiet, in.p.run.progressIntervalS);
+    so.progress = &progress;
+    StreamOutcome o = runFunctionalStream(in.img, *in.stream, so, [&](const ChunkResults& c) {
+        for (size_t i = 0; i < c.primaries; ++i) r.invalid.add(c.jobs[0][i].ray);
+        if (hits) writeHitLines(*hits, c.firstRay, c.hits[0], c.primaries); // the primary rays, in ray order
+        if (!in.frame()) return;
+        shadeRays(r.frame, in.scene, c.jobs[0], c.hits[0], c.firstRay, c.primaries);
+        for (size_t s = 0; s < in.schemes.size(); ++s)
+            for (size_t i = 0; i < c.primaries; ++i)
+                r.frame.scalars[s].second[size_t(c.firstRay + i)] = float(c.traversalReads[s][i]);
+    });
+    if (hits) hits->commit();
+    r.stats = std::move(o.stats);
+    r.primaries = o.primaries;
+    r.mismatches = o.mismatches;
+    return r;
+}
+
+// Timed: every ray is held for the whole simulation (checkMemory counted them).
+RunResults runTimedMode(const RunInputs& in, const TimedSpec& spec)
+{
+    RunResults r;
+    std::vector<RayJob> primaries = primaryJobs(*in.timedRays, in.query);
+    *in.timedRays = {};
+    auto results = simulate(in.img, in.schemes, primaries, in.secondary, spec, &r.timedWall, &r.sharedKernel,
+                            &r.warnings);
+    r.primaries = primaries.size();
+    primaries = {};
+    std::vector<std::vector<RayJob>> jobs;
+    std::vector<std::vector<Hit>> hits;
+    for (TimedSchemeResult& t : results) {
+        r.stats.push_back(std::move(t.functional));
+        r.timedReports.push_back(std::move(t.report));
+        jobs.push_back(std::move(t.jobs));
+        hits.push_back(std::move(t.hits));
+    }
+    HitComparison compare(in.schemes);
+    compare.add(jobs, hits);
+    r.mismatches = compare.mismatches();
+    if (!in.opt.hitsFile.empty()) { // the primary rays: the first jobs, in ray order
+        AtomicStreamFile out(in.opt.hitsFile);
+        out.write("ray,prim,t\n", 11);
+        writeHitLines(out, 0, hits[0], size_t(r.primaries));
+        out.commit();
+    }
+    if (!in.frame()) return r;
+    startFrame(in, true, r.frame);
+    shadeRays(r.frame, in.scene, jobs[0], hits[0], 0, size_t(r.primaries));
+    for (size_t s = 0; s < in.schemes.size(); ++s) {
+        const auto& reads = r.stats[s].traversalReadsPerRay;
+        const auto& cycles = results[s].cyclesPerRay;
+        for (size_t i = 0; i < size_t(r.primaries); ++i) {
+            r.frame.scalars[2 * s].second[i] = float(reads[i]);
+            r.frame.scalars[2 * s + 1].second[i] = float(cycles[i]);
+        }
+    }
+    return r;
+}
+
+nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResult& img, const RunResults& r,
+                         const EffectReport& fx, const std::vector<std::string>& warnings, nlohmann::json& timing)
+{
+    const Params& p = in.p;
+    const bool timed = p.run.mode != RunParams::Mode::Functional;
+    const std::string sceneName = p.workload.scene.empty() ? "proc:default" : p.workload.scene;
+    nlohmann::json j;
+    j["schema_version"] = kStatsSchemaVersion;
+    j["grugsim_version"] = GRUGSIM_VERSION;
+    j["config"] = cfg.resolvedJson();
+    j["warnings"] = warnings; // of the run: configuration, scene range, input rays, traces (the loader's are under scene)
+    const Aabb sb = in.scene.bounds();
+    j["scene"] = {{"source", sceneName},
+                  {"name", in.scene.name},
+                  {"content_hash", hex64(in.scene.contentHash())},
+                  {"triangles", in.scene.triangles.size()},
+                  {"bounds", {{sb.lo.x, sb.lo.y, sb.lo.z}, {sb.hi.x, sb.hi.y, sb.hi.z}}},
+                  {"warnings", in.scene.warnings}};
+    j["image"] = img.image.describe();
+    j["image"]["cache_key"] = img.key;
+    j["memory_mb"] = figure5Json(img.image);
+    timing["image"] = {{"from_cache", img.fromCache}, {"seconds", img.buildSeconds}};
+    j["workload"] = {{"kind", in.cameraRays ? "camera" : "file"},
+                     {"camera", in.cameraRays ? in.cam.name : ""},
+                     {"rays", r.primaries},
+                     {"invalid_rays", r.invalid.json()},
+                     {"query", queryName(p.run.query)},
+                     {"mode", modeName(p.run.mode)}};
+    for (size_t s = 0; s < r.stats.size(); ++s) {
+        const auto& st = r.stats[s];
+        j["schemes"][schemeName(st.scheme)] = schemeStatsJson(st);
+        j["schemes"][schemeName(st.scheme)]["by_ray_type"] = typeStatsJson(st);
+        if (timed) j["schemes"][schemeName(st.scheme)]["timed"] = r.timedReports[s];
+        timing["schemes"][schemeName(st.scheme)] = schemeTimingJson(st);
+    }
+    if (timed) {
+        timing["simulation_wall_seconds"] = r.timedWall; // every scheme's simulation
+        // Each scheme's wall_seconds is its own simulation's, unless a trace made the
+        // schemes share one kernel: then it is that kernel's, one figure for all.
+        timing["shared_kernel"] = r.sharedKernel;
+        for (size_t s = 0; s < r.stats.size() && in.schemes.size() > 1; ++s)
+            timing["schemes"][schemeName(r.stats[s].scheme)]["shared_kernel"] = r.sharedKernel;
+    }
+    j["effects"] = effectReportJson(fx);
+    j["hits_agree"] = r.mismatches == 0;
+    j["hit_mismatches"] = r.mismatches;
+    return j;
+}
+
+void writeOutputs(const RunInputs& in, const Config& cfg, const nlohmann::json& j, const nlohmann::json& timing,
+                  const RunResults& r)
+{
+    const std::string& outDir = in.opt.outDir;
+    const bool timed = in.p.run.mode != RunParams::Mode::Functional;
+    std::vector<std::string> written = {"config.resolved.toml", "stats.json", "timing.json"};
+    if (in.cameraRays) {
+        written.insert(written.end(), {"frame.exr", "color.png", "reads.png"});
+        if (timed) written.push_back("cycles.png");
+    }
+    removeStaleOutputs(outDir, written);
+    writeFileAtomic((fs::path(outDir) / "config.resolved.toml").string(), cfg.resolvedToml());
+    writeFileAtomic((fs::path(outDir) / "stats.json").string(), j.dump(2) + "\n");
+    writeFileAtomic((fs::path(outDir) / "timing.json").string(), timing.dump(2) + "\n");
+    if (!in.cameraRays) return;
+    const FrameLayers& f = r.frame;
+    const int width = in.p.workload.width, height = in.p.workload.height;
+    writeExr((fs::path(outDir) / "frame.exr").string(), f);
+    writePngColor((fs::path(outDir) / "color.png").string(), f);
+    writePngFalseColor((fs::path(outDir) / "reads.png").string(), width, height, f.scalars.front().second);
+    if (timed) writePngFalseColor((fs::path(outDir) / "cycles.png").string(), width, height, f.scalars[1].second);
+}
+
+// The primary rays, opened before the image is built: a stream for a functional run;
+// for a timed run every ray, read at once, and their faults.
+struct Primaries {
+    std::unique_ptr<PrimaryRays> stream;
+    std::vector<Ray> timed;
+    InvalidRays timedInvalid;
+};
+
+Primaries openPrimaries(const Params& p, const Camera& cam, bool timed)
+{
+    Primaries r;
+    const bool cameraRays = p.workload.raysFile.empty();
+    if (timed) {
+        r.timed = cameraRays ? primaryRays(cam, p.workload.width, p.workload.height) : readRaysCsv(p.workload.raysFile);
+        for (const Ray& ray : r.timed) r.timedInvalid.add(ray);
+    } else if (cameraRays) {
+        r.stream = std::make_unique<CameraPrimaries>(cam, p.workload.width, p.workload.height);
+    } else {
+        r.stream = std::make_unique<FilePrimaries>(p.workload.raysFile);
+    }
+    return r;
+}
+
+std::string raySource(const Params& p) { return p.workload.raysFile.empty() ? "the camera" : p.workload.raysFile; }
+
+// The configuration of `grugsim run`, validated: --config, flags, --set.
+Params loadParams(const RunOptions& opt, Config& cfg)
+{
+    if (!opt.configFile.empty()) cfg.load(opt.configFile);
+    for (const FlagOverride& f : opt.flagOverrides) cfg.set(f.key, f.value, f.flag);
+    for (const auto& s : opt.sets) cfg.setAssignment(s);
+    Params p = Params::fromConfig(cfg);
+    cfg.checkAllRead();
+    return p;
 }
 
 } // namespace
@@ -306,11 +518,7 @@ std::vector<TimedSchemeResult> simulate(const MemoryImage& img, const std::vecto
 int runCommand(const RunOptions& opt)
 {
     Config cfg;
-    if (!opt.configFile.empty()) cfg.load(opt.configFile);
-    for (const FlagOverride& f : opt.flagOverrides) cfg.set(f.key, f.value, f.flag);
-    for (const auto& s : opt.sets) cfg.setAssignment(s);
-    const Params p = Params::fromConfig(cfg);
-    cfg.checkAllRead();
+    const Params p = loadParams(opt, cfg);
     // Every warning of the run: printed when found, and listed in stats.json.
     std::vector<std::string> warnings;
     auto warn = [&warnings](const std::string& w) {
@@ -318,15 +526,14 @@ int runCommand(const RunOptions& opt)
         warnings.push_back(w);
     };
     for (const std::string& w : p.dram.warnings) warn(w);
-
     const std::vector<Scheme> schemes = runSchemes(p);
-    const Query query = p.run.query == RunParams::Query::Any ? Query::Any : Query::Closest;
     const bool timed = p.run.mode != RunParams::Mode::Functional;
     const ImageBuildParams bp = buildParamsFrom(p, p.run.scheme != RunParams::Scheme::Grug,
                                                 p.run.scheme != RunParams::Scheme::Kd);
     rejectUnmodelled(p, cfg, timed);
     checkOutputs(opt, p, cfg);
     const std::string cacheDir = resolveCacheDir(opt.cacheDir); // before any work, like the outputs
+    checkMemory(opt, p, schemes.size(), timed);
     TimedSpec spec;
     if (timed) spec = timedSpecFrom(p);
     spec.quiet = opt.quiet;
@@ -336,188 +543,45 @@ int runCommand(const RunOptions& opt)
     const Scene scene = loadSceneSpec(p.workload.scene, p.workload.camera);
     scene.validate(sceneName);
     for (const std::string& w : sceneWarnings(scene, sceneName)) warn(w);
-
-    std::vector<Ray> rays;
-    Camera cam;
     const bool cameraRays = p.workload.raysFile.empty();
-    const int width = p.workload.width, height = p.workload.height;
-    if (cameraRays) {
-        if (!p.workload.eye.empty()) {
-            cam.name = "explicit";
-            cam.eye = {p.workload.eyeXyz[0], p.workload.eyeXyz[1], p.workload.eyeXyz[2]};
-            const glm::vec3 at{p.workload.lookAtXyz[0], p.workload.lookAtXyz[1], p.workload.lookAtXyz[2]};
-            cam.forward = glm::normalize(at - cam.eye);
-            glm::vec3 up(0, 1, 0);
-            if (std::abs(glm::dot(up, cam.forward)) > 0.999f) up = glm::vec3(0, 0, 1);
-            cam.up = glm::normalize(up - cam.forward * glm::dot(cam.forward, up));
-            cam.yfov = float(p.workload.fovDeg * 3.14159265358979 / 180.0);
-        } else {
-            cam = chooseCamera(scene, p.workload.camera, float(width) / float(height));
-        }
-        rays = primaryRays(cam, width, height);
-    } else {
-        rays = readRaysCsv(p.workload.raysFile);
-    }
-    InvalidRays invalid;
-    for (const Ray& r : rays) invalid.add(r);
-    if (const std::string w = invalid.warning(cameraRays ? "the camera" : p.workload.raysFile); !w.empty()) warn(w);
+    const Camera cam = cameraRays ? runCamera(p, scene) : Camera{};
+    Primaries rays = openPrimaries(p, cam, timed);
+    if (timed)
+        if (const std::string w = rays.timedInvalid.warning(raySource(p)); !w.empty()) warn(w);
 
     // Only the effects the scene calls for (and the config allows) make rays.
     const EffectPolicy policy = effectPolicyFrom(p.effects);
     const EffectReport fx = analyseEffects(scene, policy);
     const SecondaryRays generator(scene, fx, policy, p.run.seed);
-    const SecondaryRays* secondary = generator.any() ? &generator : nullptr;
-    const std::vector<RayJob> primaries = primaryJobs(rays, query);
 
     if (!opt.outDir.empty()) {
         std::error_code ec;
         fs::create_directories(opt.outDir, ec);
         if (ec) throw InputError("--out " + opt.outDir + ": cannot create folder: " + ec.message());
     }
-
     const CacheResult img = buildOrLoadImage(scene, bp, cacheDir);
 
-    std::vector<SchemeStats> stats;
-    std::vector<std::vector<Hit>> hits(schemes.size());
-    std::vector<std::vector<RayJob>> jobs(schemes.size());
-    std::vector<std::vector<uint32_t>> cycles(schemes.size());
-    std::vector<nlohmann::json> timedReports(schemes.size());
-    double timedWall = 0;
-    bool sharedKernel = false;
-    if (timed) {
-        auto results = simulate(img.image, schemes, primaries, secondary, spec, &timedWall, &sharedKernel);
-        for (size_t s = 0; s < schemes.size(); ++s) {
-            stats.push_back(results[s].functional);
-            hits[s] = std::move(results[s].hits);
-            jobs[s] = std::move(results[s].jobs);
-            cycles[s] = std::move(results[s].cyclesPerRay);
-            timedReports[s] = std::move(results[s].report);
-        }
-    } else {
-        for (size_t s = 0; s < schemes.size(); ++s) {
-            jobs[s] = primaries;
-            Progress progress(jobs[s].size(), std::string("tracing ") + schemeName(schemes[s]), opt.quiet,
-                              p.run.progressIntervalS);
-            progress.setTotal([&all = jobs[s]] { return uint64_t(all.size()); });
-            stats.push_back(runFunctionalJobs(img.image, schemes[s], jobs[s], secondary, &hits[s], &progress));
-        }
-    }
-
-    // Every scheme must agree with the first, ray for ray, matched by the rays' keys
-    // (secondary rays finish in different orders in different machines).
-    uint64_t mismatches = 0;
-    {
-        std::unordered_map<RayName, size_t, RayNameHash> first;
-        for (size_t i = 0; i < jobs[0].size(); ++i) first[nameOf(jobs[0][i])] = i;
-        for (size_t s = 1; s < schemes.size(); ++s) {
-            if (jobs[s].size() != jobs[0].size()) ++mismatches;
-            for (size_t i = 0; i < jobs[s].size(); ++i) {
-                const auto it = first.find(nameOf(jobs[s][i]));
-                if (it == first.end()) {
-                    ++mismatches;
-                    continue;
-                }
-                const Hit& a = hits[0][it->second];
-                const Hit& b = hits[s][i];
-                const bool same = jobs[s][i].query == Query::Closest ? sameHit(a, b) : a.valid() == b.valid();
-                if (!same && mismatches++ == 0) {
-                    const RayJob& jb = jobs[s][i];
-                    std::fprintf(stderr,
-                                 "grugsim: first disagreement: %s ray (pixel %u) o=(%.9g,%.9g,%.9g) d=(%.9g,%.9g,%.9g) "
-                                 "[%.9g,%.9g]: %s prim %d t=%.9g, %s prim %d t=%.9g\n",
-                                 rayTypeName(jb.type), jb.pixel, double(jb.ray.o.x), double(jb.ray.o.y), double(jb.ray.o.z),
-                                 double(jb.ray.d.x), double(jb.ray.d.y), double(jb.ray.d.z), double(jb.ray.tmin),
-                                 double(jb.ray.tmax), schemeName(schemes[0]), a.prim, double(a.t), schemeName(schemes[s]),
-                                 b.prim, double(b.t));
-                }
-            }
-        }
-    }
-
-    if (!opt.hitsFile.empty()) // the primary rays: the first jobs, in ray order, in every mode
-        writeFileAtomic(opt.hitsFile, hitsCsv(std::vector<Hit>(hits[0].begin(), hits[0].begin() + std::ptrdiff_t(rays.size()))));
-
-    nlohmann::json j;
-    j["schema_version"] = kStatsSchemaVersion;
-    j["grugsim_version"] = GRUGSIM_VERSION;
-    j["config"] = cfg.resolvedJson();
-    j["warnings"] = warnings; // of the run: configuration, scene range, input rays (the loader's are under scene)
-    const Aabb sb = scene.bounds();
-    j["scene"] = {{"source", sceneName},
-                  {"name", scene.name},
-                  {"content_hash", hex64(scene.contentHash())},
-                  {"triangles", scene.triangles.size()},
-                  {"bounds", {{sb.lo.x, sb.lo.y, sb.lo.z}, {sb.hi.x, sb.hi.y, sb.hi.z}}},
-                  {"warnings", scene.warnings}};
-    j["image"] = img.image.describe();
-    j["image"]["cache_key"] = img.key;
-    j["memory_mb"] = figure5Json(img.image);
+    const Query query = p.run.query == RunParams::Query::Any ? Query::Any : Query::Closest;
+    const RunInputs in{opt,       p,   scene,        img.image,  schemes, query, generator.any() ? &generator : nullptr,
+                       cameraRays, cam, rays.stream.get(), &rays.timed};
+    RunResults r = timed ? runTimedMode(in, spec) : runFunctionalMode(in);
+    if (timed) r.invalid = rays.timedInvalid;
+    else if (const std::string w = r.invalid.warning(raySource(p)); !w.empty())
+        warn(w); // a streamed run knows its rays only once they are traced
+    for (const std::string& w : r.warnings) warn(w);
     nlohmann::json timing;
-    timing["image"] = {{"from_cache", img.fromCache}, {"seconds", img.buildSeconds}};
-    j["workload"] = {{"kind", cameraRays ? "camera" : "file"},
-                     {"camera", cameraRays ? cam.name : ""},
-                     {"rays", rays.size()},
-                     {"invalid_rays", invalid.json()},
-                     {"query", queryName(p.run.query)},
-                     {"mode", modeName(p.run.mode)}};
-    for (size_t s = 0; s < stats.size(); ++s) {
-        const auto& st = stats[s];
-        j["schemes"][schemeName(st.scheme)] = schemeStatsJson(st);
-        j["schemes"][schemeName(st.scheme)]["by_ray_type"] = typeStatsJson(st);
-        if (timed) j["schemes"][schemeName(st.scheme)]["timed"] = timedReports[s];
-        timing["schemes"][schemeName(st.scheme)] = schemeTimingJson(st);
-    }
-    if (timed) {
-        timing["simulation_wall_seconds"] = timedWall; // every scheme's simulation
-        // Each scheme's wall_seconds is its own simulation's, unless a trace made the
-        // schemes share one kernel: then it is that kernel's, one figure for all.
-        timing["shared_kernel"] = sharedKernel;
-        for (size_t s = 0; s < stats.size() && schemes.size() > 1; ++s)
-            timing["schemes"][schemeName(stats[s].scheme)]["shared_kernel"] = sharedKernel;
-    }
-    j["effects"] = effectReportJson(fx);
-    j["hits_agree"] = mismatches == 0;
-    j["hit_mismatches"] = mismatches;
-
-    if (!opt.outDir.empty()) {
-        std::vector<std::string> written = {"config.resolved.toml", "stats.json", "timing.json"};
-        if (cameraRays) {
-            written.insert(written.end(), {"frame.exr", "color.png", "reads.png"});
-            if (timed) written.push_back("cycles.png");
-        }
-        removeStaleOutputs(opt.outDir, written);
-        writeFileAtomic((fs::path(opt.outDir) / "config.resolved.toml").string(), cfg.resolvedToml());
-        writeFileAtomic((fs::path(opt.outDir) / "stats.json").string(), j.dump(2) + "\n");
-        writeFileAtomic((fs::path(opt.outDir) / "timing.json").string(), timing.dump(2) + "\n");
-        if (cameraRays) {
-            FrameLayers f = shade(scene, jobs[0], hits[0], width, height);
-            for (size_t s = 0; s < stats.size(); ++s) {
-                const auto& st = stats[s];
-                const auto& per = st.traversalReadsPerRay;
-                const auto pix = std::ptrdiff_t(rays.size()); // the primary rays are the first jobs
-                f.scalars.push_back({std::string("reads_") + schemeName(st.scheme),
-                                     std::vector<float>(per.begin(), per.begin() + pix)});
-                if (timed)
-                    f.scalars.push_back({std::string("cycles_") + schemeName(st.scheme),
-                                         std::vector<float>(cycles[s].begin(), cycles[s].begin() + pix)});
-            }
-            writeExr((fs::path(opt.outDir) / "frame.exr").string(), f);
-            writePngColor((fs::path(opt.outDir) / "color.png").string(), f);
-            writePngFalseColor((fs::path(opt.outDir) / "reads.png").string(), width, height, f.scalars.front().second);
-            if (timed)
-                writePngFalseColor((fs::path(opt.outDir) / "cycles.png").string(), width, height, f.scalars[1].second);
-        }
-    }
+    const nlohmann::json j = statsJson(in, cfg, img, r, fx, warnings, timing);
+    if (!opt.outDir.empty()) writeOutputs(in, cfg, j, timing, r);
 
     if (!opt.quiet) {
-        std::cout << summaryTable(j, stats, sharedKernel);
+        std::cout << summaryTable(j, r.stats, r.sharedKernel);
         std::cout << rayTypeTable(j);
         if (timed) std::cout << timedSummary(j);
         std::cout << "  image " << (img.fromCache ? "loaded from cache" : "built") << " in " << img.buildSeconds
                   << " s" << (opt.outDir.empty() ? "" : "; results in " + opt.outDir) << "\n";
     }
-    if (mismatches) {
-        std::cerr << "grugsim: " << mismatches << " rays got different hits from different schemes (model bug)\n";
+    if (r.mismatches) {
+        std::cerr << "grugsim: " << r.mismatches << " rays got different hits from different schemes (model bug)\n";
         return 3;
     }
     return 0;

@@ -104,6 +104,8 @@ TimedSchemeResult getResult(Bytes& b, double* wall)
     s.ops = b.get<OpCounts>();
     s.traversalReadsPerRay = b.getVec<uint32_t>();
     s.readsPerRay = b.getVec<uint32_t>();
+    for (uint32_t v : s.traversalReadsPerRay) s.traversalReadsHist.add(v); // the distributions (Report.cpp)
+    for (uint32_t v : s.readsPerRay) s.readsHist.add(v);
     s.byType = b.get<decltype(s.byType)>();
     r.jobs = b.getVec<RayJob>();
     r.hits = b.getVec<Hit>();

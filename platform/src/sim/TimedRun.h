@@ -3,6 +3,7 @@
 // SystemC allows one elaboration per process: call this at most once.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "Platform.h"
@@ -22,9 +23,11 @@ struct TimedSchemeResult {
     nlohmann::json report;               // bandwidth, contention, overlap, ...
 };
 
+// `warnings` (optional) receives what the run had to say (a VCD stopped at its bound).
 std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vector<Scheme>& schemes,
                                         const std::vector<RayJob>& jobs, const SecondaryRays* secondary,
-                                        const TimedSpec& spec, double* wallSeconds = nullptr);
+                                        const TimedSpec& spec, double* wallSeconds = nullptr,
+                                        std::vector<std::string>* warnings = nullptr);
 // The same results, each scheme simulated alone in a child process of its own, one
 // after the other (SystemC allows one simulation per process), so that each has its
 // own wall time (`wallSeconds`, per scheme). The models share nothing, so every figure
