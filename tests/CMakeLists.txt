@@ -6,6 +6,7 @@ set(GRUG_SCENES_DIR "${PROJECT_SOURCE_DIR}/../shared/scenes" CACHE PATH "Shared 
 
 add_library(grug_testsupport STATIC support/TestSupport.cpp support/RayGenerators.cpp support/SceneFixtures.cpp support/Oracle.cpp)
 target_include_directories(grug_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(grug_testsupport PRIVATE GRUG_SOURCE_TREE="${PROJECT_SOURCE_DIR}")
 target_link_libraries(grug_testsupport PUBLIC GTest::gtest grug::workloads grug::core_kernel grug_platform)
 target_compile_definitions(grug_testsupport PRIVATE GRUG_SCENES_DIR="${GRUG_SCENES_DIR}")
 

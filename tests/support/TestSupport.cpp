@@ -7,6 +7,13 @@ namespace fs = std::filesystem;
 
 namespace grug::test {
 
+std::string sourceDir()
+{
+    if (const char* env = std::getenv("GRUG_SOURCE_DIR"); env && *env) return env;
+    return GRUG_SOURCE_TREE;
+}
+
+
 std::string sharedScenesDir()
 {
     if (const char* env = std::getenv("GRUG_SCENES_DIR"); env && *env)

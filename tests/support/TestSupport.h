@@ -11,6 +11,11 @@ namespace grug::test {
 std::string sharedScenesDir();
 bool ciMode(); // CI=true in the environment: missing shared scenes are failures
 
+// The repository's source tree: $GRUG_SOURCE_DIR, else the tree this library was
+// configured from (an absolute path compiled in; __FILE__ may be relative, e.g. under
+// ccache with a base_dir).
+std::string sourceDir();
+
 // A fresh, empty directory under the test's working directory.
 std::string makeTempDir(const std::string& tag);
 

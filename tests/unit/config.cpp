@@ -48,17 +48,7 @@ std::string fileError(const std::string& toml)
     return m;
 }
 
-// The source tree: $GRUG_SOURCE_DIR, else the first parent of the working directory
-// holding configs/README.md, else the tree this file was compiled from.
-fs::path sourceDir()
-{
-    if (const char* env = std::getenv("GRUG_SOURCE_DIR"); env && *env) return env;
-    for (fs::path p = fs::current_path(); !p.empty(); p = p.parent_path()) {
-        if (fs::exists(p / "configs" / "README.md")) return p;
-        if (p == p.parent_path()) break;
-    }
-    return fs::path(__FILE__).parent_path().parent_path().parent_path();
-}
+fs::path sourceDir() { return grug::test::sourceDir(); }
 
 std::string readText(const fs::path& p)
 {

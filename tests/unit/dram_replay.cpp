@@ -16,6 +16,7 @@
 #include "DramTrace.h"
 #include "Params.h"
 #include "geometry/Error.h"
+#include "TestSupport.h"
 
 using namespace grug;
 using namespace grug::dramtest;
@@ -23,15 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path sourceDir()
-{
-    if (const char* env = std::getenv("GRUG_SOURCE_DIR"); env && *env) return env;
-    for (fs::path p = fs::current_path(); !p.empty(); p = p.parent_path()) {
-        if (fs::exists(p / "configs" / "README.md")) return p;
-        if (p == p.parent_path()) break;
-    }
-    return fs::path(__FILE__).parent_path().parent_path().parent_path();
-}
+fs::path sourceDir() { return grug::test::sourceDir(); }
 
 // The shipped DDR4-2400 x16 device, through dram.import as a run reads it.
 DramConfig ddr4File()

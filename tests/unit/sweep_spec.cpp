@@ -257,7 +257,7 @@ values = [2]
 
 TEST(SweepSpec, ShippedSweepsExpand)
 {
-    const fs::path src = fs::path(__FILE__).parent_path().parent_path().parent_path() / "configs" / "sweeps";
+    const fs::path src = fs::path(grug::test::sourceDir()) / "configs" / "sweeps";
     for (const char* name : {"grid_resolution.toml", "cores_ports.toml", "latency_inflight.toml"}) {
         SCOPED_TRACE(name);
         EXPECT_NO_THROW(EXPECT_GT(SweepSpec::fromFile((src / name).string()).expand().size(), 1u));
