@@ -209,7 +209,14 @@ GrugUnitParams GrugUnitParams::fromConfig(Config& c)
     p.hashInitCycles = cycles(c, "grug_unit.hash_init_cycles", 2, "Cycles to quantise a ray origin and form its first cell hash.");
     p.hashCycles = cycles(c, "grug_unit.hash_cycles", 1, "Cycles to issue one hash-table lookup.");
     p.ddaInitCycles = cycles(c, "grug_unit.dda_init_cycles", 4, "Cycles to set up the integer DDA for a ray.");
-    p.ddaStepsPerCycle = int(c.getInt("grug_unit.dda_steps_per_cycle", 1, 1, 8, "DDA cell steps the unit performs per cycle."));
+    p.dda = choice<Dda>(c, "grug_unit.dda", "cell", {"cell", "group"},
+                        "How the DDA finds a group's exit: cell = one cell step at a time (dda_steps_per_cycle), "
+                        "group = in closed form, dda_group_cycles per group crossed (docs/GRUG.md).");
+    p.ddaStepsPerCycle = int(c.getInt("grug_unit.dda_steps_per_cycle", 1, 1, 8,
+                                      "DDA cell steps the unit performs per cycle (grug_unit.dda = \"cell\")."));
+    p.ddaGroupCycles = cycles(c, "grug_unit.dda_group_cycles", 8,
+                              "Cycles the DDA is busy per group crossed with grug_unit.dda = \"group\": three "
+                              "products, a minimum and two divisions (docs/GRUG.md).");
     p.doneBufferCapacity = int(c.getInt("grug_unit.done_buffer_capacity", 16, 1, 4096,
                                         "Entries of the buffer of groups already visited by a ray."));
     p.doneCycles = cycles(c, "grug_unit.done_cycles", 1, "Cycles to check and update the done buffer.");

@@ -82,7 +82,11 @@ struct CoreParams {
 };
 
 struct GrugUnitParams {
-    int hashInitCycles = 2, hashCycles = 1, ddaInitCycles = 4, ddaStepsPerCycle = 1;
+    // cell: the DDA steps cell by cell (dda_steps_per_cycle); group: it computes a
+    // group's exit in closed form, dda_group_cycles per group crossed (docs/GRUG.md).
+    enum class Dda { Cell, Group };
+    Dda dda = Dda::Cell;
+    int hashInitCycles = 2, hashCycles = 1, ddaInitCycles = 4, ddaStepsPerCycle = 1, ddaGroupCycles = 8;
     int doneBufferCapacity = 16, doneCycles = 1, rehashCycles = 1;
 
     static GrugUnitParams fromConfig(Config& c);

@@ -126,3 +126,11 @@ grug_golden_script(golden_run_warnings run_warnings.sh run_warnings "golden" 300
 add_test(NAME golden_sweep_messages COMMAND bash ${_golden_src}/sweep_messages.sh $<TARGET_FILE:grugsim>
   ${PROJECT_SOURCE_DIR} ${_golden_bin}/work/sweep_messages)
 set_tests_properties(golden_sweep_messages PROPERTIES LABELS "golden" TIMEOUT 300 WORKING_DIRECTORY ${_golden_bin})
+
+# The paper's direction (GrUG needs more reads than kd on a tiny box, fewer on a large
+# scene) and every traversal read count of both schemes, pinned exactly.
+grug_golden_script(golden_paper_direction paper_direction.sh paper_direction "golden" 300)
+
+# grug_unit.dda = "group": the same hits, reads and steps as the cell mode; the DDA's
+# busy time per group as the closed form says, in AT and LT.
+grug_golden_script(golden_dda_modes dda_modes.sh dda_modes "golden;integration" 300)

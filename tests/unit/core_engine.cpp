@@ -120,3 +120,77 @@ TEST(CoreEngine, LongRunsOfRaysWithoutReadsDoNotRecurse)
     // Each ray costs its setup on the ALU, one after the other.
     EXPECT_EQ(rays.results().back().endPs, n * 3 * t.corePeriodPs);
 }
+
+namespace {
+
+// A GrUG-like kernel: every response is a group record whose exit is `cells` cells
+// away (one group visited, `cells` DDA steps), read `groups` times.
+class FakeGroupKernel : public Kernel {
+public:
+    FakeGroupKernel(uint32_t groups, uint32_t cells) : m_groups(groups), m_cells(cells) {}
+    void start(const Ray&, Query) override
+    {
+        m_left = m_groups;
+        m_req = {0x2000, 16, Region::GrugRecords};
+    }
+    bool done() const override { return m_left == 0; }
+    const MemRequest& request() const override { return m_req; }
+    void supply(const uint8_t*) override
+    {
+        ++m_ops.groupsVisited;
+        ++m_ops.hashLookups;
+        m_ops.ddaSteps += m_cells;
+        --m_left;
+    }
+    const Hit& hit() const override { return m_hit; }
+
+private:
+    uint32_t m_groups, m_cells, m_left = 0;
+    MemRequest m_req;
+    Hit m_hit;
+};
+
+// DDA busy time of one ray crossing `groups` groups of `cells` cells each.
+uint64_t ddaBusyPs(CoreTiming t, uint32_t groups, uint32_t cells)
+{
+    t.grug = true;
+    t.raysInFlight = 1;
+    std::vector<RayJob> jobs(1);
+    jobs[0].ray.d = {1, 0, 0};
+    RaySource rays(jobs, nullptr);
+    CoreEngine engine(t, [&] { return std::make_unique<FakeGroupKernel>(groups, cells); }, rays);
+    engine.begin();
+    uint64_t now = 0;
+    for (uint32_t i = 0; i < groups; ++i) {
+        CoreEngine::Issue is;
+        EXPECT_TRUE(engine.peek(is));
+        engine.issued(is.slot);
+        now = std::max(now, is.timePs) + 10000;
+        engine.respond(is.slot, now, kData);
+    }
+    EXPECT_TRUE(engine.finished());
+    EXPECT_EQ(engine.stats().groups, groups);
+    EXPECT_EQ(engine.stats().ops.ddaSteps, uint64_t(groups) * cells) << "the counts do not depend on the mode";
+    return engine.stats().ddaBusyPs;
+}
+
+} // namespace
+
+// grug_unit.dda: the cell mode charges the cells stepped (dda_steps_per_cycle per
+// cycle), the group mode a fixed cost per group crossed, however many cells.
+TEST(CoreEngine, DdaModesChargeCellsOrGroups)
+{
+    CoreTiming t;
+    t.corePeriodPs = 1000;
+    t.ddaInitCycles = 4;
+    t.ddaStepsPerCycle = 1;
+    EXPECT_EQ(ddaBusyPs(t, 3, 40), 3u * (4 + 40) * 1000);
+    t.ddaStepsPerCycle = 3;
+    EXPECT_EQ(ddaBusyPs(t, 3, 40), 3u * (4 + 14) * 1000) << "ceil(40 / 3) = 14 cycles per group";
+    t.ddaGroup = true;
+    t.ddaGroupCycles = 8;
+    EXPECT_EQ(ddaBusyPs(t, 3, 40), 3u * (4 + 8) * 1000);
+    EXPECT_EQ(ddaBusyPs(t, 3, 400), 3u * (4 + 8) * 1000) << "the group mode does not see the cells";
+    t.ddaGroupCycles = 0;
+    EXPECT_EQ(ddaBusyPs(t, 2, 400), 2u * 4 * 1000) << "0 cycles per group is allowed: the init alone";
+}

@@ -158,7 +158,11 @@ void CoreEngine::respond(uint32_t slot, uint64_t timePs, const uint8_t* data)
     const uint64_t period = m_t.corePeriodPs;
     if (m_t.grug && d.groupsVisited > 0) {
         // The record arrived: the DDA starts on the unit's DDA, the walk on the core.
-        const uint64_t steps = (d.ddaSteps + m_t.ddaStepsPerCycle - 1) / m_t.ddaStepsPerCycle;
+        // Cell mode: the cells stepped to the group's exit; group mode: one closed-form
+        // exit per group crossed (d.groupsVisited is 1 here: one record per response).
+        const uint64_t steps = m_t.ddaGroup
+                                   ? d.groupsVisited * uint64_t(m_t.ddaGroupCycles)
+                                   : (d.ddaSteps + m_t.ddaStepsPerCycle - 1) / m_t.ddaStepsPerCycle;
         const uint64_t busy = (m_t.ddaInitCycles + steps) * period;
         s.ddaStartPs = m_ddaCal.reserve(timePs, busy);
         s.ddaEndPs = s.ddaStartPs + busy;

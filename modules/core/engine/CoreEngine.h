@@ -42,6 +42,10 @@ struct CoreTiming {
     // GrUG unit (same clock as the core).
     bool grug = false;
     uint32_t hashInitCycles = 2, hashCycles = 1, ddaInitCycles = 4, ddaStepsPerCycle = 1;
+    // false: the DDA steps cell by cell, ddaStepsPerCycle per cycle; true: it computes
+    // a group's exit in closed form in ddaGroupCycles, whatever the cells crossed.
+    bool ddaGroup = false;
+    uint32_t ddaGroupCycles = 8;
     uint32_t doneBufferCapacity = 16, doneCycles = 1, rehashCycles = 1;
 };
 

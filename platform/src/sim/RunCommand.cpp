@@ -84,6 +84,8 @@ TimedSpec timedSpecFrom(const Params& p)
     c.hashCycles = uint32_t(p.grugUnit.hashCycles);
     c.ddaInitCycles = uint32_t(p.grugUnit.ddaInitCycles);
     c.ddaStepsPerCycle = uint32_t(p.grugUnit.ddaStepsPerCycle);
+    c.ddaGroup = p.grugUnit.dda == GrugUnitParams::Dda::Group;
+    c.ddaGroupCycles = uint32_t(p.grugUnit.ddaGroupCycles);
     c.doneBufferCapacity = uint32_t(p.grugUnit.doneBufferCapacity);
     c.doneCycles = uint32_t(p.grugUnit.doneCycles);
     c.rehashCycles = uint32_t(p.grugUnit.rehashCycles);
