@@ -3,9 +3,11 @@
 // the layering); configs/README.md says where each number comes from.
 #include "Params.h"
 
+#include <charconv>
 #include <filesystem>
 
 #include "AddressDecoder.h"
+#include "DramConfig.h"
 #include "Dramsim3Ini.h"
 #include "Config.h"
 #include "geometry/Error.h"
@@ -18,52 +20,32 @@ namespace {
 
 using Preset = std::vector<std::pair<std::string, std::string>>;
 
-// Datasheet-class values, approximate: enough to put each generation's latency
-// and bandwidth in the right place, not to model a particular part.
-const Preset& presetValues(const std::string& name)
+std::string number(double v)
 {
-    // GTX 280 class: 8 x 64-bit GDDR3 channels at 1107 MHz (2214 MT/s) = 141.7 GB/s.
-    // A 32 B burst (BL4 on two x32 devices) takes 2 command clocks.
-    static const Preset gddr3 = {
-        {"dram.clock_mhz", "1100"}, {"dram.channels", "8"}, {"dram.banks", "8"},     {"dram.row_bytes", "2048"},
-        {"dram.burst_bytes", "32"}, {"dram.t_rcd", "12"},   {"dram.t_cl", "12"},     {"dram.t_rp", "12"},
-        {"dram.t_ras", "28"},       {"dram.t_burst", "2"},  {"dram.t_refi", "8580"}, {"dram.t_rfc", "99"},
-        // 512 Mb GDDR3 x32 at 1.1 GHz, datasheet class (rounded, not one part): VDD 1.8 V;
-        // two x32 devices per 64-bit channel.
-        {"dram.power.vdd", "1.8"},  {"dram.power.idd0", "190"}, {"dram.power.idd2n", "90"}, {"dram.power.idd3n", "120"},
-        {"dram.power.idd4r", "480"}, {"dram.power.idd4w", "450"}, {"dram.power.idd5ab", "260"},
-        {"dram.power.devices", "2"},
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v); // shortest text that reads back as v
+    return std::string(buf, r.ptr);
+}
+
+// The defaults a preset writes: DramConfig::preset's organisation, timing and power
+// (one table, in the DRAM kernel), as config values.
+Preset presetValues(const std::string& name)
+{
+    if (name.empty()) return {};
+    const DramConfig d = DramConfig::preset(name);
+    const DramPower& w = d.power;
+    return {
+        {"dram.clock_mhz", number(d.clockMHz)},      {"dram.channels", std::to_string(d.channels)},
+        {"dram.banks", std::to_string(d.banks)},     {"dram.row_bytes", std::to_string(d.rowBytes)},
+        {"dram.burst_bytes", std::to_string(d.burstBytes)}, {"dram.t_rcd", std::to_string(d.tRcd)},
+        {"dram.t_cl", std::to_string(d.tCl)},        {"dram.t_rp", std::to_string(d.tRp)},
+        {"dram.t_ras", std::to_string(d.tRas)},      {"dram.t_burst", std::to_string(d.tBurst)},
+        {"dram.t_refi", std::to_string(d.tRefi)},    {"dram.t_rfc", std::to_string(d.tRfc)},
+        {"dram.power.vdd", number(w.vdd)},           {"dram.power.idd0", number(w.idd0)},
+        {"dram.power.idd2n", number(w.idd2n)},       {"dram.power.idd3n", number(w.idd3n)},
+        {"dram.power.idd4r", number(w.idd4r)},       {"dram.power.idd4w", number(w.idd4w)},
+        {"dram.power.idd5ab", number(w.idd5ab)},     {"dram.power.devices", std::to_string(w.devices)},
     };
-    // GDDR6 at 14 Gb/s per pin, 1750 MHz CK: 16 x16 channels (eight x32 devices, a
-    // 256-bit bus, RTX 2080 class) = 448 GB/s. BL16 on a x16 channel = 32 B in 2 CK.
-    // (12-channel 384-bit parts exist, but channels are a power of two here.)
-    static const Preset gddr6 = {
-        {"dram.clock_mhz", "1750"}, {"dram.channels", "16"}, {"dram.banks", "16"},    {"dram.row_bytes", "2048"},
-        {"dram.burst_bytes", "32"}, {"dram.t_rcd", "24"},    {"dram.t_cl", "24"},     {"dram.t_rp", "24"},
-        {"dram.t_ras", "54"},       {"dram.t_burst", "2"},   {"dram.t_refi", "3325"}, {"dram.t_rfc", "210"},
-        // 8 Gb GDDR6 at 14 Gb/s, datasheet class (rounded, not one part): VDD 1.35 V; a
-        // channel is half of a x32 device, so each figure is a device's half.
-        {"dram.power.vdd", "1.35"}, {"dram.power.idd0", "110"}, {"dram.power.idd2n", "45"}, {"dram.power.idd3n", "60"},
-        {"dram.power.idd4r", "400"}, {"dram.power.idd4w", "380"}, {"dram.power.idd5ab", "160"},
-        {"dram.power.devices", "1"},
-    };
-    // DDR4-3200AA (22-22-22), 1600 MHz CK, two 64-bit channels of x8 devices
-    // (8 KiB rows, 16 banks in 4 groups): BL8 = 64 B in 4 CK, 51.2 GB/s.
-    static const Preset ddr4 = {
-        {"dram.clock_mhz", "1600"}, {"dram.channels", "2"}, {"dram.banks", "16"},     {"dram.row_bytes", "8192"},
-        {"dram.burst_bytes", "64"}, {"dram.t_rcd", "22"},   {"dram.t_cl", "22"},      {"dram.t_rp", "22"},
-        {"dram.t_ras", "52"},       {"dram.t_burst", "4"},  {"dram.t_refi", "12480"}, {"dram.t_rfc", "560"},
-        // 8 Gb DDR4-3200 x8, datasheet class (rounded, not one part): VDD 1.2 V; eight x8
-        // devices per 64-bit channel.
-        {"dram.power.vdd", "1.2"},  {"dram.power.idd0", "55"}, {"dram.power.idd2n", "34"}, {"dram.power.idd3n", "46"},
-        {"dram.power.idd4r", "150"}, {"dram.power.idd4w", "140"}, {"dram.power.idd5ab", "250"},
-        {"dram.power.devices", "8"},
-    };
-    static const Preset none;
-    if (name == "gddr3") return gddr3;
-    if (name == "gddr6") return gddr6;
-    if (name == "ddr4") return ddr4;
-    return none;
 }
 
 int clocks(Config& c, const std::string& key, int def, int64_t min, const char* doc)

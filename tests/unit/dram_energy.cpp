@@ -32,7 +32,7 @@ DramActivity activityOf(const DramChannel& ch, uint64_t endPs)
 // IDD3N) over a burst, per read; to the picojoule.
 TEST(DramEnergy, OneActivateReadPrechargeIsTheFormula)
 {
-    DramConfig c = oneChannel(); // gddr3 timings: 909 ps clock, tRAS 28, tRP 12, burst 4
+    DramConfig c = oneChannel(); // gddr3 timings: 909 ps clock, tRAS 28, tRP 12, burst 2
     c.pagePolicy = DramPagePolicy::Closed;
     c.power = DramPower{1.5, 100, 40, 50, 300, 280, 200, 2, 0};
     DramModel m(c);
@@ -44,7 +44,7 @@ TEST(DramEnergy, OneActivateReadPrechargeIsTheFormula)
     EXPECT_EQ(a.activePs, clocks(c, c.tRas)); // ACT at 0, auto-precharge at tRAS
     const double ck = double(c.clockPs()) * 1e-3; // ns
     const double act = 1.5 * (100 * (28 + 12) * ck - (50 * 28 * ck + 40 * 12 * ck)) * 2;
-    const double rd = 1.5 * (300 - 50) * 4 * ck * 2;
+    const double rd = 1.5 * (300 - 50) * c.tBurst * ck * 2;
     const DramEnergyPj e = dramEnergy(c.power, c, a);
     EXPECT_NEAR(e.activate, act, 0.5);
     EXPECT_NEAR(e.read, rd, 0.5);

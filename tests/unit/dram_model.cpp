@@ -566,7 +566,7 @@ TEST(DramConfig, PresetsHaveTheirPeakBandwidth)
                          double(c.channels) * c.burstBytes * 1e12 / (double(c.tBurst) * double(c.clockPs())));
     }
     EXPECT_DOUBLE_EQ(DramConfig::preset("ddr4").peakBytesPerSecond(), 51.2e9); // 625 ps exactly
-    EXPECT_NEAR(DramConfig::preset("gddr3").peakBytesPerSecond(), 70.4e9, 0.1e9);
+    EXPECT_NEAR(DramConfig::preset("gddr3").peakBytesPerSecond(), 140.8e9, 0.1e9); // GTX 280 class
     EXPECT_NEAR(DramConfig::preset("gddr6").peakBytesPerSecond(), 448e9, 1e9);
     EXPECT_THROW(DramConfig::preset("hbm9"), InputError);
 }

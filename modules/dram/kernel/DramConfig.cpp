@@ -60,20 +60,29 @@ DramConfig DramConfig::preset(const std::string& name)
     c.pagePolicy = DramPagePolicy::Open;
     c.refresh = true;
     c.queueDepth = 32;
+    // Datasheet-class values, approximate: enough to put each generation's latency,
+    // bandwidth and power in the right place, not to model a particular part. The
+    // config's dram.preset takes its defaults from here (ParamsDram.cpp).
     if (name == "gddr3") {
-        // 1100 MHz command clock, x32 channel, BL8 DDR: 32 B in 4 clocks (8.8 GB/s each).
+        // GTX 280 class: 8 x 64-bit channels (two x32 devices each) at 1100 MHz
+        // (2200 MT/s): a 32 B burst (BL4) in 2 clocks, 17.6 GB/s each, 141 GB/s in all.
         c.channels = 8;
         c.banks = 8;
         c.rowBytes = 2048;
         c.burstBytes = 32;
         c.clockMHz = 1100.0;
-        c.tRcd = 12, c.tCl = 12, c.tRp = 12, c.tRas = 28, c.tBurst = 4;
+        c.tRcd = 12, c.tCl = 12, c.tRp = 12, c.tRas = 28, c.tBurst = 2;
         c.tRefi = 8580; // 7.8 us
         c.tRfc = 99;    // 90 ns
+        // 512 Mb GDDR3 x32 at 1.1 GHz, datasheet class (rounded, not one part).
+        c.power.vdd = 1.8;
+        c.power.idd0 = 190, c.power.idd2n = 90, c.power.idd3n = 120;
+        c.power.idd4r = 480, c.power.idd4w = 450, c.power.idd5ab = 260;
+        c.power.devices = 2;
     } else if (name == "gddr6") {
         // 1750 MHz CK, 14 Gb/s per pin; a x16 channel moves a 32 B BL16 burst in 2 clocks
-        // (28 GB/s). A 384-bit board has 12 x32 devices; 16 channels keeps the count a power
-        // of two for the channel interleave (448 GB/s instead of 672 GB/s over 24 channels).
+        // (28 GB/s). 16 channels (eight x32 devices, a 256-bit bus, RTX 2080 class) =
+        // 448 GB/s; 12-channel 384-bit parts exist, but channels are a power of two here.
         c.channels = 16;
         c.banks = 16;
         c.rowBytes = 2048;
@@ -82,6 +91,12 @@ DramConfig DramConfig::preset(const std::string& name)
         c.tRcd = 24, c.tCl = 24, c.tRp = 24, c.tRas = 54, c.tBurst = 2;
         c.tRefi = 3325; // 1.9 us
         c.tRfc = 210;   // 120 ns
+        // 8 Gb GDDR6 at 14 Gb/s, datasheet class: a channel is half of a x32 device,
+        // so each figure is a device's half.
+        c.power.vdd = 1.35;
+        c.power.idd0 = 110, c.power.idd2n = 45, c.power.idd3n = 60;
+        c.power.idd4r = 400, c.power.idd4w = 380, c.power.idd5ab = 160;
+        c.power.devices = 1;
     } else if (name == "ddr4") {
         // DDR4-3200 22-22-22, x64 channel of x8 chips (8 KiB row), BL8: 64 B in 4 clocks.
         // Bank groups are not modelled (tCCD_L = tCCD_S = tBurst).
@@ -93,6 +108,11 @@ DramConfig DramConfig::preset(const std::string& name)
         c.tRcd = 22, c.tCl = 22, c.tRp = 22, c.tRas = 52, c.tBurst = 4;
         c.tRefi = 12480; // 7.8 us
         c.tRfc = 560;    // 350 ns (8 Gb)
+        // 8 Gb DDR4-3200 x8, datasheet class: eight x8 devices per 64-bit channel.
+        c.power.vdd = 1.2;
+        c.power.idd0 = 55, c.power.idd2n = 34, c.power.idd3n = 46;
+        c.power.idd4r = 150, c.power.idd4w = 140, c.power.idd5ab = 250;
+        c.power.devices = 8;
     } else {
         throw InputError("dram.preset: unknown preset '" + name + "' (expected gddr3, gddr6 or ddr4)");
     }
