@@ -10,14 +10,6 @@ namespace grug {
 
 const char* schemeName(Scheme s) { return s == Scheme::Kd ? "kd" : "grug"; }
 
-bool parseScheme(const std::string& s, Scheme& out)
-{
-    if (s == "kd") out = Scheme::Kd;
-    else if (s == "grug") out = Scheme::Grug;
-    else return false;
-    return true;
-}
-
 std::unique_ptr<Kernel> makeKernel(Scheme s, const MemoryImage& img)
 {
     switch (s) {

@@ -18,7 +18,6 @@ namespace grug {
 
 enum class Scheme : uint8_t { Kd, Grug };
 const char* schemeName(Scheme s);
-bool parseScheme(const std::string& s, Scheme& out);
 
 // Kernels read through the memory image only; the image's constants are their registers.
 std::unique_ptr<Kernel> makeKernel(Scheme s, const MemoryImage& img);
