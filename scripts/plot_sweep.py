@@ -11,6 +11,10 @@ prefix, e.g. traversal_reads_per_ray). Heat map: --heat with --x and --y axes.
       --stat traversal_reads_per_ray --logx
   plot_sweep.py DIR/results.csv --heat --x core.count --y table_memory.ports \\
       --stat grug.rays_per_second_modelled
+Stacked bars: --energy draws, per scheme, the energy per ray by component (core,
+GrUG unit, table memory, done buffer, cache, DRAM; the energy_*_per_ray_pj
+columns) at each value of --x:
+  plot_sweep.py DIR/results.csv --energy --x build.grug.grid_cells
 Rows whose status is not "ok" are left out. Other axes must be fixed by the
 sweep (or filtered with --where KEY=VALUE, repeatable).
 """
@@ -40,7 +44,8 @@ def sort_key(v):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("csv")
-    ap.add_argument("--stat", required=True, help="results.csv column (scheme-less with --by scheme)")
+    ap.add_argument("--stat", help="results.csv column (scheme-less with --by scheme)")
+    ap.add_argument("--energy", action="store_true", help="stacked bars of energy per ray by component, per scheme")
     ap.add_argument("--x", required=True, help="axis key on the x axis")
     ap.add_argument("--by", help="axis key with one line per value, or 'scheme'")
     ap.add_argument("--y", help="second axis key for --heat")
@@ -51,6 +56,10 @@ def main():
     ap.add_argument("--title")
     ap.add_argument("--out", help="PNG (default: next to the CSV, named after the stat)")
     a = ap.parse_args()
+    if a.energy:
+        a.stat = a.stat or "energy_per_ray_pj"
+    elif not a.stat:
+        ap.error("--stat is required (or --energy)")
 
     with open(a.csv, newline="") as f:
         rows = [r for r in csv.DictReader(f) if r.get("status", "ok") == "ok"]
@@ -64,6 +73,8 @@ def main():
         if k not in cols:
             sys.exit(f"plot_sweep: no column {k!r} (have: {', '.join(cols)})")
     out = a.out or os.path.join(os.path.dirname(os.path.abspath(a.csv)), a.stat.replace(".", "_") + ".png")
+    if a.energy:
+        return energy_bars(a, rows, cols, out)
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
 
     if a.heat:
@@ -112,6 +123,45 @@ def main():
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     ax.set_title(a.title or os.path.basename(os.path.dirname(os.path.abspath(a.csv))))
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    print(out)
+
+
+ENERGY_PARTS = ["core", "grug_unit", "table_memory", "done_buffer", "cache", "dram"]
+
+
+def energy_bars(a, rows, cols, out):
+    schemes = sorted({c.split(".", 1)[0] for c in cols if c.endswith(".energy_dram_per_ray_pj")})
+    if not schemes:
+        sys.exit("plot_sweep: no <scheme>.energy_*_per_ray_pj columns (a sweep by a grugsim with energy)")
+    xs = sorted({r[a.x] for r in rows}, key=sort_key)
+    fig, axes = plt.subplots(1, len(schemes), figsize=(4.2 * len(schemes) + 1.0, 4.4), sharey=True, squeeze=False)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, s in zip(axes[0], schemes):
+        bottom = [0.0] * len(xs)
+        for i, part in enumerate(ENERGY_PARTS):
+            col = f"{s}.energy_{part}_per_ray_pj"
+            if col not in cols:
+                continue
+            vals = [0.0] * len(xs)
+            for r in rows:
+                v = num(r[col])
+                if v is not None:
+                    vals[xs.index(r[a.x])] = v
+            if not any(vals):
+                continue
+            ax.bar(range(len(xs)), vals, bottom=bottom, label=part, color=colors[i % len(colors)])
+            bottom = [b + v for b, v in zip(bottom, vals)]
+        ax.set_xticks(range(len(xs)), xs)
+        ax.set_xlabel(a.x)
+        ax.set_title(s)
+        ax.grid(axis="y", alpha=0.3)
+        if a.logy:
+            ax.set_yscale("log")
+    axes[0][0].set_ylabel("energy per ray (pJ)")
+    axes[0][-1].legend(fontsize=8)
+    fig.suptitle(a.title or os.path.basename(os.path.dirname(os.path.abspath(a.csv))))
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     print(out)

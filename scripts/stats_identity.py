@@ -42,6 +42,10 @@ AT_PROTECTED = [
 INTENDED = [
     ("warnings", "*", "the configuration's warnings (dram.import's unhonoured settings): a new top-level list"),
     ("schemes.*.timed.dram.energy.*", "*", "DRAM energy by the IDD method: a new block"),
+    ("schemes.*.energy", "*",
+     "on-chip energy (core, GrUG unit, table memory, done buffer, cache hook) and DRAM energy per component, "
+     "per ray, Mrays/J and timed average power (issue 17): a new block"),
+    ("schemes.*.area", "*", "area of the GrUG hardware per component (issue 17): a new block"),
     ("schemes.*.timed", "*lt*",
      "a --scheme both timed run simulates each scheme alone: its LT figures are the scheme's own LT run, no "
      "longer shifted by the other machine's processes interleaving in one kernel (AT was already independent)"),

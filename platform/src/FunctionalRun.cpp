@@ -1,5 +1,6 @@
 #include "FunctionalRun.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "GrugTraversal.h"
@@ -94,6 +95,7 @@ void traceJobs(Kernel& kernel, const MemoryImage& img, std::vector<RayJob>& jobs
                SchemeStats& st, std::vector<Hit>& hits, std::vector<uint32_t>* traversalReads,
                std::vector<uint32_t>* reads, Progress* progress)
 {
+    const uint64_t burstMask = st.burstBytes ? ~uint64_t(st.burstBytes - 1) : 0;
     for (size_t i = 0; i < jobs.size(); ++i) {
         const RayJob job = jobs[i]; // copy: spawning below may reallocate jobs
         kernel.start(job.ray, job.query);
@@ -106,6 +108,9 @@ void traceJobs(Kernel& kernel, const MemoryImage& img, std::vector<RayJob>& jobs
             const uint8_t* data = img.at(rq.region, rq.addr, rq.bytes);
             ++st.reads[int(rq.region)];
             st.bytes[int(rq.region)] += rq.bytes;
+            if (burstMask) // bursts from the one holding the first byte to the one holding the last
+                st.bursts[int(rq.region)] +=
+                    ((rq.addr + std::max<uint32_t>(rq.bytes, 1) - 1 - (rq.addr & burstMask)) / st.burstBytes) + 1;
             bytes += rq.bytes;
             ++all;
             if (isTraversalRegion(rq.region)) ++trav;

@@ -62,6 +62,10 @@ struct SchemeStats {
     uint64_t rays = 0, validRays = 0, hits = 0;
     std::array<uint64_t, kRegionCount> reads{};
     std::array<uint64_t, kRegionCount> bytes{};
+    // Functional runs: DRAM bursts of burstBytes each that the reads cover, as the DRAM
+    // model splits them (for the read-burst energy); burstBytes 0 = not counted.
+    std::array<uint64_t, kRegionCount> bursts{};
+    uint32_t burstBytes = 0; // a power of two
     OpCounts ops;
     std::vector<uint32_t> traversalReadsPerRay; // excludes triangle reads, as the paper counts (not in streamed runs)
     std::vector<uint32_t> readsPerRay;          // every read (not in streamed runs)

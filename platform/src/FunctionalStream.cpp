@@ -98,6 +98,7 @@ StreamOutcome runFunctionalStream(const MemoryImage& img, PrimaryRays& rays, con
         kernels.push_back(makeKernel(s, img));
         out.stats.emplace_back();
         out.stats.back().scheme = s;
+        out.stats.back().burstBytes = opt.burstBytes;
     }
     HitComparison compare(opt.schemes);
     ChunkResults c;

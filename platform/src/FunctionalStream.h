@@ -84,6 +84,7 @@ struct StreamOptions {
     Query query = Query::Closest;
     const SecondaryRays* secondary = nullptr;
     size_t chunkRays = kStreamChunkRays;
+    uint32_t burstBytes = 0; // DRAM burst size for SchemeStats::bursts; 0 = not counted
     // Optional: ticks once per job traced; its total is expectedPrimaries per scheme plus
     // the secondary rays spawned so far (0 = unknown: the jobs traced so far). It is
     // finished when the stream ends.

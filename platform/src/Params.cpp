@@ -348,6 +348,7 @@ Params Params::fromConfig(Config& c)
     p.trace = TraceParams::fromConfig(c);
     p.stats = StatsParams::fromConfig(c);
     p.effects = EffectsParams::fromConfig(c);
+    p.energy = EnergyParams::fromConfig(c);
     return p;
 }
 

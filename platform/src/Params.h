@@ -190,6 +190,27 @@ struct EffectsParams {
     static EffectsParams fromConfig(Config& c);
 };
 
+// energy.* and area.* (read in Energy.cpp; docs/ENERGY.md gives each figure's source).
+struct EnergyParams {
+    std::string technology = "45nm"; // a label for the figures below; it rescales nothing
+    // SRAM capacity rule: pJ per access = refPj x sqrt(KiB / refKib) x (1 + portFactor (ports - 1)).
+    double sramRefPj = 10.0, sramRefKib = 8.0, sramPortEnergyFactor = 0.3;
+    double tablePjPerRead = 0;    // 0 = the rule at the table's size
+    double doneBufferPjPerAccess = 0; // 0 = the rule at the buffer's size
+    uint32_t doneBufferEntryBytes = 16;
+    // Core operations, pJ each.
+    double pjRaySetup = 80, pjNode = 6.4, pjLeaf = 0.5, pjTriangle = 92, pjPush = 1, pjPop = 1;
+    // GrUG-unit operations, pJ each at referenceBits (DDA step scales with N, DDA init with N^2).
+    double pjHash = 0.5, pjDdaInit = 16, pjDdaStep = 0.8, pjDdaGroup = 0, pjDoneCheck = 1;
+    int referenceBits = 24;
+    // Area.
+    double sramUm2PerBit = 0.6, sramPortAreaFactor = 0.5, sramBankUm2 = 20000;
+    double tableAreaMm2 = 0; // 0 = the rule at the table's size
+    double flipFlopUm2 = 4.52, fullAdderUm2 = 4.26, logicOverhead = 2.0;
+
+    static EnergyParams fromConfig(Config& c);
+};
+
 struct Params {
     RunParams run;
     WorkloadParams workload;
@@ -205,6 +226,7 @@ struct Params {
     TraceParams trace;
     StatsParams stats;
     EffectsParams effects;
+    EnergyParams energy;
 
     // Reads every table. The caller then calls c.checkAllRead() (after any other
     // reader of the same Config) to reject unknown keys.

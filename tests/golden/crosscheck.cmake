@@ -80,6 +80,10 @@ grug_golden_script(golden_ladder ladder_accuracy.sh ladder "golden;integration" 
 # on an unloaded machine.
 grug_golden_script(golden_table_in_dram table_in_dram.sh table_in_dram "golden;integration" 300)
 
+# Energy: functional on-chip energy = AT's = LT's on the same rays (the counts are shared);
+# functional DRAM read-burst energy = AT's read energy; the fixed model's bytes x pJ/byte.
+grug_golden_script(golden_energy energy.sh energy "golden;integration" 300)
+
 # The memory-image cache through the binary: mapped = built stats, list/prune, LRU under
 # the cap, damaged and old-format files rebuilt, bad settings exit 2, thread count inert.
 grug_golden_script(golden_image_cache image_cache.sh image_cache "golden;integration" 300)

@@ -13,6 +13,7 @@
 #include "AtomicFile.h"
 #include "CacheCommand.h"
 #include "Config.h"
+#include "Energy.h"
 #include "FunctionalRun.h"
 #include "FunctionalStream.h"
 #include "ImageOutput.h"
@@ -340,6 +341,7 @@ RunResults runFunctionalMode(const RunInputs& in)
     so.schemes = in.schemes;
     so.query = in.query;
     so.secondary = in.secondary;
+    so.burstBytes = in.p.dram.burstBytes; // for the read-burst energy
     // Progress over every scheme's rays: the primaries (counted in a rays file without
     // parsing it), then the secondary rays as they spawn.
     std::string label = "tracing ";
@@ -438,6 +440,9 @@ nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResu
         j["schemes"][schemeName(st.scheme)] = schemeStatsJson(st);
         j["schemes"][schemeName(st.scheme)]["by_ray_type"] = typeStatsJson(st);
         if (timed) j["schemes"][schemeName(st.scheme)]["timed"] = r.timedReports[s];
+        const uint64_t tableBytes = img.image.size(Region::HashTable);
+        j["schemes"][schemeName(st.scheme)]["energy"] = energyJson(p, st, tableBytes, timed ? &r.timedReports[s] : nullptr);
+        j["schemes"][schemeName(st.scheme)]["area"] = areaJson(p, st, tableBytes);
         timing["schemes"][schemeName(st.scheme)] = schemeTimingJson(st);
     }
     if (timed) {

@@ -75,6 +75,18 @@ const std::vector<Column>& schemeColumns()
         {"dram_latency_mean_ns", {"timed", "dram", "latency", "mean_ns"}, true},
         {"dram_data_bus_utilisation", {"timed", "dram", "controller", "data_bus_utilisation"}, true},
         {"dram_row_hit_rate", {"timed", "dram", "controller", "row_hit_rate"}, true},
+        // Energy (docs/ENERGY.md): per ray by component (plot_sweep.py --energy stacks them).
+        {"energy_per_ray_pj", {"energy", "per_ray_pj", "total"}, false},
+        {"energy_on_chip_per_ray_pj", {"energy", "per_ray_pj", "on_chip"}, false},
+        {"energy_core_per_ray_pj", {"energy", "per_ray_pj", "core"}, false},
+        {"energy_grug_unit_per_ray_pj", {"energy", "per_ray_pj", "grug_unit"}, false},
+        {"energy_table_memory_per_ray_pj", {"energy", "per_ray_pj", "table_memory"}, false},
+        {"energy_done_buffer_per_ray_pj", {"energy", "per_ray_pj", "done_buffer"}, false},
+        {"energy_cache_per_ray_pj", {"energy", "per_ray_pj", "cache"}, false},
+        {"energy_dram_per_ray_pj", {"energy", "per_ray_pj", "dram"}, false},
+        {"mrays_per_joule", {"energy", "mrays_per_joule"}, false},
+        {"average_power_mw", {"energy", "average_power_mw", "total"}, true},
+        {"area_mm2", {"area", "total_mm2"}, false},
     };
     return c;
 }

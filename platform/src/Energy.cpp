@@ -1,0 +1,295 @@
+// On-chip energy and area; see Energy.h and docs/ENERGY.md. The [energy] and [area]
+// tables of the schema are read here (keep configs/README.md and base.toml in step).
+#include "Energy.h"
+
+#include <cmath>
+
+#include "Config.h"
+#include "DramEnergy.h"
+#include "Params.h"
+
+namespace grug {
+
+EnergyParams EnergyParams::fromConfig(Config& c)
+{
+    EnergyParams e;
+    auto pj = [&c](const std::string& key, double def, const char* doc) { return c.getDouble(key, def, 0, 1e9, doc); };
+    e.technology = c.getString("energy.technology", "45nm",
+                               "Label of the process node the energy.* and area.* figures are for (reported in "
+                               "stats.json); it rescales nothing: replace the figures with the node.");
+    if (e.technology.empty()) c.fail("energy.technology", "must not be empty");
+    e.sramRefPj = pj("energy.sram.ref_pj_per_access", 10,
+                     "SRAM capacity rule: pJ per access of an array of ref_kib KiB (one port); CACTI-class.");
+    e.sramRefKib = c.getDouble("energy.sram.ref_kib", 8, 0.001, 1e9, "SRAM capacity rule: the reference array's KiB.");
+    e.sramPortEnergyFactor = c.getDouble("energy.sram.port_factor", 0.3, 0, 100,
+                                         "SRAM access energy grows by this fraction per port beyond the first.");
+    e.tablePjPerRead = pj("energy.table_memory.pj_per_read", 0,
+                          "pJ per table-memory (SRAM) read; 0 = the energy.sram rule at the hash table's size and ports.");
+    e.doneBufferPjPerAccess = pj("energy.done_buffer.pj_per_access", 0,
+                                 "pJ per done-buffer access (one per group decision); 0 = the energy.sram rule at "
+                                 "its size (capacity x entry_bytes, one port).");
+    e.doneBufferEntryBytes = uint32_t(c.getInt("energy.done_buffer.entry_bytes", 16, 1, 4096,
+                                               "Bytes of one done-buffer entry (ray, group, hit and exit parameters)."));
+    e.pjRaySetup = pj("energy.core.pj_ray_setup", 80, "pJ to set up a ray (3 reciprocals, clip to the scene box).");
+    e.pjNode = pj("energy.core.pj_node", 6.4, "pJ per node step (a kd or subtree node decoded: split distance, compares).");
+    e.pjLeaf = pj("energy.core.pj_leaf", 0.5, "pJ per leaf step, beyond its node step (the triangle-list header).");
+    e.pjTriangle = pj("energy.core.pj_triangle", 92, "pJ per watertight ray/triangle test (about 18 float mul, 28 add).");
+    e.pjPush = pj("energy.core.pj_push", 1, "pJ per traversal-stack push (a small register-file write).");
+    e.pjPop = pj("energy.core.pj_pop", 1, "pJ per traversal-stack pop (a small register-file read).");
+    e.pjHash = pj("energy.grug_unit.pj_hash", 0.5, "pJ per hash (cell index to table address), any N.");
+    e.pjDdaInit = pj("energy.grug_unit.pj_dda_init", 16,
+                     "pJ per DDA init (once per group: the tmax/delta products) at reference_bits; scales with N^2.");
+    e.pjDdaStep = pj("energy.grug_unit.pj_dda_step", 0.8,
+                     "pJ per DDA cell step at reference_bits (3-way minimum and add of 3N bits); scales with N.");
+    e.pjDdaGroup = pj("energy.grug_unit.pj_dda_group", 0,
+                      "pJ per group crossed by a group DDA mode (closed-form exit); no such mode yet: counts 0.");
+    e.pjDoneCheck = pj("energy.grug_unit.pj_done_check", 1, "pJ per done-buffer decision (hit parameter against the exit).");
+    e.referenceBits = int(c.getInt("energy.grug_unit.reference_bits", 24, 1, 64,
+                                   "Fixed-point width N at which pj_dda_init and pj_dda_step are given."));
+    e.sramUm2PerBit = c.getDouble("area.sram.um2_per_bit", 0.6, 0, 1e6,
+                                  "SRAM area per bit (cell and array periphery), um^2, one port; CACTI-class.");
+    e.sramPortAreaFactor = c.getDouble("area.sram.port_factor", 0.5, 0, 100,
+                                       "SRAM area grows by this fraction per port beyond the first.");
+    e.sramBankUm2 = c.getDouble("area.sram.bank_um2", 20000, 0, 1e12, "Area per SRAM bank (decoders, sense amps, muxes), um^2.");
+    e.tableAreaMm2 = c.getDouble("area.table_memory.mm2", 0, 0, 1e6,
+                                 "Table-memory (SRAM) area, mm^2; 0 = the area.sram rule at its size, ports and banks.");
+    e.flipFlopUm2 = c.getDouble("area.logic.flip_flop_um2", 4.52, 0, 1e6, "Area of one flip-flop (register bit), um^2.");
+    e.fullAdderUm2 = c.getDouble("area.logic.full_adder_um2", 4.26, 0, 1e6,
+                                 "Area of one full-adder cell (adders, comparators, multiplier and divider arrays), um^2.");
+    e.logicOverhead = c.getDouble("area.logic.overhead", 2.0, 1, 100,
+                                  "Factor on cell area for placement density, wiring and control.");
+    return e;
+}
+
+double sramAccessPj(const EnergyParams& e, uint64_t bytes, int ports)
+{
+    if (bytes == 0) return 0;
+    const double kib = double(bytes) / 1024.0;
+    return e.sramRefPj * std::sqrt(kib / e.sramRefKib) * (1.0 + e.sramPortEnergyFactor * double(ports - 1));
+}
+
+double sramAreaUm2(const EnergyParams& e, uint64_t bytes, int ports, uint32_t banks)
+{
+    if (bytes == 0) return 0;
+    return double(bytes) * 8.0 * e.sramUm2PerBit * (1.0 + e.sramPortAreaFactor * double(ports - 1)) +
+           double(banks) * e.sramBankUm2;
+}
+
+double OnChipEnergy::corePj() const
+{
+    double s = 0;
+    for (const EnergyRow& r : core) s += r.pj();
+    return s;
+}
+
+double OnChipEnergy::grugUnitPj() const
+{
+    double s = 0;
+    for (const EnergyRow& r : grugUnit) s += r.pj();
+    return s;
+}
+
+double OnChipEnergy::totalPj() const
+{
+    return corePj() + grugUnitPj() + tableMemory.pj() + doneBuffer.pj() + cache.pj();
+}
+
+namespace {
+
+bool tableInSram(const Params& p) { return p.table.organisation == TableMemoryParams::Organisation::Sram; }
+
+uint64_t doneBufferBytes(const Params& p)
+{
+    return uint64_t(p.grugUnit.doneBufferCapacity) * p.energy.doneBufferEntryBytes;
+}
+
+double tableReadPj(const Params& p, uint64_t tableBytes)
+{
+    if (!tableInSram(p)) return 0;
+    return p.energy.tablePjPerRead > 0 ? p.energy.tablePjPerRead : sramAccessPj(p.energy, tableBytes, p.table.ports);
+}
+
+double doneBufferPj(const Params& p)
+{
+    return p.energy.doneBufferPjPerAccess > 0 ? p.energy.doneBufferPjPerAccess : sramAccessPj(p.energy, doneBufferBytes(p), 1);
+}
+
+} // namespace
+
+OnChipEnergy onChipEnergy(const Params& p, const SchemeStats& st, uint64_t tableBytes)
+{
+    const EnergyParams& e = p.energy;
+    const OpCounts& o = st.ops;
+    const double n = double(p.grugBuild.fixedBits) / double(e.referenceBits);
+    OnChipEnergy r;
+    r.core = {{"ray_setup", st.rays, e.pjRaySetup}, {"node", o.nodeVisits, e.pjNode}, {"leaf", o.leafVisits, e.pjLeaf},
+              {"triangle", o.triTests, e.pjTriangle},  {"push", o.pushes, e.pjPush},     {"pop", o.pops, e.pjPop}};
+    // The timed model sets up the DDA once per group and steps it cell by cell; the
+    // done buffer decides once per group.
+    r.grugUnit = {{"hash", o.hashLookups, e.pjHash},
+                  {"dda_init", o.groupsVisited, e.pjDdaInit * n * n},
+                  {"dda_step", o.ddaSteps, e.pjDdaStep * n},
+                  {"dda_group", 0, e.pjDdaGroup},
+                  {"done_check", o.groupsVisited, e.pjDoneCheck}};
+    const uint64_t tableReads = st.reads[int(Region::HashTable)];
+    r.tableMemory = {"table_memory", tableInSram(p) ? tableReads : 0, tableReadPj(p, tableBytes)};
+    r.doneBuffer = {"done_buffer", o.groupsVisited, doneBufferPj(p)};
+    r.cache = {"cache", 0, 0}; // caches are not modelled: the hook reads no accesses
+    return r;
+}
+
+GrugUnitArea grugUnitArea(const EnergyParams& e, int fixedBits, int stepsPerCycle, int log2Cells)
+{
+    const uint64_t N = uint64_t(fixedBits), S = uint64_t(stepsPerCycle), g = uint64_t(log2Cells);
+    GrugUnitArea a;
+    // Width study (docs/width-study.md): registers 3 positions and 3 directions of N bits,
+    // 3 tmax and 3 delta of 3N bits = 24N; the cell index 3g bits.
+    a.flipFlops = 24 * N + 3 * g;
+    // Per stepper: 2 comparators and 3 adders of 3N bits (15N cells), S steppers;
+    // init: 3 multipliers N x N and 3 of N x 2N (9N^2 cells); hash: a 32-bit address
+    // adder; done check: a 32-bit comparator.
+    a.adderCells = S * 15 * N + 9 * N * N + 32 + 32;
+    // Closed-form exit (IntegerDda::runToExit): 5 multipliers g x 3N (crossings times
+    // delta) and 2 array dividers of 3N bits with (g + 1)-bit quotients.
+    a.closedFormCells = 15 * g * N + 6 * (g + 1) * N;
+    a.um2 = e.logicOverhead * (double(a.flipFlops) * e.flipFlopUm2 + double(a.adderCells) * e.fullAdderUm2);
+    a.closedFormUm2 = e.logicOverhead * double(a.closedFormCells) * e.fullAdderUm2;
+    return a;
+}
+
+namespace {
+
+nlohmann::json rowJson(const EnergyRow& r) { return {{"count", r.count}, {"pj_each", r.pjEach}, {"pj", r.pj()}}; }
+
+nlohmann::json rowsJson(const std::vector<EnergyRow>& rows, double total)
+{
+    nlohmann::json ops = nlohmann::json::object();
+    for (const EnergyRow& r : rows) ops[r.name] = rowJson(r);
+    return {{"total_pj", total}, {"ops", ops}};
+}
+
+nlohmann::json accessJson(const EnergyRow& r)
+{
+    return {{"accesses", r.count}, {"pj_each", r.pjEach}, {"total_pj", r.pj()}};
+}
+
+// What a functional run's counts support: read bursts (banked) or bytes (fixed), of
+// the regions that live in DRAM.
+nlohmann::json functionalDram(const Params& p, const SchemeStats& st)
+{
+    uint64_t bursts = 0, bytes = 0;
+    for (int i = 0; i < kRegionCount; ++i) {
+        if (Region(i) == Region::HashTable && tableInSram(p)) continue;
+        bursts += st.bursts[size_t(i)];
+        bytes += st.bytes[size_t(i)];
+    }
+    nlohmann::json j;
+    if (p.dram.model == DramParams::Model::Fixed) {
+        j["read_bytes"] = bytes;
+        j["read_pj"] = double(bytes) * p.dram.power.pjPerByte;
+        j["method"] = "functional, fixed model: bytes read x dram.power.pj_per_byte";
+    } else {
+        const double each = dramReadBurstPj(p.dram.power, p.dram.toConfig());
+        j["read_bursts"] = bursts;
+        j["pj_per_burst"] = each;
+        j["read_pj"] = double(bursts) * each;
+        j["method"] = "functional: read bursts x read-burst energy only";
+    }
+    j["total_pj"] = j["read_pj"];
+    j["note"] = "functional mode has no timing and no bank state: no DRAM activate, refresh or standby energy "
+                "(run lt or at for them)";
+    return j;
+}
+
+nlohmann::json timedDram(const nlohmann::json& timed)
+{
+    const nlohmann::json& d = timed["dram"]["energy"];
+    nlohmann::json j;
+    for (const char* k : {"activate_pj", "read_pj", "refresh_pj", "active_standby_pj", "precharged_standby_pj",
+                          "total_pj", "method"})
+        if (d.contains(k)) j[k] = d[k];
+    return j;
+}
+
+} // namespace
+
+nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t tableBytes, const nlohmann::json* timed)
+{
+    const OnChipEnergy e = onChipEnergy(p, st, tableBytes);
+    nlohmann::json dram = timed ? timedDram(*timed) : functionalDram(p, st);
+    const double dramPj = dram["total_pj"].get<double>();
+    const double onChip = e.totalPj(), total = onChip + dramPj;
+    nlohmann::json tm = accessJson(e.tableMemory);
+    tm["organisation"] = tableInSram(p) ? "sram" : "dram";
+    if (!tableInSram(p)) tm["note"] = "the table lives in DRAM: its reads are DRAM energy";
+    nlohmann::json cache = accessJson(e.cache);
+    cache["note"] = "caches are not modelled: no accesses";
+    const nlohmann::json components = {{"core", rowsJson(e.core, e.corePj())},
+                                       {"grug_unit", rowsJson(e.grugUnit, e.grugUnitPj())},
+                                       {"table_memory", tm},
+                                       {"done_buffer", accessJson(e.doneBuffer)},
+                                       {"cache", cache},
+                                       {"dram", dram}};
+    const double perRay = st.rays ? 1.0 / double(st.rays) : 0.0;
+    nlohmann::json j = {
+        {"technology", p.energy.technology},
+        {"note", "on-chip figures are CACTI-class estimates from the energy.* keys (docs/ENERGY.md); static "
+                 "(leakage) power is not modelled"},
+        {"components", components},
+        {"on_chip_pj", onChip},
+        {"total_pj", total},
+        {"per_ray_pj",
+         {{"core", e.corePj() * perRay},
+          {"grug_unit", e.grugUnitPj() * perRay},
+          {"table_memory", e.tableMemory.pj() * perRay},
+          {"done_buffer", e.doneBuffer.pj() * perRay},
+          {"cache", e.cache.pj() * perRay},
+          {"dram", dramPj * perRay},
+          {"on_chip", onChip * perRay},
+          {"total", total * perRay}}},
+        {"mrays_per_joule", total > 0 ? double(st.rays) / total * 1e6 : 0.0},
+    };
+    if (timed) {
+        const double ns = (*timed)["simulated_ns"].get<double>(); // pJ / ns = mW
+        j["average_power_mw"] = {{"on_chip", ns > 0 ? onChip / ns : 0.0},
+                                 {"dram", ns > 0 ? dramPj / ns : 0.0},
+                                 {"total", ns > 0 ? total / ns : 0.0}};
+    } else {
+        j["average_power_mw"] = nullptr;
+        j["power_note"] = "functional mode has no simulated time: no average power";
+    }
+    return j;
+}
+
+nlohmann::json areaJson(const Params& p, const SchemeStats& st, uint64_t tableBytes)
+{
+    const EnergyParams& e = p.energy;
+    const bool grug = st.scheme == Scheme::Grug;
+    const double mm2 = 1e-6;
+    const int units = p.core.count;
+    const GrugUnitArea u = grugUnitArea(e, p.grugBuild.fixedBits, p.grugUnit.ddaStepsPerCycle, p.grugBuild.log2Cells);
+    const double unitMm2 = grug ? u.um2 * mm2 : 0.0;
+    // The done buffer is a small register file: flip-flops.
+    const double doneMm2 =
+        grug ? double(doneBufferBytes(p)) * 8.0 * e.flipFlopUm2 * e.logicOverhead * mm2 : 0.0;
+    double tableMm2 = 0;
+    if (grug && tableInSram(p))
+        tableMm2 = e.tableAreaMm2 > 0 ? e.tableAreaMm2 : sramAreaUm2(e, tableBytes, p.table.ports, p.table.banks) * mm2;
+    const double total = unitMm2 * units + doneMm2 * units + tableMm2;
+    return {
+        {"technology", e.technology},
+        {"note", "the GrUG hardware a scheme uses, CACTI-class (docs/ENERGY.md); the cores' own area is not "
+                 "modelled (the same in both schemes)"},
+        {"grug_unit_mm2", unitMm2},
+        {"grug_units", grug ? units : 0},
+        {"grug_unit_flip_flops", grug ? u.flipFlops : 0},
+        {"grug_unit_adder_cells", grug ? u.adderCells : 0},
+        {"grug_unit_closed_form_exit_mm2", grug ? u.closedFormUm2 * mm2 : 0.0},
+        {"done_buffer_mm2", doneMm2},
+        {"table_memory_mm2", tableMm2},
+        {"cache_mm2", 0.0},
+        {"total_mm2", total},
+    };
+}
+
+} // namespace grug
