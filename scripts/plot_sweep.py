@@ -160,7 +160,12 @@ def energy_bars(a, rows, cols, out):
         if a.logy:
             ax.set_yscale("log")
     axes[0][0].set_ylabel("energy per ray (pJ)")
-    axes[0][-1].legend(fontsize=8)
+    seen = {}
+    for ax in axes[0]:
+        for h, l in zip(*ax.get_legend_handles_labels()):
+            seen.setdefault(l, h)
+    labels = [p for p in ENERGY_PARTS if p in seen]
+    axes[0][-1].legend([seen[p] for p in labels], labels, fontsize=8)
     fig.suptitle(a.title or os.path.basename(os.path.dirname(os.path.abspath(a.csv))))
     fig.tight_layout()
     fig.savefig(out, dpi=120)
