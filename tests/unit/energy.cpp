@@ -90,7 +90,7 @@ TEST(Energy, TableInDramHasNoSramAccessesAndKdNoGrugArea)
     const Params p = params(s);
     const OnChipEnergy e = onChipEnergy(p, tinyGrug(), 1 << 20);
     EXPECT_EQ(e.tableMemory.count, 0u);
-    EXPECT_DOUBLE_EQ(areaJson(p, tinyGrug(), 1 << 20)["table_memory_mm2"].get<double>(), 0);
+    EXPECT_DOUBLE_EQ(areaJson(p, tinyGrug(), 1 << 20)["table_memory"]["mm2"].get<double>(), 0);
     SchemeStats kd;
     kd.scheme = Scheme::Kd;
     EXPECT_DOUBLE_EQ(areaJson(params({}), kd, 1 << 20)["total_mm2"].get<double>(), 0);
@@ -133,8 +133,12 @@ TEST(Energy, GrugUnitAreaAtTwoWidths)
     SchemeStats g;
     g.scheme = Scheme::Grug;
     const nlohmann::json j = areaJson(p, g, 1 << 20);
-    EXPECT_NEAR(j["grug_unit_mm2"].get<double>(), 2 * (402 * 4.52 + 2608 * 4.26) * 1e-6, 1e-12);
-    EXPECT_EQ(j["grug_units"].get<int>(), 4);
+    EXPECT_NEAR(j["grug_units"]["mm2_each"].get<double>(), 2 * (402 * 4.52 + 2608 * 4.26) * 1e-6, 1e-12);
+    EXPECT_NEAR(j["grug_units"]["mm2"].get<double>(), 4 * 2 * (402 * 4.52 + 2608 * 4.26) * 1e-6, 1e-12);
+    EXPECT_EQ(j["grug_units"]["count"].get<int>(), 4);
+    // Done buffers: 16 entries x 16 B x 8 flip-flops x 4.52 um^2 x 2, each; the table 1 MiB SRAM.
+    EXPECT_NEAR(j["done_buffers"]["mm2_each"].get<double>(), 2048 * 4.52 * 2 * 1e-6, 1e-12);
+    EXPECT_NEAR(j["table_memory"]["mm2"].get<double>(), (8388608 * 0.6 * 1.5 + 8 * 20000) * 1e-6, 1e-9);
 }
 
 TEST(Energy, FunctionalDramCountsTheBurstsReadsCover)
