@@ -1,6 +1,7 @@
 // Sweep specs: product and zip expansion, ranges, constraints, spec errors with
 // file:line, stable point ids, and per-point validation of config values.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -255,9 +256,22 @@ values = [2]
     EXPECT_NE(e.find(path + ":6: unknown key 'table_memory.porst'"), std::string::npos) << e;
 }
 
+// The source tree as unit_config finds it: $GRUG_SOURCE_DIR, else the first parent of
+// the working directory holding configs/README.md, else the tree this file was compiled
+// from (__FILE__ is relative to the build folder when ccache's base_dir rewrites paths).
+static fs::path sourceTree()
+{
+    if (const char* env = std::getenv("GRUG_SOURCE_DIR"); env && *env) return env;
+    for (fs::path p = fs::current_path(); !p.empty(); p = p.parent_path()) {
+        if (fs::exists(p / "configs" / "README.md")) return p;
+        if (p == p.parent_path()) break;
+    }
+    return fs::path(__FILE__).parent_path().parent_path().parent_path();
+}
+
 TEST(SweepSpec, ShippedSweepsExpand)
 {
-    const fs::path src = fs::path(__FILE__).parent_path().parent_path().parent_path() / "configs" / "sweeps";
+    const fs::path src = sourceTree() / "configs" / "sweeps";
     for (const char* name : {"grid_resolution.toml", "cores_ports.toml", "latency_inflight.toml"}) {
         SCOPED_TRACE(name);
         EXPECT_NO_THROW(EXPECT_GT(SweepSpec::fromFile((src / name).string()).expand().size(), 1u));
