@@ -1,6 +1,7 @@
 // Sweep specs: product and zip expansion, ranges, constraints, spec errors with
 // file:line, stable point ids, and per-point validation of config values.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
