@@ -41,8 +41,9 @@ EnergyParams EnergyParams::fromConfig(Config& c)
                      "pJ per DDA init (once per group: the tmax/delta products) at reference_bits; scales with N^2.");
     e.pjDdaStep = pj("energy.grug_unit.pj_dda_step", 0.8,
                      "pJ per DDA cell step at reference_bits (3-way minimum and add of 3N bits); scales with N.");
-    e.pjDdaGroup = pj("energy.grug_unit.pj_dda_group", 0,
-                      "pJ per group crossed by a group DDA mode (closed-form exit); no such mode yet: counts 0.");
+    e.pjDdaGroup = pj("energy.grug_unit.pj_dda_group", 10,
+                      "pJ per group crossed with grug_unit.dda = \"group\" (the closed-form exit's multipliers and "
+                      "dividers) at reference_bits; scales with N.");
     e.pjDoneCheck = pj("energy.grug_unit.pj_done_check", 1, "pJ per done-buffer decision (hit parameter against the exit).");
     e.referenceBits = int(c.getInt("energy.grug_unit.reference_bits", 24, 1, 64,
                                    "Fixed-point width N at which pj_dda_init and pj_dda_step are given."));
@@ -124,12 +125,14 @@ OnChipEnergy onChipEnergy(const Params& p, const SchemeStats& st, uint64_t table
     OnChipEnergy r;
     r.core = {{"ray_setup", st.rays, e.pjRaySetup}, {"node", o.nodeVisits, e.pjNode}, {"leaf", o.leafVisits, e.pjLeaf},
               {"triangle", o.triTests, e.pjTriangle},  {"push", o.pushes, e.pjPush},     {"pop", o.pops, e.pjPop}};
-    // The timed model sets up the DDA once per group and steps it cell by cell; the
-    // done buffer decides once per group.
+    // The DDA is set up once per group; it then steps cell by cell (grug_unit.dda =
+    // "cell") or finds the exit in closed form once per group ("group"). The done
+    // buffer decides once per group.
+    const bool group = p.grugUnit.dda == GrugUnitParams::Dda::Group;
     r.grugUnit = {{"hash", o.hashLookups, e.pjHash},
                   {"dda_init", o.groupsVisited, e.pjDdaInit * n * n},
-                  {"dda_step", o.ddaSteps, e.pjDdaStep * n},
-                  {"dda_group", 0, e.pjDdaGroup},
+                  {"dda_step", group ? 0 : o.ddaSteps, e.pjDdaStep * n},
+                  {"dda_group", group ? o.groupsVisited : 0, e.pjDdaGroup * n},
                   {"done_check", o.groupsVisited, e.pjDoneCheck}};
     const uint64_t tableReads = st.reads[int(Region::HashTable)];
     r.tableMemory = {"table_memory", tableInSram(p) ? tableReads : 0, tableReadPj(p, tableBytes)};
@@ -138,9 +141,11 @@ OnChipEnergy onChipEnergy(const Params& p, const SchemeStats& st, uint64_t table
     return r;
 }
 
-GrugUnitArea grugUnitArea(const EnergyParams& e, int fixedBits, int stepsPerCycle, int log2Cells)
+GrugUnitArea grugUnitArea(const EnergyParams& e, int fixedBits, int stepsPerCycle, int log2Cells, bool groupDda)
 {
-    const uint64_t N = uint64_t(fixedBits), S = uint64_t(stepsPerCycle), g = uint64_t(log2Cells);
+    // The group mode needs one stepper's adders (the registers' update at the exit),
+    // whatever dda_steps_per_cycle says, and the closed-form exit's arrays.
+    const uint64_t N = uint64_t(fixedBits), S = groupDda ? 1 : uint64_t(stepsPerCycle), g = uint64_t(log2Cells);
     GrugUnitArea a;
     // Width study (docs/width-study.md): registers 3 positions and 3 directions of N bits,
     // 3 tmax and 3 delta of 3N bits = 24N; the cell index 3g bits.
@@ -152,8 +157,9 @@ GrugUnitArea grugUnitArea(const EnergyParams& e, int fixedBits, int stepsPerCycl
     // Closed-form exit (IntegerDda::runToExit): 5 multipliers g x 3N (crossings times
     // delta) and 2 array dividers of 3N bits with (g + 1)-bit quotients.
     a.closedFormCells = 15 * g * N + 6 * (g + 1) * N;
-    a.um2 = e.logicOverhead * (double(a.flipFlops) * e.flipFlopUm2 + double(a.adderCells) * e.fullAdderUm2);
     a.closedFormUm2 = e.logicOverhead * double(a.closedFormCells) * e.fullAdderUm2;
+    a.um2 = e.logicOverhead * (double(a.flipFlops) * e.flipFlopUm2 + double(a.adderCells) * e.fullAdderUm2) +
+            (groupDda ? a.closedFormUm2 : 0.0);
     return a;
 }
 
@@ -267,7 +273,9 @@ nlohmann::json areaJson(const Params& p, const SchemeStats& st, uint64_t tableBy
     const bool grug = st.scheme == Scheme::Grug;
     const double mm2 = 1e-6;
     const int units = p.core.count;
-    const GrugUnitArea u = grugUnitArea(e, p.grugBuild.fixedBits, p.grugUnit.ddaStepsPerCycle, p.grugBuild.log2Cells);
+    const bool groupDda = p.grugUnit.dda == GrugUnitParams::Dda::Group;
+    const GrugUnitArea u =
+        grugUnitArea(e, p.grugBuild.fixedBits, p.grugUnit.ddaStepsPerCycle, p.grugBuild.log2Cells, groupDda);
     const double unitMm2 = grug ? u.um2 * mm2 : 0.0;
     // The done buffer is a small register file: flip-flops.
     const double doneMm2 =
@@ -287,7 +295,8 @@ nlohmann::json areaJson(const Params& p, const SchemeStats& st, uint64_t tableBy
           {"flip_flops_each", grug ? u.flipFlops : 0},
           {"adder_cells_each", grug ? u.adderCells : 0},
           {"closed_form_exit_mm2_each", grug ? u.closedFormUm2 * mm2 : 0.0},
-          {"closed_form_note", "not in mm2: what a closed-form (group) DDA exit would add to each unit"}}},
+          {"closed_form_note", groupDda ? "in mm2: grug_unit.dda = group computes each exit in closed form"
+                                        : "not in mm2: what grug_unit.dda = group would add to each unit"}}},
         {"done_buffers", {{"count", grug ? units : 0}, {"mm2_each", doneMm2}, {"mm2", doneMm2 * units}}},
         {"table_memory", {{"mm2", tableMm2}}},
         {"cache", {{"mm2", 0.0}, {"note", "caches are not modelled"}}},

@@ -48,7 +48,9 @@ struct GrugUnitArea {
     uint64_t closedFormCells = 0;           // what a closed-form (group) exit would add
     double um2 = 0, closedFormUm2 = 0;
 };
-GrugUnitArea grugUnitArea(const EnergyParams& e, int fixedBits, int stepsPerCycle, int log2Cells);
+// groupDda: grug_unit.dda = "group" (one stepper, plus the closed-form exit's arrays).
+GrugUnitArea grugUnitArea(const EnergyParams& e, int fixedBits, int stepsPerCycle, int log2Cells,
+                          bool groupDda = false);
 
 // stats.json schemes.<s>.energy: components, totals, per ray, Mrays/J and (timed)
 // average power. `timed` is the scheme's timed report (null in functional mode): its

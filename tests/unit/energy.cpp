@@ -83,6 +83,26 @@ TEST(Energy, DdaInitScalesWithNSquaredAndStepsWithN)
     EXPECT_DOUBLE_EQ(e.grugUnitPj(), 3 * 4 + 3 * 16 * 0.25 + 7 * 2 * 0.5 + 3 * 1);
 }
 
+// grug_unit.dda = "group": one closed-form exit per group instead of the cells; the
+// unit keeps one stepper and gains the closed-form exit's arrays.
+TEST(Energy, GroupDdaChargesGroupsAndAddsTheClosedFormArea)
+{
+    std::vector<std::string> s = kFigures;
+    s.push_back("grug_unit.dda=group");
+    s.push_back("energy.grug_unit.pj_dda_group=6");
+    s.push_back("build.grug.fixed_bits=12"); // half of reference_bits: pj_dda_group scales with N
+    const Params p = params(s);
+    const OnChipEnergy e = onChipEnergy(p, tinyGrug(), 1 << 20);
+    EXPECT_DOUBLE_EQ(e.grugUnitPj(), 3 * 4 + 3 * 16 * 0.25 + 0 + 3 * 6 * 0.5 + 3 * 1);
+
+    const EnergyParams& ep = p.energy;
+    const GrugUnitArea cell = grugUnitArea(ep, 16, 4, 6), group = grugUnitArea(ep, 16, 4, 6, true);
+    EXPECT_EQ(group.adderCells, grugUnitArea(ep, 16, 1, 6).adderCells) << "one stepper, whatever steps per cycle";
+    EXPECT_EQ(group.closedFormCells, (21u * 6 + 6) * 16);
+    EXPECT_NEAR(group.um2, grugUnitArea(ep, 16, 1, 6).um2 + group.closedFormUm2, 1e-9);
+    EXPECT_GT(cell.adderCells, group.adderCells);
+}
+
 TEST(Energy, TableInDramHasNoSramAccessesAndKdNoGrugArea)
 {
     std::vector<std::string> s = kFigures;
