@@ -93,15 +93,30 @@ MemoryEstimate estimateRunMemory(const RunShape& s, uint32_t gridCells)
     return e;
 }
 
+uint64_t cacheTagBytes(const Params& p, int schemes)
+{
+    uint64_t lines = 0;
+    if (p.l1.enabled) lines += uint64_t(p.l1.sizeKib) * 1024 / p.l1.lineBytes * uint64_t(p.core.count);
+    if (p.l2.enabled) lines += uint64_t(p.l2.sizeKib) * 1024 / p.l2.lineBytes;
+    if (p.table.organisation == TableMemoryParams::Organisation::Dram && p.table.cacheKib > 0)
+        lines += uint64_t(p.table.cacheKib) * 1024 / p.table.cacheLineBytes;
+    return lines * kCacheTagBytesPerLine * uint64_t(schemes);
+}
+
 void checkRunMemory(const Params& p, const RunShape& s, const MemoryBound& bound)
 {
-    const MemoryEstimate e = estimateRunMemory(s, p.grugBuild.gridCells);
+    MemoryEstimate e = estimateRunMemory(s, p.grugBuild.gridCells);
+    if (s.timed) e.cacheBytes = cacheTagBytes(p, s.schemes);
     if (e.total() <= bound.bytes) return;
     std::ostringstream m;
     m << "the run needs an estimated " << bytesText(e.total()) << ", more than " << bound.why << " allows: ";
     std::string fix;
     const uint64_t rays = e.frameBytes + e.rayBytes;
-    if (rays >= e.tableBytes && rays >= e.bufferBytes && s.cameraRays) {
+    if (e.cacheBytes >= rays && e.cacheBytes >= e.tableBytes && e.cacheBytes >= e.bufferBytes) {
+        m << "the cache tags take " << bytesText(e.cacheBytes) << " (cache.l1.size_kib x core.count, cache.l2.size_kib, "
+          << "table_memory.cache_kib; " << kCacheTagBytesPerLine << " B a line)";
+        fix = "smaller caches";
+    } else if (rays >= e.tableBytes && rays >= e.bufferBytes && s.cameraRays) {
         m << "workload.width x workload.height = " << p.workload.width << " x " << p.workload.height << " = "
           << s.pixels << " pixels at " << e.bytesPerPixel + e.bytesPerRay << " B each"
           << (s.timed ? " (a timed run holds every ray)" : "");

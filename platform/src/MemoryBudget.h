@@ -11,7 +11,8 @@
 //  * a timed run: every primary ray, its job and its result in each machine, for the
 //    whole simulation (secondary rays add to this as they are spawned);
 //  * a functional run streams its rays in chunks: a fixed buffer, whatever the count;
-//  * GrUG: the hash table, grid_cells^3 entries of 4 bytes.
+//  * GrUG: the hash table, grid_cells^3 entries of 4 bytes;
+//  * a timed run with caches: their tags, 32 bytes a line (cacheTagBytes).
 // The scene and the rest of its memory image are not known before loading and are
 // not counted; nor are the rays of a rays file that is a pipe (read once, by the run).
 #pragma once
@@ -48,9 +49,15 @@ struct RunShape {
 
 struct MemoryEstimate {
     uint64_t frameBytes = 0, rayBytes = 0, tableBytes = 0, bufferBytes = 0;
+    uint64_t cacheBytes = 0; // tags of the caches a timed run models (cacheTagBytes)
     uint64_t bytesPerPixel = 0, bytesPerRay = 0;
-    uint64_t total() const { return frameBytes + rayBytes + tableBytes + bufferBytes; }
+    uint64_t total() const { return frameBytes + rayBytes + tableBytes + bufferBytes + cacheBytes; }
 };
+// Bytes of cache tags per line (CacheModel's Way: line, LRU stamp, ready time, valid).
+constexpr uint64_t kCacheTagBytesPerLine = 32;
+// The tags of every enabled cache of one machine (L1 per core, L2, table cache) times
+// `schemes` machines.
+uint64_t cacheTagBytes(const Params& p, int schemes);
 MemoryEstimate estimateRunMemory(const RunShape& shape, uint32_t gridCells);
 
 // Throws InputError when the estimate exceeds the bound, naming what to change:

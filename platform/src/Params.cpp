@@ -228,10 +228,20 @@ TableMemoryParams TableMemoryParams::fromConfig(Config& c)
     p.cacheKib = int(c.getInt("table_memory.cache_kib", 0, 0, 1 << 20,
                               "organisation = dram: KiB of table cache in front of DRAM; 0 = no table cache."));
     p.cacheLineBytes = uint32_t(c.getPow2("table_memory.cache_line_bytes", 64, 4, 4096, "Line size of the table cache in bytes."));
+    p.cacheWays = int(c.getInt("table_memory.cache_ways", 4, 1, 64, "Associativity of the table cache (ways per set)."));
+    p.cacheHitCycles = cycles(c, "table_memory.cache_hit_cycles", 2, "Table cache hit latency in core cycles.");
+    p.cacheMshrs = int(c.getInt("table_memory.cache_mshrs", 8, 1, 4096,
+                                "Outstanding line misses of the table cache (MSHRs); a miss to an outstanding line merges, "
+                                "one more waits for a free MSHR."));
     if (p.cacheKib > 0 && p.organisation == Organisation::Sram)
         c.fail("table_memory.cache_kib", "a table cache needs table_memory.organisation = \"dram\"");
     if (p.cacheKib > 0 && uint64_t(p.cacheKib) * 1024 < p.cacheLineBytes)
         c.fail("table_memory.cache_kib", "smaller than one table_memory.cache_line_bytes line");
+    const uint64_t setBytes = uint64_t(p.cacheLineBytes) * uint64_t(p.cacheWays);
+    if (p.cacheKib > 0 && (uint64_t(p.cacheKib) * 1024) % setBytes != 0)
+        c.fail("table_memory.cache_kib", "must be a multiple of cache_line_bytes * cache_ways = " + std::to_string(setBytes) +
+                                             " bytes (cache_line_bytes = " + std::to_string(p.cacheLineBytes) +
+                                             ", cache_ways = " + std::to_string(p.cacheWays) + ")");
     return p;
 }
 
@@ -255,6 +265,8 @@ CacheParams CacheParams::fromConfig(Config& c, const std::string& level)
     p.lineBytes = uint32_t(c.getPow2(t + "line_bytes", 64, 16, 4096, "Line size in bytes."));
     p.ways = int(c.getInt(t + "ways", l1 ? 4 : 16, 1, 64, "Associativity (ways per set)."));
     p.hitCycles = cycles(c, t + "hit_cycles", l1 ? 2 : 12, "Hit latency in core cycles.");
+    p.mshrs = int(c.getInt(t + "mshrs", l1 ? 8 : 32, 1, 4096,
+                           "Outstanding line misses (MSHRs); a miss to an outstanding line merges, one more waits for a free MSHR."));
     const uint64_t bytes = uint64_t(p.sizeKib) * 1024, setBytes = uint64_t(p.lineBytes) * uint64_t(p.ways);
     const uint64_t sets = bytes / setBytes;
     if (bytes % setBytes != 0 || sets == 0 || (sets & (sets - 1)) != 0)

@@ -96,6 +96,7 @@ struct TableMemoryParams {
     int latencyCycles = 2;
     int cacheKib = 0; // organisation = dram: 0 = no table cache
     uint32_t cacheLineBytes = 64;
+    int cacheWays = 4, cacheHitCycles = 2, cacheMshrs = 8;
 
     static TableMemoryParams fromConfig(Config& c);
 };
@@ -115,6 +116,7 @@ struct CacheParams {
     uint32_t lineBytes = 64;
     int ways = 4;
     int hitCycles = 2;
+    int mshrs = 8;
 
     // level: "l1" or "l2" (table cache.<level>; the defaults differ per level).
     static CacheParams fromConfig(Config& c, const std::string& level);
