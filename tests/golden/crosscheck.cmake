@@ -80,6 +80,10 @@ grug_golden_script(golden_ladder ladder_accuracy.sh ladder "golden;integration" 
 # on an unloaded machine.
 grug_golden_script(golden_table_in_dram table_in_dram.sh table_in_dram "golden;integration" 300)
 
+# Caches (modern.toml's L1 and L2, a table cache): hits equal functional in AT and LT,
+# reads unchanged, fewer DRAM requests, stats per level; bad cache keys exit 2.
+grug_golden_script(golden_caches caches.sh caches "golden;integration" 300)
+
 # The memory-image cache through the binary: mapped = built stats, list/prune, LRU under
 # the cap, damaged and old-format files rebuilt, bad settings exit 2, thread count inert.
 grug_golden_script(golden_image_cache image_cache.sh image_cache "golden;integration" 300)

@@ -19,9 +19,22 @@ SchemeMachine::SchemeMachine(const sc_module_name& name, Scheme scheme, const Ti
     noc.ltContention = spec.ltContention;
     m_noc = std::make_unique<Interconnect>("interconnect", noc, requesters);
     m_dram = std::make_unique<Dram>("dram", spec.dram, spec.ltContention, img, spec.windowPs);
-    m_noc->iSocket.bind(m_dram->tSocket);
+    const uint64_t period = spec.timing.corePeriodPs;
+    if (spec.l2.enabled) {
+        m_l2 = std::make_unique<Cache>("l2", spec.l2.geometry, img, spec.ltContention, period);
+        m_noc->iSocket.bind(m_l2->tSocket);
+        m_l2->iSocket.bind(m_dram->tSocket);
+    } else {
+        m_noc->iSocket.bind(m_dram->tSocket);
+    }
     if (grug) m_table = std::make_unique<TableMemory>("table", spec.table, img, spec.cores);
-    if (tableInDram) m_table->iSocket->bind(m_noc->tSocket);
+    if (tableInDram && spec.tableCache.enabled) {
+        m_tableCache = std::make_unique<Cache>("table_cache", spec.tableCache.geometry, img, spec.ltContention, period);
+        m_table->iSocket->bind(m_tableCache->tSocket);
+        m_tableCache->iSocket.bind(m_noc->tSocket);
+    } else if (tableInDram) {
+        m_table->iSocket->bind(m_noc->tSocket);
+    }
 
     CoreTiming timing = spec.timing;
     timing.grug = grug;
@@ -29,7 +42,14 @@ SchemeMachine::SchemeMachine(const sc_module_name& name, Scheme scheme, const Ti
     for (uint32_t i = 0; i < spec.cores; ++i) {
         const std::string n = "core" + std::to_string(i);
         m_cores.push_back(std::make_unique<Core>(n.c_str(), spec.mode, spec.quantumPs, timing, factory, m_source));
-        m_cores.back()->iSocket.bind(m_noc->tSocket);
+        if (spec.l1.enabled) {
+            const std::string ln = "l1_" + std::to_string(i);
+            m_l1.push_back(std::make_unique<Cache>(ln.c_str(), spec.l1.geometry, img, spec.ltContention, period));
+            m_cores.back()->iSocket.bind(m_l1.back()->tSocket);
+            m_l1.back()->iSocket.bind(m_noc->tSocket);
+        } else {
+            m_cores.back()->iSocket.bind(m_noc->tSocket);
+        }
         if (grug) m_cores.back()->unit()->tableSocket.bind(m_table->tSocket);
     }
 }
@@ -140,6 +160,31 @@ nlohmann::json SchemeMachine::report() const
     }
     j["interconnect"] = m_noc->stats(end);
     j["dram"] = m_dram->stats(end);
+    if (!m_l1.empty() || m_l2 || m_tableCache) j["caches"] = cachesReport();
+    return j;
+}
+
+nlohmann::json SchemeMachine::cachesReport() const
+{
+    const uint64_t period = m_spec.timing.corePeriodPs;
+    nlohmann::json j = nlohmann::json::object();
+    if (!m_l1.empty()) {
+        CacheStats sum;
+        nlohmann::json perCore = nlohmann::json::array();
+        for (const auto& c : m_l1) {
+            const CacheCounts& t = c->model().stats().total;
+            sum += c->model().stats();
+            perCore.push_back({{"accesses", t.accesses},
+                               {"hits", t.hits},
+                               {"misses", t.misses},
+                               {"merges", t.merges},
+                               {"mshr_stalls", t.mshrStalls}});
+        }
+        j["l1"] = Cache::statsJson(sum, m_l1.front()->model().geometry(), period);
+        j["l1"]["per_core"] = perCore;
+    }
+    if (m_l2) j["l2"] = m_l2->stats();
+    if (m_tableCache) j["table_cache"] = m_tableCache->stats();
     return j;
 }
 

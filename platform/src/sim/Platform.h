@@ -4,6 +4,8 @@
 //   cores[i].grug.tableSocket -> table.tSocket[i]            (GrUG only)
 //   table.iSocket           -> interconnect.tSocket[cores]   (GrUG, table in DRAM)
 //   interconnect.iSocket    -> dram.tSocket
+// With caches (each optional): cores[i] -> l1[i] -> interconnect; interconnect -> l2
+// -> dram; table -> table_cache -> interconnect.
 // Modules a run does not need (the table memory and GrUG units for kd) are not
 // instantiated.
 #pragma once
@@ -11,6 +13,7 @@
 #include <memory>
 #include <vector>
 
+#include "Cache.h"
 #include "Core.h"
 #include "Dram.h"
 #include "FunctionalRun.h"
@@ -20,6 +23,12 @@
 
 namespace grug {
 
+// An optional cache of the machine (CacheModel's geometry; hit latency in ps).
+struct CacheSpec {
+    bool enabled = false;
+    CacheGeometry geometry;
+};
+
 struct TimedSpec {
     TimedMode mode = TimedMode::At;
     uint64_t quantumPs = 100000;
@@ -28,6 +37,7 @@ struct TimedSpec {
     CoreTiming timing;
     InterconnectConfig noc;
     TableMemoryConfig table;
+    CacheSpec l1, l2, tableCache; // per-core L1, shared L2, table cache (table in DRAM only)
     DramConfig dram;
     uint64_t windowPs = 1000000;
     uint64_t maxWindows = 0;    // 0 = unbounded; else the run stops (InputError) past maxWindows * windowPs
@@ -68,6 +78,9 @@ private:
     std::unique_ptr<Interconnect> m_noc;
     std::unique_ptr<TableMemory> m_table;
     std::unique_ptr<Dram> m_dram;
+    std::vector<std::unique_ptr<Cache>> m_l1;
+    std::unique_ptr<Cache> m_l2, m_tableCache;
+    nlohmann::json cachesReport() const;
 };
 
 } // namespace grug

@@ -50,9 +50,6 @@ ImageBuildParams buildParamsFrom(const Params& p, bool kd, bool grug)
 // Keys for parts of the model that do not exist yet are refused, never ignored.
 void rejectUnmodelled(const Params& p, Config& cfg, bool timed)
 {
-    if (p.l1.enabled) cfg.fail("cache.l1.enabled", "caches are not modelled yet; leave it false");
-    if (p.l2.enabled) cfg.fail("cache.l2.enabled", "caches are not modelled yet; leave it false");
-    if (p.table.cacheKib > 0) cfg.fail("table_memory.cache_kib", "the table cache is not modelled yet; use 0");
     for (const auto& [key, path] : {std::pair<const char*, const std::string&>{"trace.vcd", p.trace.vcd},
                                     {"trace.chrome", p.trace.chrome},
                                     {"trace.dram", p.trace.dram}})
@@ -98,6 +95,19 @@ TimedSpec timedSpecFrom(const Params& p)
     t.table.ports = uint32_t(p.table.ports);
     t.table.latencyCycles = uint32_t(p.table.latencyCycles);
     t.table.windowPs = t.windowPs;
+    const auto cache = [period](const CacheParams& cp) {
+        CacheSpec s;
+        s.enabled = cp.enabled;
+        s.geometry = CacheGeometry::fromCapacity(uint64_t(cp.sizeKib) * 1024, cp.lineBytes, uint32_t(cp.ways),
+                                                 uint32_t(cp.mshrs), uint64_t(cp.hitCycles) * period);
+        return s;
+    };
+    t.l1 = cache(p.l1);
+    t.l2 = cache(p.l2);
+    t.tableCache.enabled = t.table.inDram && p.table.cacheKib > 0;
+    t.tableCache.geometry = CacheGeometry::fromCapacity(uint64_t(p.table.cacheKib) * 1024, p.table.cacheLineBytes,
+                                                        uint32_t(p.table.cacheWays), uint32_t(p.table.cacheMshrs),
+                                                        uint64_t(p.table.cacheHitCycles) * period);
     t.dram = p.dram.toConfig();
     t.trace.chromePath = p.trace.chrome;
     t.trace.rayBegin = p.trace.rayBegin;
