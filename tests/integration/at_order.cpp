@@ -40,8 +40,9 @@ struct Noise : sc_core::sc_module {
 };
 
 // A small machine with full DRAM queues (so requests wait in the backlog) and the
-// table in DRAM: the paths where same-time decisions meet.
-TimedSpec busyMachine()
+// table in DRAM: the paths where same-time decisions meet. With `caches`, small L1s,
+// an L2 and a table cache with few MSHRs (so misses merge and stall).
+TimedSpec busyMachine(bool caches = false)
 {
     TimedSpec s;
     s.mode = TimedMode::At;
@@ -51,11 +52,17 @@ TimedSpec busyMachine()
     s.dram.queueDepth = 2;
     s.table.inDram = true;
     s.quiet = true;
+    if (caches) {
+        const uint64_t period = s.timing.corePeriodPs;
+        s.l1 = {true, CacheGeometry::fromCapacity(2048, 64, 2, 2, 2 * period)};
+        s.l2 = {true, CacheGeometry::fromCapacity(16384, 64, 4, 4, 12 * period)};
+        s.tableCache = {true, CacheGeometry::fromCapacity(4096, 64, 4, 2, 2 * period)};
+    }
     return s;
 }
 
 // Runs the machine in a child process and returns "report\nhits" of every scheme.
-std::string runChild(const std::vector<Scheme>& schemes, uint64_t noisePs)
+std::string runChild(const std::vector<Scheme>& schemes, uint64_t noisePs, bool caches = false)
 {
     char path[] = "/tmp/grug_at_order_XXXXXX";
     const int fd = mkstemp(path);
@@ -70,7 +77,7 @@ std::string runChild(const std::vector<Scheme>& schemes, uint64_t noisePs)
         const std::vector<Ray> rays = primaryRays(chooseCamera(scene, "", 1.0f), 20, 16);
         std::unique_ptr<Noise> noise;
         if (noisePs) noise = std::make_unique<Noise>("noise", noisePs, 20'000'000);
-        const auto timed = runTimed(img, schemes, rays, Query::Closest, busyMachine());
+        const auto timed = runTimed(img, schemes, rays, Query::Closest, busyMachine(caches));
         std::ofstream out(path);
         for (const auto& t : timed) {
             out << t.report.dump() << "\n";
@@ -105,4 +112,12 @@ TEST(AtOrder, OneSchemeAloneEqualsItsMachineBesideAnother)
     const std::string kd = runChild({Scheme::Kd}, 0);
     const std::string grug = runChild({Scheme::Grug}, 0);
     EXPECT_EQ(kd + grug, both);
+}
+
+TEST(AtOrder, NoiseProcessesDoNotMoveCaches)
+{
+    const std::string quiet = runChild({Scheme::Kd, Scheme::Grug}, 0, true);
+    ASSERT_NE(quiet.find("mshr_stalls"), std::string::npos);
+    for (uint64_t p : {997u, 250u})
+        EXPECT_EQ(runChild({Scheme::Kd, Scheme::Grug}, p, true), quiet) << "noise every " << p << " ps";
 }
