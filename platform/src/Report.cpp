@@ -182,6 +182,19 @@ std::string timedSummary(const nlohmann::json& j)
                       d["latency"]["mean_ns"].get<double>(), tableWait, hid, exp);
         os << buf;
     }
+    // Caches (only when one is on): hit rate, misses, merges and MSHR stalls per level.
+    for (const auto& [name, sch] : j["schemes"].items()) {
+        if (!sch.contains("timed") || !sch["timed"].contains("caches")) continue;
+        os << "  " << name << " caches:";
+        for (const auto& [level, c] : sch["timed"]["caches"].items()) {
+            std::snprintf(buf, sizeof buf, "  %s hit %.1f%% (%llu misses, %llu merges, %llu MSHR stalls)", level.c_str(),
+                          100.0 * c["hit_rate"].get<double>(), (unsigned long long)c["misses"].get<uint64_t>(),
+                          (unsigned long long)c["merges"].get<uint64_t>(),
+                          (unsigned long long)c["mshr_stalls"].get<uint64_t>());
+            os << buf;
+        }
+        os << "\n";
+    }
     return os.str();
 }
 
