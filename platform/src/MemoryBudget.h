@@ -12,7 +12,7 @@
 //    whole simulation (secondary rays add to this as they are spawned);
 //  * a functional run streams its rays in chunks: a fixed buffer, whatever the count;
 //  * GrUG: the hash table, grid_cells^3 entries of 4 bytes;
-//  * a timed run with caches: their tags, 32 bytes a line (cacheTagBytes).
+//  * a timed run with caches: their tags, 24 bytes a line (cacheTagBytes).
 // The scene and the rest of its memory image are not known before loading and are
 // not counted; nor are the rays of a rays file that is a pipe (read once, by the run).
 #pragma once
@@ -53,8 +53,8 @@ struct MemoryEstimate {
     uint64_t bytesPerPixel = 0, bytesPerRay = 0;
     uint64_t total() const { return frameBytes + rayBytes + tableBytes + bufferBytes + cacheBytes; }
 };
-// Bytes of cache tags per line (CacheModel's Way: line, LRU stamp, ready time, valid).
-constexpr uint64_t kCacheTagBytesPerLine = 32;
+// Bytes of cache tags per line (CacheModel's Way: line, LRU stamp, valid).
+constexpr uint64_t kCacheTagBytesPerLine = 24;
 // The tags of every enabled cache of one machine (L1 per core, L2, table cache) times
 // `schemes` machines.
 uint64_t cacheTagBytes(const Params& p, int schemes);

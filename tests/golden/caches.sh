@@ -66,7 +66,7 @@ expect2() {
 expect2 cache.l1.mshrs --set cache.l1.enabled=true --set cache.l1.mshrs=0
 expect2 table_memory.cache_kib --set table_memory.organisation=dram --set table_memory.cache_kib=1 --set table_memory.cache_ways=3
 expect2 table_memory.cache_kib --set table_memory.cache_kib=16
-# Cache tags count against run.max_memory_mb (1 GiB L1s on 1024 cores: 1.1 TB of tags).
+# Cache tags count against run.max_memory_mb (1 GiB L1s on 1024 cores: 0.8 TB of tags).
 expect2 cache.l1.size_kib --set cache.l1.enabled=true --set cache.l1.size_kib=1048576 --set core.count=1024 \
   --set run.max_memory_mb=100000
 echo "caches: ok"

@@ -140,8 +140,12 @@ TEST(CacheModel, HitLatencyAndLtBookings)
     auto h = c.ltAccess(0, Region::KdNodes, 60000);
     EXPECT_EQ(h.outcome, CacheOutcome::Hit);
     EXPECT_EQ(h.readyPs, 60000 + hit);
+    // A booked fill takes its way only once the kernel's time passes its arrival.
+    EXPECT_FALSE(c.contains(0));
     // Pruned bookings are forgotten; the live one still holds the MSHR.
     c.ltPrune(60000);
+    EXPECT_TRUE(c.contains(0));   // arrived at 50000
+    EXPECT_FALSE(c.contains(64)); // arrives at 90000
     auto e = c.ltAccess(192, Region::KdNodes, 60000);
     EXPECT_EQ(e.startPs, 90000u);
     EXPECT_EQ(c.stats().total.mshrStalls, 2u);

@@ -55,7 +55,6 @@ CacheModel::Way& CacheModel::install(uint64_t line)
     victim->valid = true;
     victim->line = line;
     victim->lastUse = ++m_clock;
-    victim->readyPs = 0;
     return *victim;
 }
 
@@ -106,35 +105,46 @@ std::vector<uint64_t> CacheModel::fill(uint64_t addr)
 
 uint64_t CacheModel::ltMshrFree(uint64_t t) const
 {
-    // The earliest s >= t at which fewer than `mshrs` booked intervals cover s; the
-    // count only drops at an interval's end, so s is t or one of the ends.
-    auto covered = [this](uint64_t s) {
+    // The earliest s >= t at which a fill of the mean duration so far, [s, s + d),
+    // overlaps fewer than `mshrs` booked fills (the fill's own duration is known only
+    // once it is back). The count only drops at an interval's end, so s is t or one
+    // of the ends.
+    const uint64_t d = m_ltFills ? std::max<uint64_t>(1, m_ltFillPs / m_ltFills) : 1;
+    auto overlapping = [this, d](uint64_t s) {
         uint32_t n = 0;
-        for (const auto& iv : m_ltMshr) n += iv.first <= s && s < iv.second;
+        for (const auto& iv : m_ltMshr) n += iv.first < s + d && s < iv.second;
         return n;
     };
-    if (covered(t) < m_g.mshrs) return t;
+    if (overlapping(t) < m_g.mshrs) return t;
     std::vector<uint64_t> ends;
     for (const auto& iv : m_ltMshr)
         if (iv.second > t) ends.push_back(iv.second);
     std::sort(ends.begin(), ends.end());
     for (uint64_t e : ends)
-        if (covered(e) < m_g.mshrs) return e;
-    return t; // unreachable: past the last end nothing is covered
+        if (overlapping(e) < m_g.mshrs) return e;
+    return ends.empty() ? t : ends.back(); // past the last end nothing overlaps
 }
 
 CacheModel::LtResult CacheModel::ltAccess(uint64_t addr, Region r, uint64_t t, bool limitMshrs)
 {
     const uint64_t line = lineOf(addr);
     LtResult res;
+    uint64_t readyPs = 0;
+    bool found = false;
     if (Way* w = find(line)) {
         w->lastUse = ++m_clock;
-        if (w->readyPs <= t + m_g.hitPs) {
+        found = true;
+    } else if (auto it = m_ltPending.find(line); it != m_ltPending.end()) {
+        readyPs = it->second; // its fill is booked but not yet installed
+        found = true;
+    }
+    if (found) {
+        if (readyPs <= t + m_g.hitPs) {
             res.outcome = CacheOutcome::Hit;
             res.readyPs = t + m_g.hitPs;
         } else {
             res.outcome = CacheOutcome::Merge; // its fill is still on the way
-            res.readyPs = w->readyPs;
+            res.readyPs = readyPs;
         }
         count(r, res.outcome);
         return res;
@@ -150,10 +160,10 @@ CacheModel::LtResult CacheModel::ltAccess(uint64_t addr, Region r, uint64_t t, b
 void CacheModel::ltFill(uint64_t addr, uint64_t startPs, uint64_t readyPs)
 {
     const uint64_t line = lineOf(addr);
-    Way* w = find(line);
-    if (!w) w = &install(line);
-    w->readyPs = readyPs;
+    if (!find(line)) m_ltPending[line] = readyPs;
     if (readyPs > startPs) m_ltMshr.push_back({startPs, readyPs});
+    m_ltFillPs += readyPs - startPs;
+    ++m_ltFills;
 }
 
 void CacheModel::ltPrune(uint64_t nowPs)
@@ -161,6 +171,17 @@ void CacheModel::ltPrune(uint64_t nowPs)
     m_ltMshr.erase(std::remove_if(m_ltMshr.begin(), m_ltMshr.end(),
                                   [nowPs](const std::pair<uint64_t, uint64_t>& iv) { return iv.second <= nowPs; }),
                    m_ltMshr.end());
+    // Fills that have arrived by now are installed in the order they arrived (as in AT,
+    // a line takes a way only when its fill is there).
+    std::vector<std::pair<uint64_t, uint64_t>> due; // (ready, line)
+    for (const auto& [line, ready] : m_ltPending)
+        if (ready <= nowPs) due.push_back({ready, line});
+    if (due.empty()) return;
+    std::sort(due.begin(), due.end());
+    for (const auto& [ready, line] : due) {
+        m_ltPending.erase(line);
+        if (!find(line)) install(line);
+    }
 }
 
 } // namespace grug

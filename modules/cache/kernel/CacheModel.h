@@ -13,9 +13,10 @@
 //    of its set is evicted). When every MSHR is busy the miss stalls until one
 //    frees (counted once per stalled access in mshr_stalls).
 // AT calls access()/fill() in time order. LT calls ltAccess()/ltFill() in any order
-// (cores run up to a quantum apart): the line is installed at once with its ready
-// time, a later-ready line makes a merge, and the MSHRs are a booking of intervals
-// (at most `mshrs` overlap at any instant).
+// (cores run up to a quantum apart): a booked fill is known at once with its ready
+// time (an access before it merges, one after it hits) and takes a way when the
+// kernel's time passes its arrival (ltPrune); the MSHRs are a booking of intervals
+// (at most `mshrs` start overlapping at any instant).
 #pragma once
 
 #include <array>
@@ -110,10 +111,9 @@ private:
     struct Way {
         uint64_t line = ~uint64_t(0);
         uint64_t lastUse = 0;
-        uint64_t readyPs = 0; // LT: when its fill arrives
         bool valid = false;
     };
-    static_assert(sizeof(Way) == 32, "MemoryBudget counts 32 bytes a line (kCacheTagBytesPerLine)");
+    static_assert(sizeof(Way) == 24, "MemoryBudget counts 24 bytes a line (kCacheTagBytesPerLine)");
     Way* find(uint64_t line);
     const Way* find(uint64_t line) const;
     Way& install(uint64_t line); // evicts the LRU way of its set
@@ -126,6 +126,8 @@ private:
     uint64_t m_clock = 0;    // LRU stamps
     std::unordered_map<uint64_t, std::vector<uint64_t>> m_mshr; // AT: line -> waiters
     std::vector<std::pair<uint64_t, uint64_t>> m_ltMshr;        // LT: booked [start, end)
+    std::unordered_map<uint64_t, uint64_t> m_ltPending;         // LT: line -> fill arrival, not yet installed
+    uint64_t m_ltFillPs = 0, m_ltFills = 0;                      // LT: fill durations so far (their mean)
     CacheStats m_stats;
 };
 
