@@ -137,7 +137,7 @@ OnChipEnergy onChipEnergy(const Params& p, const SchemeStats& st, uint64_t table
     const uint64_t tableReads = st.reads[int(Region::HashTable)];
     r.tableMemory = {"table_memory", tableInSram(p) ? tableReads : 0, tableReadPj(p, tableBytes)};
     r.doneBuffer = {"done_buffer", o.groupsVisited, doneBufferPj(p)};
-    r.cache = {"cache", 0, 0}; // caches are not modelled: the hook reads no accesses
+    r.cache = {"cache", 0, 0}; // cache energy is not modelled yet: the row reads no accesses
     return r;
 }
 
@@ -229,7 +229,7 @@ nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t table
     tm["organisation"] = tableInSram(p) ? "sram" : "dram";
     if (!tableInSram(p)) tm["note"] = "the table lives in DRAM: its reads are DRAM energy";
     nlohmann::json cache = accessJson(e.cache);
-    cache["note"] = "caches are not modelled: no accesses";
+    cache["note"] = "cache energy is not modelled yet (the timed caches' accesses are in caches.*): 0 here";
     const nlohmann::json components = {{"core", rowsJson(e.core, e.corePj())},
                                        {"grug_unit", rowsJson(e.grugUnit, e.grugUnitPj())},
                                        {"table_memory", tm},
@@ -299,7 +299,7 @@ nlohmann::json areaJson(const Params& p, const SchemeStats& st, uint64_t tableBy
                                         : "not in mm2: what grug_unit.dda = group would add to each unit"}}},
         {"done_buffers", {{"count", grug ? units : 0}, {"mm2_each", doneMm2}, {"mm2", doneMm2 * units}}},
         {"table_memory", {{"mm2", tableMm2}}},
-        {"cache", {{"mm2", 0.0}, {"note", "caches are not modelled"}}},
+        {"cache", {{"mm2", 0.0}, {"note", "cache area is not modelled yet"}}},
         {"total_mm2", total},
     };
 }
