@@ -245,7 +245,7 @@ std::vector<grug::Ray> adversarialRays(const grug::Scene& s, size_t n, SplitMix6
 float snapToPlane(const grug::GridSpace& g, int a, float x)
 {
     const double rel = (double(x) - g.worldOfUnits(a, 0)) / g.cellSize(a);
-    const int64_t c = std::max<int64_t>(0, std::min<int64_t>(int64_t(std::llround(rel)), g.cellsPerAxis()));
+    const int64_t c = std::max<int64_t>(0, std::min<int64_t>(int64_t(std::llround(rel)), int64_t(g.cells[a])));
     return float(g.cellPlane(a, c));
 }
 
@@ -389,15 +389,15 @@ IntExit walkInteger(const grug::GridSpace& g, const uint32_t q[3], const float d
     out.clear();
     grug::IntegerDda dda;
     dda.init(g, q, d);
-    const uint32_t n = g.cellsPerAxis();
+    const uint32_t n = g.maxCellsPerAxis();
     out.push_back({{dda.cell()[0], dda.cell()[1], dda.cell()[2]}});
     IntExit e;
     for (uint64_t guard = 0; guard < 4ull * n + 8; ++guard) {
         const int a = dda.step();
         if (a < 0) break;
-        if (dda.cell()[a] >= n) { // unsigned wrap: a step below 0 is huge
+        if (dda.cell()[a] >= g.cells[a]) { // unsigned wrap: a step below 0 is huge
             e.axis = a;
-            e.planeUnits = dda.cell()[a] == n ? int64_t(n) << g.cellShift() : 0;
+            e.planeUnits = dda.cell()[a] == g.cells[a] ? int64_t(g.cells[a]) << g.cellShift() : 0;
             break;
         }
         out.push_back({{dda.cell()[0], dda.cell()[1], dda.cell()[2]}});
@@ -413,12 +413,12 @@ void walkFloat(const grug::GridSpace& g, const double p[3], const float d[3], st
     tExit.clear();
     grug::FloatDda dda;
     dda.init(g, p, d);
-    const int64_t n = g.cellsPerAxis();
+    const int64_t n = g.maxCellsPerAxis();
     out.push_back({{dda.cell()[0], dda.cell()[1], dda.cell()[2]}});
     for (uint64_t guard = 0; guard < 4ull * uint64_t(n) + 8; ++guard) {
         tExit.push_back(dda.tNext());
         const int a = dda.step();
-        if (a < 0 || dda.cell()[a] < 0 || dda.cell()[a] >= n) break;
+        if (a < 0 || dda.cell()[a] < 0 || dda.cell()[a] >= int64_t(g.cells[a])) break;
         out.push_back({{dda.cell()[0], dda.cell()[1], dda.cell()[2]}});
     }
     tExit.resize(out.size(), tExit.empty() ? 0.0 : tExit.back());

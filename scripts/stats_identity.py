@@ -50,6 +50,11 @@ INTENDED = [
      "longer shifted by the other machine's processes interleaving in one kernel (AT was already independent)"),
     ("workload.invalid_rays", "*",
      "new stat: input rays that are not valid, by reason (all 0 for camera rays; issue 15)"),
+    ("image.grug_build.grid_fit", "*", "new stat: the grid fit (build.grug.grid_fit; pow2 in every case here)"),
+    ("image.grug_build.cells", "*", "new stat: the grid's cells per axis (2^k each for the pow2 fit)"),
+    ("image.grug_build.cells_inside_fraction", "*",
+     "new stat: share of the grid's cells that overlap the scene box (issue 13 item 4)"),
+    ("image.grug_build.table_mb", "*", "new stat: the hash table's size (= memory_mb.hash_table_mb)"),
     ("effects.reflections.reasons", "*",
      "the mirror rule names roughness: a metal needs roughness <= effects.mirror_max_roughness (issue 15)"),
 ]

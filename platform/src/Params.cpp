@@ -152,6 +152,7 @@ GrugBuildParams GrugBuildCfg::buildParams(const KdBuildCfg& subtree) const
     GrugBuildParams b;
     b.log2Cells = log2Cells;
     b.fixedBits = fixedBits;
+    b.gridFit = gridFit;
     b.threshold = threshold;
     b.thresholdValue = thresholdValue;
     b.marginUnits = marginUnits;
@@ -164,7 +165,7 @@ GrugBuildCfg GrugBuildCfg::fromConfig(Config& c)
 {
     GrugBuildCfg p;
     p.gridCells = uint32_t(c.getPow2("build.grug.grid_cells", 64, 1, uint64_t(1) << kMaxGridLog2,
-                                     "Grid cells per axis (the hash table has grid_cells^3 entries); the paper uses 512."));
+                                     "Grid cells per axis (the hash table has grid_cells^3 entries; fewer with grid_fit = \"bounds\"); the paper uses 512."));
     p.log2Cells = log2Exact(p.gridCells);
     p.fixedBits = int(c.getInt("build.grug.fixed_bits", 24, kMinFixedBits, kMaxFixedBits,
                                "Fixed-point bits N per axis of the integer grid space and the DDA; at least log2(grid_cells)."));
@@ -177,6 +178,9 @@ GrugBuildCfg GrugBuildCfg::fromConfig(Config& c)
                                             " (build.grug.grid_cells = " + std::to_string(p.gridCells) + ", " +
                                             c.origin("build.grug.grid_cells") + ")");
     }
+    p.gridFit = choice<GridFit>(c, "build.grug.grid_fit", "pow2", {"pow2", "bounds"},
+                                "Grid fit: pow2 = grid_cells per axis over power-of-two extents; bounds = the same "
+                                "cells, only those covering the scene's min..max (docs/GRUG.md).");
     p.threshold = choice<Threshold>(c, "build.grug.threshold", "sah", {"sah", "prims", "cells", "depth"},
                                     "Where grid-aligned splitting stops (see workloads/build/GrugBuilder.h).");
     p.thresholdValue = uint32_t(c.getInt("build.grug.threshold_value", 8, 0, 1 << 30,

@@ -62,6 +62,7 @@ struct GrugBuildCfg {
     uint32_t gridCells = 64; // per axis, power of two
     int log2Cells = 6;       // derived from gridCells
     int fixedBits = 24;
+    GridFit gridFit = GridFit::Pow2;
     Threshold threshold = Threshold::Sah;
     uint32_t thresholdValue = 8;
     uint32_t marginUnits = 0; // 0: kDefaultMarginUnits

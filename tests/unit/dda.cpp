@@ -20,10 +20,9 @@ using Cell = std::tuple<int64_t, int64_t, int64_t>;
 std::set<Cell> bruteCells(const GridSpace& g, const double p[3], const float d[3], double minLen)
 {
     std::set<Cell> cells;
-    const int64_t n = g.cellsPerAxis();
-    for (int64_t x = 0; x < n; ++x)
-        for (int64_t y = 0; y < n; ++y)
-            for (int64_t z = 0; z < n; ++z) {
+    for (int64_t x = 0; x < int64_t(g.cells[0]); ++x)
+        for (int64_t y = 0; y < int64_t(g.cells[1]); ++y)
+            for (int64_t z = 0; z < int64_t(g.cells[2]); ++z) {
                 const int64_t c[3] = {x, y, z};
                 double t0 = 0, t1 = 1e300;
                 bool ok = true;
@@ -49,7 +48,7 @@ std::vector<Cell> walk(const GridSpace& g, const uint32_t q[3], const float d[3]
     dda.init(g, q, d);
     std::vector<Cell> cells;
     const uint32_t lo[3] = {0, 0, 0};
-    const uint32_t hi[3] = {g.cellsPerAxis() - 1, g.cellsPerAxis() - 1, g.cellsPerAxis() - 1};
+    const uint32_t hi[3] = {g.cells[0] - 1, g.cells[1] - 1, g.cells[2] - 1};
     cells.push_back({dda.cell()[0], dda.cell()[1], dda.cell()[2]});
     for (int guard = 0; guard < 100000; ++guard) {
         const int a = dda.step();
@@ -125,7 +124,7 @@ TEST(Dda, IntegerWalkAgreesWithFloatReference)
             }
             const int a = id.step();
             fd.step();
-            if (id.cell()[a] >= g.cellsPerAxis()) break;
+            if (id.cell()[a] >= g.cells[a]) break;
         }
     }
     // The two differ only where the ray passes within rounding of a cell edge.
@@ -195,7 +194,7 @@ TEST(Dda, ClosedFormExitEqualsStepping)
             for (int ax = 0; ax < 3; ++ax) {
                 const uint32_t c = a.cell()[ax];
                 lo[ax] = c - std::min<uint32_t>(c, r.below(4));
-                hi[ax] = std::min(g.cellsPerAxis() - 1, c + r.below(4));
+                hi[ax] = std::min(g.cells[ax] - 1, c + r.below(4));
             }
             for (int hop = 0; hop < 4; ++hop) {
                 const DdaExit ea = a.runToExit(lo, hi);
@@ -210,7 +209,7 @@ TEST(Dda, ClosedFormExitEqualsStepping)
                 for (int ax = 0; ax < 3; ++ax) {
                     const uint32_t c = ea.cell[ax];
                     lo[ax] = c - std::min<uint32_t>(c, r.below(3));
-                    hi[ax] = std::min(g.cellsPerAxis() - 1, c + r.below(3));
+                    hi[ax] = std::min(g.cells[ax] - 1, c + r.below(3));
                 }
             }
         }

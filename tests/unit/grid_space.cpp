@@ -48,7 +48,7 @@ TEST(GridSpace, CellPlanesAgreeWithTheHash)
     const Aabb box{{0.1f, -2.0f, 3.0f}, {1.7f, 5.0f, 3.5f}};
     const GridSpace g = GridSpace::fit(box, 5, 20);
     for (int a = 0; a < 3; ++a)
-        for (uint32_t c = 1; c < g.cellsPerAxis(); ++c) {
+        for (uint32_t c = 1; c < g.cells[a]; ++c) {
             const double plane = g.cellPlane(a, c);
             EXPECT_EQ(g.cellOfUnits(g.quantize(a, plane)), c) << "a point on plane c is in cell c";
             const double below = std::nextafter(plane, -1e300);
@@ -66,7 +66,7 @@ TEST(GridSpace, UpperBoundMapsIntoTheLastCell)
     const GridSpace g = GridSpace::fit(box, 3, 16);
     for (int a = 0; a < 3; ++a) {
         EXPECT_EQ(g.worldBox().hi[a], double(box.hi[a]));
-        EXPECT_EQ(g.cellOfUnits(g.quantize(a, box.hi[a])), g.cellsPerAxis() - 1);
+        EXPECT_EQ(g.cellOfUnits(g.quantize(a, box.hi[a])), g.cells[a] - 1);
         EXPECT_EQ(g.quantize(a, 1e30), g.maxUnit());
         EXPECT_EQ(g.quantize(a, -1e30), 0u);
         EXPECT_EQ(g.quantize(a, std::numeric_limits<double>::quiet_NaN()), 0u);

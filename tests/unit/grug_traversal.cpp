@@ -31,7 +31,7 @@ std::vector<Ray> gridPlaneRays(const Scene& s, const GridSpace& g, size_t n, uin
 {
     std::vector<std::pair<int, float>> planes;
     for (int a = 0; a < 3; ++a)
-        for (uint32_t c = 0; c <= g.cellsPerAxis(); c += std::max(1u, g.cellsPerAxis() / 8)) {
+        for (uint32_t c = 0; c <= g.cells[a]; c += std::max(1u, g.cells[a] / 8)) {
             const float f = float(g.cellPlane(a, c));
             if (double(f) == g.cellPlane(a, c)) planes.push_back({a, f});
         }
@@ -112,9 +112,9 @@ TEST(GrugForest, HashTableTilesTheGridWithDisjointGroups)
         const GridSpace& g = f.grid;
         ASSERT_EQ(f.table.size(), g.cellCount());
         std::vector<uint64_t> cellsPerRecord(f.records.size(), 0);
-        for (uint32_t x = 0; x < g.cellsPerAxis(); ++x)
-            for (uint32_t y = 0; y < g.cellsPerAxis(); ++y)
-                for (uint32_t z = 0; z < g.cellsPerAxis(); ++z) {
+        for (uint32_t x = 0; x < g.cells[0]; ++x)
+            for (uint32_t y = 0; y < g.cells[1]; ++y)
+                for (uint32_t z = 0; z < g.cells[2]; ++z) {
                     const uint32_t r = f.table[g.hash(x, y, z)];
                     ASSERT_LT(r, f.records.size());
                     const GroupRecord& rec = f.records[r];

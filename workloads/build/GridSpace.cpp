@@ -8,7 +8,16 @@
 
 namespace grug {
 
-GridSpace GridSpace::fit(const Aabb& box, int log2Cells, int bits)
+const char* gridFitName(GridFit f)
+{
+    switch (f) {
+    case GridFit::Pow2: return "pow2";
+    case GridFit::Bounds: return "bounds";
+    }
+    return "?";
+}
+
+GridSpace GridSpace::fit(const Aabb& box, int log2Cells, int bits, GridFit fitMode)
 {
     if (log2Cells < 0 || log2Cells > kMaxGridLog2)
         throw InputError("grid log2 cells " + std::to_string(log2Cells) + " is outside 0.." +
@@ -20,6 +29,7 @@ GridSpace GridSpace::fit(const Aabb& box, int log2Cells, int bits)
     GridSpace g;
     g.log2Cells = log2Cells;
     g.bits = bits;
+    g.fitMode = fitMode;
     const AabbD b = box.empty() ? AabbD{glm::dvec3(0), glm::dvec3(0)} : toDouble(box);
     const glm::dvec3 ext = b.hi - b.lo;
     double maxExt = std::max(std::max(ext.x, ext.y), ext.z);
@@ -38,6 +48,14 @@ GridSpace GridSpace::fit(const Aabb& box, int log2Cells, int bits)
             if (ou * u + std::ldexp(1.0, ex) >= b.hi[a]) {
                 g.exp[a] = ex;
                 g.originUnits[a] = int64_t(ou);
+                g.cells[a] = g.maxCellsPerAxis();
+                if (fitMode == GridFit::Bounds) {
+                    // The cells up to the one holding max (max on a plane: the cell below,
+                    // by the clamp, as for pow2). ceil(hi / u) - ou <= 2^bits: exact integers.
+                    const double span = std::ceil(b.hi[a] / u) - ou; // units from the origin to max, rounded up
+                    const double n = std::ceil(std::ldexp(span, log2Cells - bits));
+                    g.cells[a] = uint32_t(std::max(1.0, std::min(n, double(g.maxCellsPerAxis()))));
+                }
                 break;
             }
         }
@@ -51,8 +69,32 @@ uint32_t GridSpace::quantize(int a, double x) const
     const double o = double(originUnits[a]);
     if (!(xs > o)) return 0; // also NaN
     const double rel = xs - o; // exact: both are integers below 2^53
-    if (rel >= scale2(1.0, bits)) return uint32_t(maxUnit());
+    if (rel >= double(gridUnits(a))) return uint32_t(maxUnit(a));
     return uint32_t(rel);
+}
+
+void GridSpace::cellsOverlapping(const Aabb& box, uint32_t out[3]) const
+{
+    for (int a = 0; a < 3; ++a) {
+        if (box.empty()) {
+            out[a] = 0;
+            continue;
+        }
+        const double lo = double(box.lo[a]), hi = double(box.hi[a]);
+        const AabbD w = worldBox();
+        if (hi < w.lo[a] || lo > w.hi[a]) {
+            out[a] = 0;
+            continue;
+        }
+        out[a] = cellOfUnits(quantize(a, hi)) - cellOfUnits(quantize(a, lo)) + 1;
+    }
+}
+
+double GridSpace::cellsInsideFraction(const Aabb& box) const
+{
+    uint32_t n[3];
+    cellsOverlapping(box, n);
+    return double(uint64_t(n[0]) * n[1] * n[2]) / double(cellCount());
 }
 
 AabbD GridSpace::worldBox() const
@@ -60,7 +102,7 @@ AabbD GridSpace::worldBox() const
     AabbD b;
     for (int a = 0; a < 3; ++a) {
         b.lo[a] = worldOfUnits(a, 0);
-        b.hi[a] = worldOfUnits(a, int64_t(1) << bits);
+        b.hi[a] = worldOfUnits(a, int64_t(gridUnits(a)));
     }
     return b;
 }

@@ -12,8 +12,19 @@
 // double. A point lies in cell c exactly when plane(c) <= x < plane(c + 1); the
 // upper bound of the grid (x == max) maps into the last cell.
 //
-// The price of exactness: each axis's extent is rounded up to a power of two, so the
-// grid may cover up to twice the scene along an axis (fewer useful cells).
+// Two fits (build.grug.grid_fit):
+//   pow2   (default) every axis has 2^log2Cells cells: its extent is rounded up to a
+//          power of two, so the grid may cover up to twice the scene along an axis
+//          (on real scenes only about a third of the cells touch the scene's box);
+//   bounds the same cell size, origin and integer space, but axis a keeps only the
+//          n_a = cells[a] <= 2^log2Cells cells that cover the scene's min..max: less
+//          than one unit of slack below min and less than one cell above max. The
+//          hash indexes nx * ny * nz cells, (cx * ny + cy) * nz + cz, and the grid ends
+//          at n_a along a (worldBox, maxUnit(a), the DDA's exit). The cell size per
+//          axis is the same power of two as pow2's: already the smallest power of two
+//          whose 2^log2Cells cells cover the axis from a unit-aligned origin.
+// For a pow2 grid cells[a] == 2^log2Cells and the hash is the concatenation of the
+// top log2Cells bits of each axis, so both fits are one code path.
 #pragma once
 
 #include <cmath>
@@ -39,21 +50,29 @@ constexpr int kMaxGridLog2 = 10; // 1024^3 cells; the table would be 4 GiB
 constexpr int kMinFixedBits = 8;
 constexpr int kMaxFixedBits = 32;
 
+enum class GridFit : uint8_t { Pow2, Bounds };
+const char* gridFitName(GridFit f);
+
 struct GridSpace {
     int log2Cells = 6;           // k
     int bits = 24;               // N
-    int exp[3] = {0, 0, 0};      // extent along a is 2^exp[a]
+    int exp[3] = {0, 0, 0};      // 2^exp[a] = 2^k cells of axis a (the N-bit space's extent)
     int64_t originUnits[3] = {0, 0, 0};
+    uint32_t cells[3] = {64, 64, 64}; // n_a: cells along a, 1..2^k (2^k for pow2)
+    GridFit fitMode = GridFit::Pow2;
 
     // Fits a grid around a box. Throws InputError for k/N out of range, or when the
     // box is so far from the origin relative to its size that N bits cannot place it.
-    static GridSpace fit(const Aabb& box, int log2Cells, int bits);
+    static GridSpace fit(const Aabb& box, int log2Cells, int bits, GridFit fit = GridFit::Pow2);
 
-    uint32_t cellsPerAxis() const { return 1u << log2Cells; }
-    uint64_t cellCount() const { return uint64_t(1) << (3 * log2Cells); }
+    uint32_t maxCellsPerAxis() const { return 1u << log2Cells; } // 2^k
+    uint64_t cellCount() const { return uint64_t(cells[0]) * cells[1] * cells[2]; }
     int cellShift() const { return bits - log2Cells; }
     uint64_t unitsPerCell() const { return uint64_t(1) << cellShift(); }
+    // The top unit of the N-bit space (2^N - 1); the grid along a ends below gridUnits(a).
     uint64_t maxUnit() const { return (uint64_t(1) << bits) - 1; }
+    uint64_t gridUnits(int a) const { return uint64_t(cells[a]) << cellShift(); } // <= 2^N
+    uint64_t maxUnit(int a) const { return gridUnits(a) - 1; } // the last cell's top unit
 
     double unit(int a) const { return scale2(1.0, exp[a] - bits); }
     double cellSize(int a) const { return scale2(1.0, exp[a] - log2Cells); }
@@ -61,16 +80,22 @@ struct GridSpace {
     double worldOfUnits(int a, int64_t u) const { return scale2(double(originUnits[a] + u), exp[a] - bits); }
     double cellPlane(int a, int64_t c) const { return worldOfUnits(a, c << cellShift()); }
 
-    // Exact floor conversion of a world coordinate; NaN maps to 0.
+    // Exact floor conversion of a world coordinate, clamped to [0, maxUnit(a)]; NaN maps to 0.
     uint32_t quantize(int a, double x) const;
     uint32_t cellOfUnits(uint32_t q) const { return uint32_t(uint64_t(q) >> cellShift()); } // shift may be 32
-    // Concatenation of the top log2Cells bits of each axis: x is most significant.
+    // Table index of a cell, (cx * ny + cy) * nz + cz, in [0, cellCount()). For a pow2
+    // grid it is the concatenation of the top log2Cells bits of each axis (x most significant).
     uint64_t hash(uint32_t cx, uint32_t cy, uint32_t cz) const
     {
-        return (uint64_t(cx) << (2 * log2Cells)) | (uint64_t(cy) << log2Cells) | uint64_t(cz);
+        return (uint64_t(cx) * cells[1] + cy) * cells[2] + cz;
     }
+    // Cells along each axis whose (half-open; the last one closed) interval holds a
+    // point of box [lo, hi]; 0 for an empty box. cellCount() of them overlap the box.
+    void cellsOverlapping(const Aabb& box, uint32_t out[3]) const;
+    // Share of the grid's cells that overlap the box.
+    double cellsInsideFraction(const Aabb& box) const;
 
-    AabbD worldBox() const;   // exact
+    AabbD worldBox() const;   // exact: [origin, origin + n_a cells] per axis
     Aabb worldBoxFloat() const; // rounded outwards, contains worldBox()
     // World box of cells [lo, hi] (inclusive), grown by `margin` units on every side.
     AabbD cellBox(const uint32_t lo[3], const uint32_t hi[3], int64_t margin) const;

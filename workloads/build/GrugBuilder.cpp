@@ -251,11 +251,12 @@ private:
 GrugForest buildGrug(const Scene& scene, const GrugBuildParams& p)
 {
     GrugForest f;
-    f.grid = GridSpace::fit(scene.bounds(), p.log2Cells, p.fixedBits);
+    f.grid = GridSpace::fit(scene.bounds(), p.log2Cells, p.fixedBits, p.gridFit);
     const uint64_t tableBytes = f.grid.cellCount() * kHashEntryBytes;
     if (tableBytes > p.maxTableBytes)
         throw InputError("GrUG hash table of " + std::to_string(tableBytes >> 20) + " MiB (" +
-                         std::to_string(f.grid.cellsPerAxis()) + "^3 cells) exceeds the limit of " +
+                         std::to_string(f.grid.cells[0]) + " x " + std::to_string(f.grid.cells[1]) + " x " +
+                         std::to_string(f.grid.cells[2]) + " cells) exceeds the limit of " +
                          std::to_string(p.maxTableBytes >> 20) + " MiB (grug.max_table_mib)");
     f.marginUnits = p.effectiveMargin();
     const int threads = threadCount(p.threads);
@@ -267,7 +268,7 @@ GrugForest buildGrug(const Scene& scene, const GrugBuildParams& p)
         CellRange all{};
         for (int a = 0; a < 3; ++a) {
             all.lo[a] = 0;
-            all.hi[a] = f.grid.cellsPerAxis() - 1;
+            all.hi[a] = f.grid.cells[a] - 1;
         }
         // The grid covers the scene bounds, so every triangle starts in the root.
         const AabbD rootBox = b.box(all);
@@ -345,7 +346,7 @@ GrugForest buildGrug(const Scene& scene, const GrugBuildParams& p)
     //    thread that owns its slab, so the first touch of each page is spread too).
     f.table.resize(f.grid.cellCount()); // default-initialised: every entry is written below
     {
-        const uint32_t n = f.grid.cellsPerAxis();
+        const uint32_t n = f.grid.cells[0];
         const int slabs = int(std::min<uint32_t>(n, uint32_t(threads) * 4));
         const GridSpace& g = f.grid;
         parallelFor(size_t(slabs), threads, {}, [&](size_t s) {

@@ -2,7 +2,8 @@
 // (decided in the grid's integer space, GridSpace.h) down to threshold nodes; the
 // aligned top is then dropped, leaving a forest of free SAH subtrees, one per
 // threshold node ("group"), a record per group with its six bounds in cell units,
-// and a hash table with one 4-byte entry per cell naming the cell's group.
+// and a hash table with one 4-byte entry per cell naming the cell's group (nx * ny * nz
+// entries: 2^3k for the pow2 fit, fewer for the bounds fit, GridSpace.h).
 //
 // Threshold criterion (the paper leaves it open; it is a design-space axis):
 //   sah    (default) a node becomes a threshold when no aligned split has a lower SAH
@@ -45,6 +46,7 @@ const char* thresholdName(Threshold t);
 struct GrugBuildParams {
     int log2Cells = 6;  // 64^3 for quick runs; the paper uses 9 (512^3)
     int fixedBits = 24; // N
+    GridFit gridFit = GridFit::Pow2; // pow2: 2^k cells per axis; bounds: n_a cells fitted to the scene
     Threshold threshold = Threshold::Sah;
     uint32_t thresholdValue = 8;
     uint32_t marginUnits = 0; // 0: default

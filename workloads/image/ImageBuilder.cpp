@@ -61,7 +61,9 @@ std::string ImageBuildParams::canonical() const
        << ";mlp=" << kd.maxLeafPrims << ";grug=" << buildGrug;
     if (buildGrug) {
         const KdBuildParams& st = grug.subtree;
-        os << ";k=" << grug.log2Cells << ";n=" << grug.fixedBits << ";th=" << thresholdName(grug.threshold)
+        os << ";k=" << grug.log2Cells << ";n=" << grug.fixedBits;
+        if (grug.gridFit != GridFit::Pow2) os << ";fit=" << gridFitName(grug.gridFit); // pow2 keys stay as they were
+        os << ";th=" << thresholdName(grug.threshold)
            << ";thv=" << grug.thresholdValue << ";margin=" << grug.effectiveMargin() << ";skt=" << st.traversalCost
            << ";ski=" << st.intersectCost << ";seb=" << st.emptyBonus << ";smd=" << st.maxDepth
            << ";smlp=" << st.maxLeafPrims;
@@ -152,16 +154,11 @@ MemoryImage buildImage(const Scene& scene, const ImageBuildParams& pIn)
         img.setRegion(Region::HashTable, std::move(f.table), kHashEntryBytes);
         ImageConstants& c = img.constants;
         c.hasGrug = 1;
-        c.gridLog2 = f.grid.log2Cells;
-        c.gridBits = f.grid.bits;
-        for (int a = 0; a < 3; ++a) {
-            c.gridExp[a] = f.grid.exp[a];
-            c.gridOriginUnits[a] = f.grid.originUnits[a];
-        }
+        c.setGrid(f.grid);
         c.marginUnits = f.marginUnits;
         c.grugRecords = uint32_t(img.elements(Region::GrugRecords));
         const GrugBuildStats& g = f.stats;
-        img.manifest["grug_build"] = {{"cells_per_axis", f.grid.cellsPerAxis()},
+        img.manifest["grug_build"] = {{"cells_per_axis", f.grid.maxCellsPerAxis()},
                                       {"fixed_bits", f.grid.bits},
                                       {"margin_units", f.marginUnits},
                                       {"threshold", thresholdName(p.grug.threshold)},

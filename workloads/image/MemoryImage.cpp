@@ -389,6 +389,16 @@ nlohmann::json MemoryImage::describe() const
 {
     nlohmann::json j = manifest;
     j["format_version"] = kImageFormatVersion;
+    if (constants.hasGrug && j.contains("grug_build")) {
+        // From the constants, not the stored manifest, so an image cached before these
+        // stats existed reports them too.
+        const GridSpace g = constants.grid();
+        nlohmann::json& gb = j["grug_build"];
+        gb["grid_fit"] = gridFitName(g.fitMode);
+        gb["cells"] = {g.cells[0], g.cells[1], g.cells[2]};
+        gb["cells_inside_fraction"] = g.cellsInsideFraction(constants.sceneBox());
+        gb["table_mb"] = double(size(Region::HashTable)) / double(1 << 20);
+    }
     nlohmann::json regions = nlohmann::json::object();
     for (int i = 0; i < kRegionCount; ++i) {
         const auto& d = m_regions[i];

@@ -65,7 +65,10 @@ struct ImageConstants {
     int32_t gridBits = 0;
     int32_t gridExp[3] = {0, 0, 0};
     uint32_t marginUnits = 0;
-    uint32_t pad0 = 0; // explicit: padding bytes would make images nondeterministic
+    // The grid's fit and cells per axis (GridSpace::cells): 0 for the pow2 fit (2^k
+    // cells per axis; this word was padding before the bounds fit, so pow2 images keep
+    // their bytes); for the bounds fit bit 31 set and n_a - 1 in bits 10a..10a+9.
+    uint32_t gridCells = 0;
     int64_t gridOriginUnits[3] = {0, 0, 0};
     uint32_t grugRecords = 0;
     uint32_t reserved = 0;
@@ -75,11 +78,25 @@ struct ImageConstants {
         GridSpace g;
         g.log2Cells = gridLog2;
         g.bits = gridBits;
+        g.fitMode = gridCells ? GridFit::Bounds : GridFit::Pow2;
         for (int a = 0; a < 3; ++a) {
             g.exp[a] = gridExp[a];
             g.originUnits[a] = gridOriginUnits[a];
+            g.cells[a] = gridCells ? ((gridCells >> (10 * a)) & 1023u) + 1 : g.maxCellsPerAxis();
         }
         return g;
+    }
+    void setGrid(const GridSpace& g)
+    {
+        gridLog2 = g.log2Cells;
+        gridBits = g.bits;
+        gridCells = 0;
+        for (int a = 0; a < 3; ++a) {
+            gridExp[a] = g.exp[a];
+            gridOriginUnits[a] = g.originUnits[a];
+            if (g.fitMode == GridFit::Bounds) gridCells |= (g.cells[a] - 1) << (10 * a);
+        }
+        if (g.fitMode == GridFit::Bounds) gridCells |= 1u << 31;
     }
 
     Aabb sceneBox() const

@@ -24,7 +24,7 @@ void IntegerDda::init(const GridSpace& g, const uint32_t q[3], const float d[3])
     int64_t dq[3];
     quantiseDirection(g, d, dq);
     const uint64_t cellUnits = g.unitsPerCell();
-    m_cells = g.cellsPerAxis();
+    for (int a = 0; a < 3; ++a) m_cells[a] = g.cells[a];
     DdaWord mag[3];
     for (int a = 0; a < 3; ++a) {
         m_dir[a] = dq[a] > 0 ? 1 : (dq[a] < 0 ? -1 : 0);
@@ -105,7 +105,7 @@ DdaExit IntegerDda::runToExit(const uint32_t lo[3], const uint32_t hi[3])
     e.steps = uint32_t(steps);
     e.axis = exitAxis;
     e.plane = m_dir[exitAxis] > 0 ? int64_t(from) + 1 : int64_t(from);
-    e.leftGrid = m_cell[exitAxis] >= m_cells;
+    e.leftGrid = m_cell[exitAxis] >= m_cells[exitAxis];
     for (int b = 0; b < 3; ++b) e.cell[b] = m_cell[b];
     return e;
 }
@@ -122,7 +122,7 @@ DdaExit IntegerDda::runToExitStepwise(const uint32_t lo[3], const uint32_t hi[3]
         }
         ++e.steps;
         // Unsigned wrap-around turns a step below cell 0 into a huge index.
-        const bool outsideGrid = m_cell[a] >= m_cells;
+        const bool outsideGrid = m_cell[a] >= m_cells[a];
         if (outsideGrid || m_cell[a] < lo[a] || m_cell[a] > hi[a]) {
             e.axis = a;
             e.plane = m_dir[a] > 0 ? int64_t(from[a]) + 1 : int64_t(from[a]);
@@ -139,7 +139,7 @@ void FloatDda::init(const GridSpace& g, const double p[3], const float d[3])
         const double cs = g.cellSize(a);
         const double rel = (p[a] - g.worldOfUnits(a, 0)) / cs;
         m_cell[a] = int64_t(std::floor(rel));
-        m_cell[a] = std::max<int64_t>(0, std::min<int64_t>(m_cell[a], int64_t(g.cellsPerAxis()) - 1));
+        m_cell[a] = std::max<int64_t>(0, std::min<int64_t>(m_cell[a], int64_t(g.cells[a]) - 1));
         m_dir[a] = d[a] > 0 ? 1 : (d[a] < 0 ? -1 : 0);
         if (m_dir[a] < 0 && m_cell[a] > 0 && g.cellPlane(a, m_cell[a]) == p[a]) --m_cell[a];
         if (m_dir[a] == 0) {

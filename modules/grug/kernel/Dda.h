@@ -55,7 +55,7 @@ private:
     int m_dir[3] = {0, 0, 0};
     DdaWord m_tmax[3] = {0, 0, 0};
     DdaWord m_delta[3] = {0, 0, 0};
-    uint32_t m_cells = 0;
+    uint32_t m_cells[3] = {0, 0, 0}; // the grid's cells per axis: a cell index >= it is outside
     bool m_stuck = false;
 };
 
