@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <set>
@@ -58,12 +59,14 @@ struct GridCase {
     Threshold threshold = Threshold::Cells;
     uint32_t thresholdValue = 1;
     uint32_t marginUnits = 0; // 0: the default margin
+    GridFit fit = GridFit::Pow2; // bounds: n_a <= 2^log2Cells cells fitted to the scene (GridSpace.h)
 
     std::string name() const
     {
         return "grid 2^" + std::to_string(log2Cells) + " N=" + std::to_string(bits) + " " +
                thresholdName(threshold) + ":" + std::to_string(thresholdValue) +
-               (marginUnits ? " margin=" + std::to_string(marginUnits) : std::string());
+               (marginUnits ? " margin=" + std::to_string(marginUnits) : std::string()) +
+               (fit == GridFit::Bounds ? " fit=bounds" : "");
     }
     GrugBuildParams params() const
     {
@@ -73,16 +76,23 @@ struct GridCase {
         p.threshold = threshold;
         p.thresholdValue = thresholdValue;
         p.marginUnits = marginUnits;
+        p.gridFit = fit;
+        // GRUG_HARD_FIT=bounds runs every case of the suite on the bounds fit.
+        if (const char* e = std::getenv("GRUG_HARD_FIT"); e && std::string(e) == "bounds") p.gridFit = GridFit::Bounds;
         return p;
     }
 };
 
-// The standard sweep: 2^0, 2^3, 2^6 at 16, 24 and 32 bits, under all three thresholds.
+// The standard sweep: 2^0, 2^3, 2^6 at 16, 24 and 32 bits, under all three thresholds,
+// for the pow2 fit, and four of them again for the bounds fit (on the unit-cube scenes
+// the two fits give the same grid; on the others the bounds grid has n_a < 2^k cells).
 inline std::vector<GridCase> standardGrids()
 {
-    return {{0, 16, Threshold::Cells, 1}, {3, 16, Threshold::Cells, 1}, {3, 24, Threshold::Prims, 1},
-            {3, 32, Threshold::Sah, 8},   {6, 16, Threshold::Prims, 1}, {6, 24, Threshold::Cells, 1},
-            {6, 32, Threshold::Sah, 1}};
+    const GridFit b = GridFit::Bounds;
+    return {{0, 16, Threshold::Cells, 1},       {3, 16, Threshold::Cells, 1},       {3, 24, Threshold::Prims, 1},
+            {3, 32, Threshold::Sah, 8},         {6, 16, Threshold::Prims, 1},       {6, 24, Threshold::Cells, 1},
+            {6, 32, Threshold::Sah, 1},         {0, 24, Threshold::Cells, 1, 0, b}, {3, 16, Threshold::Cells, 1, 0, b},
+            {6, 24, Threshold::Prims, 1, 0, b}, {6, 32, Threshold::Sah, 1, 0, b}};
 }
 // The standard sweep plus 2^9 (512^3, a 512 MiB table): only for scenes whose aligned
 // build stays small.
@@ -91,6 +101,7 @@ inline std::vector<GridCase> gridsWith512()
     auto g = standardGrids();
     g.push_back({9, 24, Threshold::Sah, 1});
     g.push_back({9, 32, Threshold::Prims, 1});
+    g.push_back({9, 24, Threshold::Sah, 1, 0, GridFit::Bounds});
     return g;
 }
 
@@ -364,7 +375,7 @@ inline std::set<uint32_t> groupTriangles(const MemoryImage& img, const GroupReco
 inline std::vector<float> gridPlanes(const GridSpace& g, int a, bool faces = false)
 {
     std::vector<float> out;
-    const uint32_t n = g.cellsPerAxis();
+    const uint32_t n = g.cells[a];
     for (uint32_t c = faces ? 0 : 1; c <= (faces ? n : n - 1); ++c) {
         const double w = g.cellPlane(a, c);
         if (double(float(w)) == w) out.push_back(float(w));
@@ -379,7 +390,7 @@ inline std::vector<float> groupPlanes(const MemoryImage& img, int a)
     std::set<float> out;
     for (const GroupRecord& r : groupRecords(img))
         for (uint32_t c : {uint32_t(r.lo[a]), uint32_t(r.hi[a]) + 1}) {
-            if (c == 0 || c >= g.cellsPerAxis()) continue;
+            if (c == 0 || c >= g.cells[a]) continue;
             const double w = g.cellPlane(a, c);
             if (double(float(w)) == w) out.insert(float(w));
         }

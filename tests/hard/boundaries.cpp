@@ -25,7 +25,7 @@ bool checkStart(Driver& drv, const MemoryImage& img, const Ray& r, const std::st
     if (k.done()) return false;
     const uint32_t* q = static_cast<GrugTraversal&>(k).startUnits();
     for (int a = 0; a < 3; ++a) {
-        EXPECT_LE(uint64_t(q[a]), g.maxUnit()) << what << " axis " << a;
+        EXPECT_LE(uint64_t(q[a]), g.maxUnit(a)) << what << " axis " << a;
         if (expectUnits && expectUnits[a] >= 0) {
             EXPECT_EQ(int64_t(q[a]), expectUnits[a]) << what << " axis " << a << " " << describeRay(r);
         }
@@ -113,7 +113,7 @@ void checkMaxFace(const Scene& s, const Built& b, const MaxFaceRays& m)
     }
     for (size_t i = 0; i < m.entries.size(); ++i) {
         int64_t want[3];
-        for (int a = 0; a < 3; ++a) want[a] = m.entryMax[i][size_t(a)] ? int64_t(g.maxUnit()) : -1;
+        for (int a = 0; a < 3; ++a) want[a] = m.entryMax[i][size_t(a)] ? int64_t(g.maxUnit(a)) : -1;
         // The ray may miss the box where its other axes leave [0,1]; then nothing is read.
         checkStart(drv, b.img, m.entries[i], "case 1 entry, " + b.grid.name(), want);
     }
@@ -241,7 +241,7 @@ TEST(MaxFace, QuantizeClampsTheMaxFaceIntoTheLastCell)
             const AabbD wb = g.worldBox();
             ASSERT_EQ(wb.lo, kUnitBox.lo) << "the unit cube is its own grid";
             ASSERT_EQ(wb.hi, kUnitBox.hi);
-            const uint32_t last = g.cellsPerAxis() - 1;
+            const uint32_t last = g.maxCellsPerAxis() - 1;
             for (int a = 0; a < 3; ++a) {
                 EXPECT_EQ(g.quantize(a, 1.0), g.maxUnit()) << "k=" << k << " N=" << bits;
                 EXPECT_EQ(g.cellOfUnits(g.quantize(a, 1.0)), last);

@@ -144,7 +144,8 @@ TEST(Groups, ExitThroughAGroupEdgeOrCornerChoosesTheNextGroupWithoutPingPong)
             rays.push_back(makeRay(c - 3.0f * d, d)); // from outside
         }
         for (const GridCase& gc : {GridCase{k, 16, Threshold::Cells, 1}, GridCase{k, 32, Threshold::Cells, 1},
-                                   GridCase{k, 24, Threshold::Prims, 1}}) {
+                                   GridCase{k, 24, Threshold::Prims, 1},
+                                   GridCase{k, 24, Threshold::Cells, 1, 0, GridFit::Bounds}}) {
             const auto b = buildGrugImage(s, gc);
             const GridSpace g = b->img.constants.grid();
             Driver drv(b->img, Scheme::Grug);
@@ -161,7 +162,7 @@ TEST(Groups, ExitThroughAGroupEdgeOrCornerChoosesTheNextGroupWithoutPingPong)
                 std::vector<uint32_t> want;
                 for (uint32_t guard = 0; guard < 4 * n + 4; ++guard) {
                     const uint32_t* cl = dda.cell();
-                    if (cl[0] >= n || cl[1] >= n || cl[2] >= n) break;
+                    if (cl[0] >= g.cells[0] || cl[1] >= g.cells[1] || cl[2] >= g.cells[2]) break;
                     const uint32_t rec = tableEntry(b->img, cl);
                     if (want.empty() || want.back() != rec) want.push_back(rec);
                     if (dda.step() < 0) break;
