@@ -137,7 +137,7 @@ OnChipEnergy onChipEnergy(const Params& p, const SchemeStats& st, uint64_t table
     const uint64_t tableReads = st.reads[int(Region::HashTable)];
     r.tableMemory = {"table_memory", tableInSram(p) ? tableReads : 0, tableReadPj(p, tableBytes)};
     r.doneBuffer = {"done_buffer", o.groupsVisited, doneBufferPj(p)};
-    r.cache = {"cache", 0, 0}; // cache energy is not modelled yet: the row reads no accesses
+    r.cache = {"cache", 0, 0}; // from the counts alone: none (timed caches: energyJson, from their report)
     return r;
 }
 
@@ -217,6 +217,32 @@ nlohmann::json timedDram(const nlohmann::json& timed)
     return j;
 }
 
+// The caches of a timed run, from their own counts (caches.* in the timed report):
+// every access reads the tag and data arrays and every fill writes a line, at the
+// energy.sram rule for the cache's capacity, one port. Functional runs model no caches.
+nlohmann::json cacheEnergy(const EnergyParams& e, const nlohmann::json* timed, double& pj)
+{
+    pj = 0;
+    nlohmann::json j = {{"count", 0}, {"pj_each", 0.0}, {"pj", 0.0}};
+    if (!timed || !timed->contains("caches")) {
+        j["note"] = "no cache in this run (caches are modelled in lt and at, when on)";
+        return j;
+    }
+    uint64_t count = 0;
+    nlohmann::json levels = nlohmann::json::object();
+    for (const auto& [name, c] : (*timed)["caches"].items()) {
+        const uint64_t bytes = c["sets"].get<uint64_t>() * c["ways"].get<uint64_t>() * c["line_bytes"].get<uint64_t>();
+        const uint64_t n = c["accesses"].get<uint64_t>() + c["fills"].get<uint64_t>();
+        const double each = sramAccessPj(e, bytes, 1);
+        levels[name] = {{"count", n}, {"pj_each", each}, {"pj", double(n) * each}, {"capacity_bytes", bytes}};
+        count += n;
+        pj += double(n) * each;
+    }
+    j = {{"count", count}, {"pj", pj}, {"levels", levels},
+         {"note", "accesses + fills of each cache (one port each; an L1's capacity is one core's), the energy.sram rule"}};
+    return j;
+}
+
 } // namespace
 
 nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t tableBytes, const nlohmann::json* timed)
@@ -224,12 +250,12 @@ nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t table
     const OnChipEnergy e = onChipEnergy(p, st, tableBytes);
     nlohmann::json dram = timed ? timedDram(*timed) : functionalDram(p, st);
     const double dramPj = dram["total_pj"].get<double>();
-    const double onChip = e.totalPj(), total = onChip + dramPj;
+    double cachePj = 0;
+    const nlohmann::json cache = cacheEnergy(p.energy, timed, cachePj);
+    const double onChip = e.totalPj() + cachePj, total = onChip + dramPj;
     nlohmann::json tm = accessJson(e.tableMemory);
     tm["organisation"] = tableInSram(p) ? "sram" : "dram";
     if (!tableInSram(p)) tm["note"] = "the table lives in DRAM: its reads are DRAM energy";
-    nlohmann::json cache = accessJson(e.cache);
-    cache["note"] = "cache energy is not modelled yet (the timed caches' accesses are in caches.*): 0 here";
     const nlohmann::json components = {{"core", rowsJson(e.core, e.corePj())},
                                        {"grug_unit", rowsJson(e.grugUnit, e.grugUnitPj())},
                                        {"table_memory", tm},
@@ -249,7 +275,7 @@ nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t table
           {"grug_unit", e.grugUnitPj() * perRay},
           {"table_memory", e.tableMemory.pj() * perRay},
           {"done_buffer", e.doneBuffer.pj() * perRay},
-          {"cache", e.cache.pj() * perRay},
+          {"cache", cachePj * perRay},
           {"dram", dramPj * perRay},
           {"on_chip", onChip * perRay},
           {"total", total * perRay}}},
@@ -299,7 +325,7 @@ nlohmann::json areaJson(const Params& p, const SchemeStats& st, uint64_t tableBy
                                         : "not in mm2: what grug_unit.dda = group would add to each unit"}}},
         {"done_buffers", {{"count", grug ? units : 0}, {"mm2_each", doneMm2}, {"mm2", doneMm2 * units}}},
         {"table_memory", {{"mm2", tableMm2}}},
-        {"cache", {{"mm2", 0.0}, {"note", "cache area is not modelled yet"}}},
+        {"cache", {{"mm2", 0.0}, {"note", "cache area is not modelled yet (cache energy is, in lt and at)"}}},
         {"total_mm2", total},
     };
 }

@@ -195,3 +195,25 @@ TEST(Energy, BadFiguresExitNamingTheKey)
         EXPECT_NE(std::string(e.what()).find("energy.technology"), std::string::npos) << e.what();
     }
 }
+
+// Timed caches: accesses + fills of each level at the energy.sram rule for its
+// capacity (one port), added to the on-chip total.
+TEST(Energy, TimedCachesCostTheirAccessesAndFills)
+{
+    const Params p = params(kFigures);
+    const nlohmann::json timed = {
+        {"simulated_ns", 1000.0},
+        {"dram", {{"energy", {{"total_pj", 0.0}}}}},
+        {"caches",
+         {{"l1", {{"sets", 64}, {"ways", 4}, {"line_bytes", 64}, {"accesses", 100}, {"fills", 10}}},
+          {"l2", {{"sets", 512}, {"ways", 16}, {"line_bytes", 64}, {"accesses", 10}, {"fills", 4}}}}}};
+    const nlohmann::json j = energyJson(p, tinyGrug(), 1 << 20, &timed);
+    const double l1 = 110 * sramAccessPj(p.energy, 16 << 10, 1), l2 = 14 * sramAccessPj(p.energy, 512 << 10, 1);
+    EXPECT_DOUBLE_EQ(l1, 110 * 10 * std::sqrt(2.0));
+    EXPECT_DOUBLE_EQ(j["components"]["cache"]["pj"].get<double>(), l1 + l2);
+    EXPECT_EQ(j["components"]["cache"]["count"].get<uint64_t>(), 124u);
+    EXPECT_DOUBLE_EQ(j["on_chip_pj"].get<double>(), 721 + l1 + l2);
+    EXPECT_DOUBLE_EQ(j["per_ray_pj"]["cache"].get<double>(), (l1 + l2) / 2);
+    const nlohmann::json functional = energyJson(p, tinyGrug(), 1 << 20, nullptr);
+    EXPECT_DOUBLE_EQ(functional["components"]["cache"]["pj"].get<double>(), 0);
+}
