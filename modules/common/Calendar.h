@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 namespace grug {
@@ -22,9 +21,9 @@ public:
     {
         // First interval that ends after t (ends are sorted, as the intervals are disjoint).
         auto it = std::upper_bound(m_busy.begin() + long(m_head), m_busy.end(), t,
-                                   [](uint64_t v, const Interval& i) { return v < i.second; });
-        while (it != m_busy.end() && it->first < t + duration) {
-            if (it->second > t) t = it->second;
+                                   [](uint64_t v, const Interval& i) { return v < i.end; });
+        while (it != m_busy.end() && it->start < t + duration) {
+            if (it->end > t) t = it->end;
             ++it;
         }
         return t;
@@ -44,16 +43,16 @@ public:
         const uint64_t end = t + duration;
         // First interval starting at or after t; merge with touching neighbours.
         auto next = std::lower_bound(m_busy.begin() + long(m_head), m_busy.end(), t,
-                                     [](const Interval& i, uint64_t v) { return i.first < v; });
-        const bool joinPrev = next != m_busy.begin() + long(m_head) && std::prev(next)->second == t;
-        const bool joinNext = next != m_busy.end() && next->first == end;
+                                     [](const Interval& i, uint64_t v) { return i.start < v; });
+        const bool joinPrev = next != m_busy.begin() + long(m_head) && std::prev(next)->end == t;
+        const bool joinNext = next != m_busy.end() && next->start == end;
         if (joinPrev && joinNext) {
-            std::prev(next)->second = next->second;
+            std::prev(next)->end = next->end;
             m_busy.erase(next);
         } else if (joinPrev) {
-            std::prev(next)->second = end;
+            std::prev(next)->end = end;
         } else if (joinNext) {
-            next->first = t;
+            next->start = t;
         } else {
             m_busy.insert(next, {t, end});
         }
@@ -61,7 +60,7 @@ public:
     // Forgets intervals that end at or before t (nothing can be booked before t any more).
     void prune(uint64_t t)
     {
-        while (m_head < m_busy.size() && m_busy[m_head].second <= t) ++m_head;
+        while (m_head < m_busy.size() && m_busy[m_head].end <= t) ++m_head;
         if (m_head > 64 && m_head * 2 > m_busy.size()) {
             m_busy.erase(m_busy.begin(), m_busy.begin() + long(m_head));
             m_head = 0;
@@ -69,10 +68,14 @@ public:
     }
     size_t intervals() const { return m_busy.size() - m_head; }
     // End of the last booking (0 when empty).
-    uint64_t lastEnd() const { return intervals() ? m_busy.back().second : 0; }
+    uint64_t lastEnd() const { return intervals() ? m_busy.back().end : 0; }
 
 private:
-    using Interval = std::pair<uint64_t, uint64_t>; // [start, end), disjoint, sorted
+    // [start, end), disjoint, sorted. A plain struct, so inserting moves the tail
+    // with one memmove (std::pair's assignment is not trivial: element by element).
+    struct Interval {
+        uint64_t start, end;
+    };
     std::vector<Interval> m_busy;
     size_t m_head = 0; // m_busy[0, m_head) are pruned
 };

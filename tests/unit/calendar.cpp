@@ -3,6 +3,8 @@
 
 #include "Calendar.h"
 
+#include <vector>
+
 using grug::Calendar;
 
 TEST(Calendar, BooksInOrderLikeBusyUntil)
@@ -35,4 +37,39 @@ TEST(Calendar, PruneForgetsThePast)
     EXPECT_EQ(c.reserve(500, 20), 985u) << "every later gap is 15 long";
     c.prune(10000);
     EXPECT_EQ(c.intervals(), 0u);
+}
+
+namespace {
+// A tiny deterministic generator (the tests must not depend on the library's).
+struct Lcg {
+    uint64_t s;
+    uint64_t next(uint64_t n)
+    {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        return (s >> 33) % n;
+    }
+};
+} // namespace
+
+TEST(Calendar, AgreesWithABruteForceTimelineInAnyCallOrder)
+{
+    // Random bookings, in random order, against a bitmap of busy time units.
+    for (uint64_t seed = 1; seed <= 20; ++seed) {
+        Lcg r{seed};
+        Calendar c;
+        std::vector<bool> busy(4096, false);
+        uint64_t floor = 0; // prune time: nothing is asked before it
+        for (int i = 0; i < 300; ++i) {
+            const uint64_t t = floor + r.next(600), d = 1 + r.next(12);
+            uint64_t want = t;
+            for (;; ++want) {
+                bool free = true;
+                for (uint64_t k = want; k < want + d && free; ++k) free = !busy[k];
+                if (free) break;
+            }
+            for (uint64_t k = want; k < want + d; ++k) busy[k] = true;
+            ASSERT_EQ(c.reserve(t, d), want) << "seed " << seed << " booking " << i;
+            if (i % 25 == 24) c.prune(floor += r.next(60));
+        }
+    }
 }

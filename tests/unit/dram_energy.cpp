@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "DramEnergy.h"
+#include "IntervalUnion.h"
 #include "DramReservation.h"
 #include "DramTestUtil.h"
 
@@ -115,5 +116,31 @@ TEST(DramEnergy, LtResidencyMatchesAtOnASparseStream)
         const uint64_t end = clocks(c, 100 * 300 + 1000);
         EXPECT_EQ(lt.activeResidencyPs(0, end), m.channel(0).activeResidencyPs(end)) << int(page);
         EXPECT_GT(m.channel(0).activeResidencyPs(end), 0u);
+    }
+}
+
+// The active-standby residency's union of open intervals, added in any order and
+// settled as time passes, against a bitmap of covered time units.
+TEST(DramEnergy, IntervalUnionAgreesWithABruteForceCover)
+{
+    for (uint64_t seed = 1; seed <= 20; ++seed) {
+        uint64_t s = seed;
+        auto next = [&s](uint64_t n) {
+            s = s * 6364136223846793005ull + 1442695040888963407ull;
+            return (s >> 33) % n;
+        };
+        IntervalUnion u;
+        std::vector<bool> cover(3000, false);
+        uint64_t floor = 0; // settle time: nothing added later starts before it
+        for (int i = 0; i < 400; ++i) {
+            const uint64_t b = floor + next(400), e = b + next(40); // some empty
+            u.add(b, e);
+            for (uint64_t k = b; k < e; ++k) cover[k] = true;
+            if (i % 30 == 29) u.settle(floor += next(50));
+            const uint64_t until = floor + next(500);
+            uint64_t want = 0;
+            for (uint64_t k = 0; k < until; ++k) want += cover[k];
+            ASSERT_EQ(u.length(until), want) << "seed " << seed << " step " << i;
+        }
     }
 }

@@ -227,6 +227,11 @@ uint64_t DramCalendar::book(const DramAddress& a, uint64_t request, bool autoPre
             }
             o.act = std::max(t, o.preK + m_t.tRp);
         }
+        // The slots below only move ACT and RD later, so a gap too short for the
+        // unmoved ACT cannot fit: skip it without searching the calendars.
+        if (size_t(k + 1) < n &&
+            std::max(o.act + m_t.tRas, o.act + m_t.tRcd + m_t.tRdToPre) + m_t.tRp > ep[size_t(k + 1)].act)
+            continue;
         o.act = actSlot(ch, group, o.act);
         o.conflict = o.act > t + (o.miss ? m_t.tRp : 0);
         o.rd = readSlot(ch, group, o.act + m_t.tRcd);

@@ -20,15 +20,20 @@ DramReservation::DramReservation(const DramConfig& cfg, bool contention)
 
 uint64_t DramReservation::admission(uint32_t channel, uint64_t t) const
 {
-    if (m_queued[channel].size() < m_cfg.queueDepth) return t; // cannot be full
-    m_exits.clear();
-    for (const Queued& q : m_queued[channel])
-        if (q.entry <= t && t < q.exit) m_exits.push_back(q.exit);
-    if (m_exits.size() < m_cfg.queueDepth) return t;
-    // Room appears when (in queue - depth + 1) of them have left.
-    const size_t k = m_exits.size() - m_cfg.queueDepth;
-    std::nth_element(m_exits.begin(), m_exits.begin() + long(k), m_exits.end());
-    return m_exits[k];
+    const ChannelQueue& q = m_queued[channel];
+    if (q.byExit.size() - q.exitHead < m_cfg.queueDepth) return t; // cannot be full
+    // In the queue at t: entry <= t < exit. Room appears when (in - depth + 1) of
+    // them have left: at the (in - depth)-th smallest of their exits.
+    const auto live = std::upper_bound(q.byExit.begin() + long(q.exitHead), q.byExit.end(), t,
+                                       [](uint64_t v, const Queued& e) { return v < e.exit; });
+    const size_t later = size_t(q.entries.end() - std::upper_bound(q.entries.begin() + long(q.entryHead),
+                                                                    q.entries.end(), t));
+    const size_t in = size_t(q.byExit.end() - live) - later;
+    if (in < m_cfg.queueDepth) return t;
+    size_t k = in - m_cfg.queueDepth;
+    if (later == 0) return live[long(k)].exit;
+    for (auto it = live;; ++it) // skip the ones that enter after t
+        if (it->entry <= t && k-- == 0) return it->exit;
 }
 
 void DramReservation::prune(uint64_t t)
@@ -37,8 +42,18 @@ void DramReservation::prune(uint64_t t)
     m_calendar.prune(t);
     if (t < m_nextQueuePrune) return;
     m_nextQueuePrune = t + 64 * m_t.tCk;
-    for (auto& q : m_queued)
-        q.erase(std::remove_if(q.begin(), q.end(), [t](const Queued& e) { return e.exit <= t; }), q.end());
+    for (ChannelQueue& q : m_queued) {
+        while (q.exitHead < q.byExit.size() && q.byExit[q.exitHead].exit <= t) ++q.exitHead;
+        while (q.entryHead < q.entries.size() && q.entries[q.entryHead] <= t) ++q.entryHead;
+        if (q.exitHead > 64 && q.exitHead * 2 > q.byExit.size()) {
+            q.byExit.erase(q.byExit.begin(), q.byExit.begin() + long(q.exitHead));
+            q.exitHead = 0;
+        }
+        if (q.entryHead > 64 && q.entryHead * 2 > q.entries.size()) {
+            q.entries.erase(q.entries.begin(), q.entries.begin() + long(q.entryHead));
+            q.entryHead = 0;
+        }
+    }
 }
 
 std::vector<DramBankCounts> DramReservation::bankCounts(uint32_t channel) const
@@ -146,7 +161,14 @@ uint64_t DramReservation::reserve(uint64_t addr, uint32_t bytes, uint64_t nowPs)
     }
     for (uint32_t c = 0; c < m_cfg.channels; ++c) {
         if (!touched[c]) continue;
-        if (m_contention) m_queued[c].push_back({entry, lastRd[c]});
+        if (m_contention) {
+            ChannelQueue& q = m_queued[c];
+            const Queued e{lastRd[c], entry};
+            q.byExit.insert(std::upper_bound(q.byExit.begin() + long(q.exitHead), q.byExit.end(), e.exit,
+                                             [](uint64_t v, const Queued& x) { return v < x.exit; }),
+                            e);
+            q.entries.insert(std::upper_bound(q.entries.begin() + long(q.entryHead), q.entries.end(), entry), entry);
+        }
         ++m_stats[c].reads;
         m_stats[c].addLatency(finish - nowPs);
     }

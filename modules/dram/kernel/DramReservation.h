@@ -54,11 +54,19 @@ private:
     // (queueDepth requests whose last burst has not been read yet). A request that finds
     // it full enters when enough of the requests in it at its arrival have left: the
     // back-pressure AT applies. Entries are [entry, last RD issue).
+    // The entries live twice, sorted: by exit (with their entry) and as bare entry
+    // times. At t the queue holds #(exit > t) - #(entry > t) of them (entry <= exit),
+    // two binary searches; both lists drop what ends (exits) or starts (entries) at
+    // or before the kernel's time, which no later t can precede.
     struct Queued {
-        uint64_t entry, exit;
+        uint64_t exit, entry;
     };
-    std::vector<std::vector<Queued>> m_queued;
-    mutable std::vector<uint64_t> m_exits; // scratch
+    struct ChannelQueue {
+        std::vector<Queued> byExit;
+        std::vector<uint64_t> entries;
+        size_t exitHead = 0, entryHead = 0; // pruned prefixes
+    };
+    std::vector<ChannelQueue> m_queued;
     uint64_t m_nextQueuePrune = 0;
     uint64_t admission(uint32_t channel, uint64_t t) const;
     std::vector<DramAddress> m_bursts; // scratch, per request

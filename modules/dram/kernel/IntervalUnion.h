@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <iterator>
-#include <map>
+#include <vector>
 
 namespace grug {
 
@@ -17,38 +17,42 @@ public:
     void add(uint64_t begin, uint64_t end)
     {
         if (end <= begin) return;
-        auto it = m_open.upper_bound(begin);
-        if (it != m_open.begin() && std::prev(it)->second >= begin) {
-            --it;
-            begin = it->first;
-            end = std::max(end, it->second);
-            it = m_open.erase(it);
+        // First open interval that starts after begin; merge with the one before it
+        // if that reaches begin, and with every later one that starts by end.
+        auto it = std::upper_bound(m_open.begin(), m_open.end(), begin,
+                                   [](uint64_t v, const Interval& i) { return v < i.begin; });
+        if (it != m_open.begin() && std::prev(it)->end >= begin) --it;
+        auto last = it;
+        while (last != m_open.end() && last->begin <= end) ++last;
+        if (it == last) {
+            m_open.insert(it, {begin, end});
+            return;
         }
-        while (it != m_open.end() && it->first <= end) {
-            end = std::max(end, it->second);
-            it = m_open.erase(it);
-        }
-        m_open.emplace(begin, end);
+        it->begin = std::min(it->begin, begin);
+        it->end = std::max(end, std::prev(last)->end);
+        m_open.erase(it + 1, last);
     }
     // No interval added later will start before t: fold those that end by t.
     void settle(uint64_t t)
     {
-        while (!m_open.empty() && m_open.begin()->second <= t) {
-            m_settled += m_open.begin()->second - m_open.begin()->first;
-            m_open.erase(m_open.begin());
-        }
+        size_t n = 0;
+        while (n < m_open.size() && m_open[n].end <= t) m_settled += m_open[n].end - m_open[n].begin, ++n;
+        if (n) m_open.erase(m_open.begin(), m_open.begin() + long(n));
     }
     // The union's length within [0, until).
     uint64_t length(uint64_t until) const
     {
         uint64_t n = m_settled;
-        for (const auto& [b, e] : m_open)
-            if (b < until) n += std::min(e, until) - b;
+        for (const Interval& i : m_open)
+            if (i.begin < until) n += std::min(i.end, until) - i.begin;
         return n;
     }
 
 private:
-    std::map<uint64_t, uint64_t> m_open; // disjoint, not touching
+    struct Interval {
+        uint64_t begin, end;
+    };
+    std::vector<Interval> m_open; // disjoint, not touching, sorted
     uint64_t m_settled = 0;
 };
 
