@@ -262,7 +262,7 @@ InterconnectParams InterconnectParams::fromConfig(Config& c)
     p.bytesPerCycle = int(c.getInt("interconnect.bytes_per_cycle", 64, 1, 65536, "Interconnect bandwidth in bytes per core cycle."));
     p.latencyCycles = cycles(c, "interconnect.latency_cycles", 4, "Interconnect traversal latency in core cycles.");
     p.arbitration = choice<Arbitration>(c, "interconnect.arbitration", "round_robin", {"round_robin", "fixed_priority"},
-                                        "Arbitration between cores: round robin, or fixed priority (lower core index first).");
+                                        "Arbitration between cores in AT: round robin, or fixed priority (lower core index first). LT has no arbiter: each request books the earliest free slot of the request and response calendars in call order, so this key does not change LT results.");
     return p;
 }
 

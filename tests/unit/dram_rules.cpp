@@ -165,14 +165,14 @@ TEST(DramRules, IdleRequestsCostTheSameInLtAndAt)
             const uint64_t at = drive(m, {req(1, addr, now, bytes)})[0].finishPs;
             const uint64_t booked = lt.reserve(addr, bytes, now);
             const uint64_t copy = free.reserve(addr, bytes, now);
-            if (!rules) EXPECT_EQ(copy, booked); // contention off: an in-order idle copy
+            if (!rules) { EXPECT_EQ(copy, booked); } // contention off: an in-order idle copy
             const uint64_t bursts = m.decoder().burstCount(addr, bytes);
             const uint64_t diff = booked > at ? booked - at : at - booked;
-            if (!rules) EXPECT_EQ(booked, at) << addr << " " << bytes;
+            if (!rules) { EXPECT_EQ(booked, at) << addr << " " << bytes; }
             EXPECT_LE(diff, clocks(c, bursts)) << addr << " " << bytes;
             slips += diff != 0;
         }
-        if (rules) EXPECT_GT(slips, 0u); // the bound is tested, not vacuous
+        if (rules) { EXPECT_GT(slips, 0u); } // the bound is tested, not vacuous
     }
 }
 
