@@ -17,10 +17,14 @@ public:
         ++m_count;
         m_sumPs += waitPs;
         if (waitPs > m_maxPs) m_maxPs = waitPs;
+        if (waitPs == 0) { // the common case: no division, no search
+            ++m_hist[0];
+            return;
+        }
         const uint64_t cycles = periodPs ? waitPs / periodPs : waitPs;
-        int b = 0;
-        while (b < kBuckets - 1 && (uint64_t(1) << b) <= cycles) ++b;
-        ++m_hist[size_t(b)];
+        // The bucket is the cycles' bit width (2^(b-1) <= cycles < 2^b), capped.
+        const int width = cycles ? 64 - __builtin_clzll(cycles) : 0;
+        ++m_hist[size_t(width < kBuckets - 1 ? width : kBuckets - 1)];
     }
     uint64_t count() const { return m_count; }
     uint64_t sumPs() const { return m_sumPs; }

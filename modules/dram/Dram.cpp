@@ -79,14 +79,15 @@ void Dram::controllerMethod()
 
 void Dram::bTransport(tlm::tlm_generic_payload& p, sc_time& d)
 {
-    const uint64_t arrive = nowPs() + uint64_t(d.value());
+    const uint64_t now = nowPs();
+    const uint64_t arrive = now + uint64_t(d.value());
     info(p).arrivePs = arrive;
-    m_reservation.prune(nowPs()); // no core's local time is behind the kernel's
+    m_reservation.prune(now); // no core's local time is behind the kernel's
     const uint64_t finish = m_reservation.reserve(p.get_address(), p.get_data_length(), arrive);
     if (m_trace) m_trace->record(p.get_address(), p.get_data_length(), arrive);
     serve(p);
     account(p, finish);
-    d = ps(finish - nowPs());
+    d = ps(finish - now);
 }
 
 // The IDD method per channel (DramEnergy.h): command counts from the controller (AT)

@@ -120,9 +120,10 @@ void Interconnect::bTransport(int id, tlm::tlm_generic_payload& p, sc_time& d)
 {
     info(p).requester = uint32_t(id);
     const uint64_t lat = uint64_t(m_cfg.latencyCycles) * m_cfg.periodPs;
-    uint64_t t = nowPs() + uint64_t(d.value());
+    const uint64_t now = nowPs(); // the kernel's time does not move inside b_transport
+    uint64_t t = now + uint64_t(d.value());
     if (m_cfg.ltContention) {
-        m_reqCal.prune(nowPs());
+        m_reqCal.prune(now);
         const uint64_t start = m_reqCal.reserve(t, m_cfg.periodPs);
         m_reqWait.add(start - t, m_cfg.periodPs);
         t = start;
@@ -130,12 +131,12 @@ void Interconnect::bTransport(int id, tlm::tlm_generic_payload& p, sc_time& d)
     ++m_requests;
     ++m_perRequester[size_t(id)];
     t += lat;
-    d = ps(t - nowPs());
+    d = ps(t - now);
     iSocket->b_transport(p, d);
-    t = nowPs() + uint64_t(d.value());
+    t = now + uint64_t(d.value());
     const uint64_t busy = respCycles(p) * m_cfg.periodPs;
     if (m_cfg.ltContention) {
-        m_respCal.prune(nowPs());
+        m_respCal.prune(now);
         const uint64_t start = m_respCal.reserve(t, busy);
         m_respWait.add(start - t, m_cfg.periodPs);
         t = start;
@@ -143,7 +144,7 @@ void Interconnect::bTransport(int id, tlm::tlm_generic_payload& p, sc_time& d)
     m_respBusyPs += busy;
     m_bytes += p.get_data_length();
     t += busy + lat;
-    d = ps(t - nowPs());
+    d = ps(t - now);
 }
 
 nlohmann::json Interconnect::stats(uint64_t endPs) const
