@@ -222,7 +222,7 @@ GrugUnitParams GrugUnitParams::fromConfig(Config& c)
                               "Cycles the DDA is busy per group crossed with grug_unit.dda = \"group\": three "
                               "products, a minimum and two divisions (docs/GRUG.md).");
     p.doneBufferCapacity = int(c.getInt("grug_unit.done_buffer_capacity", 16, 1, 4096,
-                                        "Entries of the buffer of groups already visited by a ray."));
+                                        "Entries of the done buffer, one per GrUG ray in the unit from its first hash to its retirement: a core traces at most min(core.rays_in_flight, this) GrUG rays at once."));
     p.doneCycles = cycles(c, "grug_unit.done_cycles", 1, "Cycles to check and update the done buffer.");
     p.rehashCycles = cycles(c, "grug_unit.rehash_cycles", 1, "Cycles to re-hash at a group exit point.");
     return p;
@@ -234,7 +234,7 @@ TableMemoryParams TableMemoryParams::fromConfig(Config& c)
     p.organisation = choice<Organisation>(c, "table_memory.organisation", "sram", {"sram", "dram"},
                                           "Where the GrUG hash table lives: on-chip banked SRAM, or in DRAM.");
     p.banks = uint32_t(c.getPow2("table_memory.banks", 8, 1, 256, "SRAM banks (table entries interleaved across banks)."));
-    p.ports = int(c.getInt("table_memory.ports", 2, 1, 64, "Read ports per SRAM bank."));
+    p.ports = int(c.getInt("table_memory.ports", 2, 1, 64, "Read ports of the SRAM table, shared by its banks: an access takes its bank and any free port for one cycle."));
     p.latencyCycles = cycles(c, "table_memory.latency_cycles", 2, "SRAM access latency in core cycles.");
     p.cacheKib = int(c.getInt("table_memory.cache_kib", 0, 0, 1 << 20,
                               "organisation = dram: KiB of table cache in front of DRAM; 0 = no table cache."));
