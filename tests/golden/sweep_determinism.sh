@@ -39,3 +39,18 @@ rows=$(($(wc -l < "$work/j1/results.csv") - 1))
 grep -q ",ok," "$work/j1/results.csv" || { echo "FAIL: no point succeeded"; exit 1; }
 if grep -v "^id," "$work/j1/results.csv" | grep -vq ",ok,"; then echo "FAIL: a point failed"; cat "$work/j1/results.csv"; exit 1; fi
 echo "8 timed points: results.csv and every stats.json identical at -j 1 and -j 3"
+# Every column of every row is filled: a column whose stats.json path is misspelt or
+# has moved would leave its cells empty (lt and at points of both schemes report
+# every column, timed ones included). The kd-tree has no GrUG unit, so its table
+# memory and DDA-overlap cells are the only ones that may be empty.
+python3 - "$work/j1/results.csv" <<'PY'
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))
+head, body = rows[0], rows[1:]
+grug_only = {"kd.overlap_hidden_fraction", "kd.table_memory_wait_mean_ns"}
+empty = sorted({head[i] for r in body for i, v in enumerate(r) if v == ""} - grug_only)
+if empty:
+    print("FAIL: results.csv has empty cells in columns: " + ", ".join(empty))
+    sys.exit(1)
+print(f"results.csv: {len(head)} columns, none empty in {len(body)} rows")
+PY
