@@ -208,7 +208,10 @@ uint64_t DramCalendar::book(const DramAddress& a, uint64_t request, bool autoPre
     // before it). ACT times grow with k, so the first gap that fits is the best.
     const Option hit = best;
     best = Option{};
-    for (long k = long(first) - 1; k < long(n) && !best.valid; ++k) {
+    // Every new epoch activates at or after t, so its RD is no earlier than t + tRCD:
+    // a hit that reads by then is chosen whatever (b) finds (ties go to the hit).
+    const bool hitWins = hit.valid && hit.rd <= t + m_t.tRcd;
+    for (long k = long(first) - 1; k < long(n) && !best.valid && !hitWins; ++k) {
         Option o;
         o.k = k;
         if (k < 0) {
@@ -239,8 +242,8 @@ uint64_t DramCalendar::book(const DramAddress& a, uint64_t request, bool autoPre
         o.valid = size_t(k + 1) == n || o.minPre + m_t.tRp <= ep[size_t(k + 1)].act;
         consider(o);
     }
-    GRUG_CHECK(best.valid, "no DRAM booking found (appending after the last epoch always fits)");
-    if (hit.valid && hit.rd <= best.rd) best = hit;
+    GRUG_CHECK(best.valid || hitWins, "no DRAM booking found (appending after the last epoch always fits)");
+    if (hit.valid && (hitWins || hit.rd <= best.rd)) best = hit;
 
     bookRead(ch, group, best.rd);
     DramBankCounts& bc = ch.counts[a.bank];
