@@ -185,12 +185,16 @@ def main():
     ap.add_argument("-j", type=int, default=1)
     args = ap.parse_args()
     scenes = [s for s in args.scenes.split(",") if s]
-    grids = [int(g) for g in args.grids.split(",")]
+    try:
+        grids = [int(g) for g in args.grids.split(",")]
+        costs = [float(k) for k in args.sah_costs.split(",") if k]
+    except ValueError:
+        ap.error(f"--grids and --sah-costs take numbers separated by commas, e.g. --grids 128,512 --sah-costs 15,60 "
+                 f"(got --grids {args.grids!r} --sah-costs {args.sah_costs!r})")
     for s in scenes:
         if not os.path.exists(os.path.join(args.scenes_dir, s)):
             sys.exit(f"paper_figures: scene {s} not found in {args.scenes_dir}")
     os.makedirs(args.out, exist_ok=True)
-    costs = [float(k) for k in args.sah_costs.split(",") if k]
     points = [] if args.sah_only else [(s, g, None) for s in scenes for g in grids]
     points += [(s, max(grids), k) for s in scenes for k in costs]
     rows = [None] * len(points)

@@ -49,6 +49,8 @@ expect "unknown key 'core.clok_mhz'" -- --set core.clok_mhz=5
 expect "badrays.csv:1" -- --rays "$work/badrays.csv"
 expect "proc:nope" -- --scene proc:nope
 expect "missing.toml" -- --config "$work/missing.toml"
+expect "grug_unit.dda: must be one of cell, group (got \"groups\")" -- --set grug_unit.dda=groups
+expect "build.grug.grid_fit: must be one of pow2, bounds (got \"tight\")" -- --set build.grug.grid_fit=tight
 # sweep usage errors: exit 2, a message naming the value, nothing run.
 expect_sweep() {
   local phrase=$1; shift; shift
