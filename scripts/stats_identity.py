@@ -46,10 +46,18 @@ INTENDED = [
      "on-chip energy (core, GrUG unit, table memory, done buffer, cache hook) and DRAM energy per component, "
      "per ray, Mrays/J and timed average power (issue 17): a new block"),
     ("schemes.*.area", "*", "area of the GrUG hardware per component (issue 17): a new block"),
-    ("schemes.*.timed", "*lt*",
+    # LT cases only: "*-lt*" and "lt-*" (a bare "*lt*" also matched the AT cases default-at and
+    # default-at-kd-hits, whose name has "lt" in "default").
+    ("schemes.*.timed", "*-lt*",
      "a --scheme both timed run simulates each scheme alone: its LT figures are the scheme's own LT run, no "
      "longer shifted by the other machine's processes interleaving in one kernel (AT was already independent)"),
-    ("schemes.*.by_ray_type.*.cycles_per_ray", "*lt*",
+    ("schemes.*.timed", "lt-*",
+     "a --scheme both timed run simulates each scheme alone: its LT figures are the scheme's own LT run, no "
+     "longer shifted by the other machine's processes interleaving in one kernel (AT was already independent)"),
+    ("schemes.*.by_ray_type.*.cycles_per_ray", "*-lt*",
+     "a --scheme both timed run simulates each scheme alone: its LT figures are the scheme's own LT run, no "
+     "longer shifted by the other machine's processes interleaving in one kernel (AT was already independent)"),
+    ("schemes.*.by_ray_type.*.cycles_per_ray", "lt-*",
      "a --scheme both timed run simulates each scheme alone: its LT figures are the scheme's own LT run, no "
      "longer shifted by the other machine's processes interleaving in one kernel (AT was already independent)"),
     ("workload.invalid_rays", "*",
@@ -61,6 +69,37 @@ INTENDED = [
     ("image.grug_build.table_mb", "*", "new stat: the hash table's size (= memory_mb.hash_table_mb)"),
     ("effects.reflections.reasons", "*",
      "the mirror rule names roughness: a metal needs roughness <= effects.mirror_max_roughness (issue 15)"),
+    # Issue 13 item 5 (docs/paper/TIMED.md, "The queue that looked wrong"): per-channel and per-bank DRAM figures.
+    *[(f"schemes.*.timed.dram.channels*.{k}", "*",
+       "new stat: per-channel DRAM figures (requests, bursts, bus busy, row hits, latency, banks; AT: queue and "
+       "backlog), issue 13 item 5")
+      for k in ("requests", "bursts", "data_bus_utilisation", "row_hit_rate", "bank_conflicts", "mean_latency_ns",
+                "queue_mean", "backlog", "banks")],
+    ("schemes.*.timed.dram.backlog", "*", "new stat: the AT backlog's organisation (dram.backlog), mean wait and size"),
+    ("schemes.*.timed.dram.banks", "*", "new stat: bursts per bank, the hottest banks and their regions (issue 13 item 5)"),
+    # The AT backlog per channel (dram.backlog = "per_channel", the new default): a request
+    # for an idle channel no longer waits behind one for a full channel, and a request
+    # spanning channels enters each channel's queue on its own. It moves every AT figure
+    # of the cases whose channel queues fill (queue_depth 2; the table in DRAM) and
+    # nothing in the others (their backlog is always empty). AT_MODEL_CHANGES lets their
+    # cycles move too.
+    ("schemes.*.timed", "queue-full-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+    ("schemes.*.by_ray_type.*.cycles_per_ray", "queue-full-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+    ("schemes.*.timed", "table-dram-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+    ("schemes.*.by_ray_type.*.cycles_per_ray", "table-dram-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+    ("schemes.*.timed", "paper-conf-at-*", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+    ("schemes.*.by_ray_type.*.cycles_per_ray", "paper-conf-at-*", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+]
+
+# Changes of the AT reference model itself: the AT_PROTECTED fields (cycles) may move in
+# these cases only, each with its reason (an INTENDED entry must list the case as well).
+AT_MODEL_CHANGES = [
+    ("schemes.*.timed", "queue-full-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+    ("schemes.*.by_ray_type.*.cycles_per_ray", "queue-full-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+    ("schemes.*.timed", "table-dram-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+    ("schemes.*.by_ray_type.*.cycles_per_ray", "table-dram-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+    ("schemes.*.timed", "paper-conf-at-*", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+    ("schemes.*.by_ray_type.*.cycles_per_ray", "paper-conf-at-*", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
 ]
 
 # Renamed stats: old path -> new path.
@@ -137,7 +176,8 @@ def main():
         for o, n in RENAMED.items():
             if o in old:
                 old[n] = old.pop(o)
-        protected = PROTECTED + (AT_PROTECTED if new.get("config.run.mode") == "at" else [])
+        at_change = any(fnmatch.fnmatchcase(name, c) for _, c, _ in AT_MODEL_CHANGES)
+        protected = PROTECTED + (AT_PROTECTED if new.get("config.run.mode") == "at" and not at_change else [])
         diffs = []
         for k in sorted(set(old) | set(new)):
             if matches(k, IGNORED):

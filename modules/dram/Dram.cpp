@@ -1,6 +1,8 @@
 #include "Dram.h"
 
+#include <algorithm>
 #include <cstring>
+#include <numeric>
 
 #include "DramEnergy.h"
 #include "Sequencer.h"
@@ -17,6 +19,18 @@ Dram::Dram(const sc_module_name& name, const DramConfig& cfg, bool ltContention,
     tSocket.register_nb_transport_fw(this, &Dram::nbFw);
     tSocket.register_b_transport(this, &Dram::bTransport);
     m_decision = Sequencer::get().add(Sequencer::kMemory, [this] { controllerMethod(); });
+    if (m_cfg.model == DramModelKind::Banked) m_bankRegionBursts.resize(size_t(m_cfg.channels) * m_cfg.banks);
+}
+
+void Dram::countBanks(uint64_t addr, uint32_t bytes, Region region)
+{
+    if (m_bankRegionBursts.empty()) return;
+    const AddressDecoder& d = m_front.model().decoder();
+    const uint64_t base = d.burstBase(addr), n = d.burstCount(addr, std::max<uint32_t>(bytes, 1));
+    for (uint64_t i = 0; i < n; ++i) {
+        const DramAddress a = d.decode(base + i * d.burstBytes());
+        ++m_bankRegionBursts[size_t(a.channel) * m_cfg.banks + a.bank][size_t(region)];
+    }
 }
 
 void Dram::serve(tlm::tlm_generic_payload& p)
@@ -44,6 +58,7 @@ tlm::tlm_sync_enum Dram::nbFw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, s
     const uint64_t id = m_nextId++;
     m_inFlight[id] = &p;
     m_front.push(DramRequest{id, p.get_address(), p.get_data_length(), info(p).arrivePs, info(p).requester});
+    countBanks(p.get_address(), p.get_data_length(), info(p).region);
     if (m_trace) m_trace->record(p.get_address(), p.get_data_length(), info(p).arrivePs);
     m_occ.change(nowPs(), +1);
     traceSet(queueDepth, int(m_occ.level()));
@@ -83,6 +98,7 @@ void Dram::bTransport(tlm::tlm_generic_payload& p, sc_time& d)
     info(p).arrivePs = arrive;
     m_reservation.prune(nowPs()); // no core's local time is behind the kernel's
     const uint64_t finish = m_reservation.reserve(p.get_address(), p.get_data_length(), arrive);
+    countBanks(p.get_address(), p.get_data_length(), info(p).region);
     if (m_trace) m_trace->record(p.get_address(), p.get_data_length(), arrive);
     serve(p);
     account(p, finish);
@@ -139,6 +155,42 @@ nlohmann::json Dram::energyJson(uint64_t endPs, bool at) const
     return j;
 }
 
+// The banks by bursts requested (counted at arrival, so the same in AT and LT for the
+// same requests): how evenly the load spreads, and the hottest banks with the regions
+// that make them hot.
+nlohmann::json Dram::bankJson() const
+{
+    const size_t n = m_bankRegionBursts.size();
+    std::vector<uint64_t> load(n, 0);
+    for (size_t i = 0; i < n; ++i)
+        for (uint64_t b : m_bankRegionBursts[i]) load[i] += b;
+    const uint64_t sum = std::accumulate(load.begin(), load.end(), uint64_t(0));
+    std::vector<size_t> order(n);
+    std::iota(order.begin(), order.end(), size_t(0));
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return load[a] > load[b]; });
+    const double mean = n ? double(sum) / double(n) : 0.0;
+    size_t used = 0;
+    for (uint64_t l : load) used += l > 0;
+    nlohmann::json hottest = nlohmann::json::array();
+    for (size_t k = 0; k < std::min<size_t>(8, n); ++k) {
+        const size_t i = order[k];
+        if (!load[i]) break;
+        nlohmann::json regions = nlohmann::json::object();
+        for (int r = 0; r < kRegionCount; ++r)
+            if (m_bankRegionBursts[i][size_t(r)]) regions[regionName(Region(r))] = m_bankRegionBursts[i][size_t(r)];
+        hottest.push_back({{"channel", i / m_cfg.banks},
+                           {"bank", i % m_cfg.banks},
+                           {"bursts", load[i]},
+                           {"share", sum ? double(load[i]) / double(sum) : 0.0},
+                           {"by_region", regions}});
+    }
+    return {{"count", n},
+            {"used", used},
+            {"bursts_requested", sum},
+            {"max_over_mean", mean > 0 ? double(load[order[0]]) / mean : 0.0},
+            {"hottest", hottest}};
+}
+
 nlohmann::json Dram::stats(uint64_t endPs) const
 {
     const double seconds = double(endPs) * 1e-12;
@@ -168,17 +220,54 @@ nlohmann::json Dram::stats(uint64_t endPs) const
     const bool at = m_front.model().stats().reads > 0;
     nlohmann::json channels = nlohmann::json::array();
     const double chPeak = m_cfg.channelPeakBytesPerSecond();
+    uint64_t backlogWaitPs = 0, backlogAdmitted = 0;
     for (uint32_t c = 0; c < m_front.model().channelCount(); ++c) {
         const DramStats st = at ? m_front.model().channel(c).stats() : m_reservation.stats(c);
         const double g = seconds > 0 ? double(st.bytes) / seconds * 1e-9 : 0.0;
-        channels.push_back({{"bytes", st.bytes},
-                            {"bandwidth_gbps", g},
-                            {"percent_of_peak", chPeak > 0 ? 100.0 * g * 1e9 / chPeak : 0.0}});
+        const uint64_t outcomes = st.rowHits + st.rowMisses + st.rowEmpties;
+        nlohmann::json cj = {{"bytes", st.bytes},
+                             {"bandwidth_gbps", g},
+                             {"percent_of_peak", chPeak > 0 ? 100.0 * g * 1e9 / chPeak : 0.0},
+                             {"requests", st.reads},
+                             {"bursts", st.bursts},
+                             {"data_bus_utilisation", endPs ? double(st.dataBusBusyPs) / double(endPs) : 0.0},
+                             {"row_hit_rate", outcomes ? double(st.rowHits) / double(outcomes) : 0.0},
+                             {"bank_conflicts", st.bankConflicts},
+                             // AT: entry into the channel queue -> last beat; LT: arrival -> last beat
+                             {"mean_latency_ns", st.reads ? double(st.totalLatencyPs) / double(st.reads) * 1e-3 : 0.0}};
+        if (at) {
+            const DramBacklogStats& b = m_front.backlogStats().at(c);
+            backlogWaitPs += b.totalWaitPs;
+            backlogAdmitted += b.admitted;
+            // The channel's controller queue (entry -> last burst read), and the requests
+            // waiting in the backlog for this channel (arrival -> entry), as time averages.
+            cj["queue_mean"] = endPs ? double(st.queueOccupancyPs) / double(endPs) : 0.0;
+            cj["backlog"] = {{"requests", b.admitted},
+                             {"waited", b.waited},
+                             {"wait_mean_ns", b.admitted ? double(b.totalWaitPs) / double(b.admitted) * 1e-3 : 0.0},
+                             {"wait_max_ns", double(b.maxWaitPs) * 1e-3},
+                             {"mean", endPs ? double(b.totalWaitPs) / double(endPs) : 0.0}};
+        }
+        if (m_cfg.model == DramModelKind::Banked) {
+            const std::vector<DramBankCounts> banks =
+                at ? m_front.model().channel(c).bankCounts() : m_reservation.bankCounts(c);
+            nlohmann::json bj = nlohmann::json::array();
+            for (const DramBankCounts& k : banks)
+                bj.push_back({{"bursts", k.bursts}, {"row_hits", k.rowHits}, {"row_misses", k.rowMisses},
+                              {"row_empties", k.rowEmpties}});
+            cj["banks"] = bj;
+        }
+        channels.push_back(cj);
     }
     const DramStats st = at ? m_front.model().stats() : m_reservation.stats();
     j["energy"] = energyJson(endPs, at);
     const uint64_t bursts = st.rowHits + st.rowMisses + st.rowEmpties;
     j["channels"] = channels;
+    if (at)
+        j["backlog"] = {{"organisation", m_front.perChannel() ? "per_channel" : "shared"},
+                        {"wait_mean_ns", backlogAdmitted ? double(backlogWaitPs) / double(backlogAdmitted) * 1e-3 : 0.0},
+                        {"mean", endPs ? double(backlogWaitPs) / double(endPs) : 0.0}};
+    if (!m_bankRegionBursts.empty()) j["banks"] = bankJson();
     j["controller"] = {{"model", at ? "queued" : "reservation"},
                        {"bursts", st.bursts},
                        {"row_hits", st.rowHits},

@@ -4,6 +4,7 @@
 // in LT the reservation model answers each b_transport at once.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <unordered_map>
 
@@ -37,6 +38,8 @@ private:
     void serve(tlm::tlm_generic_payload& p);
     nlohmann::json energyJson(uint64_t endPs, bool at) const;
     void account(const tlm::tlm_generic_payload& p, uint64_t finishPs);
+    void countBanks(uint64_t addr, uint32_t bytes, Region region); // bursts per bank and region
+    nlohmann::json bankJson() const;
 
     DramConfig m_cfg;
     const MemoryImage& m_img;
@@ -52,6 +55,8 @@ private:
     std::vector<uint64_t> m_windowBytes;
     std::array<uint64_t, kRegionCount> m_regionBytes{};
     WaitStats m_latency;
+    // Banked model: bursts requested per (channel x banks + bank) and region, at arrival.
+    std::vector<std::array<uint64_t, kRegionCount>> m_bankRegionBursts;
 };
 
 } // namespace grug

@@ -131,6 +131,7 @@ struct DramParams {
     enum class Model { Banked, Fixed };
     enum class Scheduler { Frfcfs, Fcfs };
     enum class PagePolicy { Open, Closed };
+    enum class Backlog { PerChannel, Shared };
     Model model = Model::Banked;
     std::string preset; // "", gddr3, gddr6, ddr4: sets the defaults of the keys below
     std::string importPath, importProtocol;   // dram.import: a DRAMsim3 .ini read as a preset
@@ -150,6 +151,7 @@ struct DramParams {
     bool refresh = false;
     int tRefi = 7800, tRfc = 160;
     int queueDepth = 32;
+    Backlog backlog = Backlog::PerChannel; // AT: the requests waiting for full channel queues
     double fixedLatencyNs = 100, fixedGbps = 64; // model = fixed
     DramPower power; // dram.power.*: the energy model's currents and voltage
 

@@ -127,6 +127,10 @@ DramParams DramParams::fromConfig(Config& c)
     p.tRefi = clocks(c, "dram.t_refi", 7800, 1, "Refresh interval (tREFI), DRAM cycles.");
     p.tRfc = clocks(c, "dram.t_rfc", 160, 1, "Refresh cycle time (tRFC), DRAM cycles.");
     p.queueDepth = int(c.getInt("dram.queue_depth", 32, 1, 65536, "Request queue entries per channel."));
+    p.backlog = Backlog(c.getChoice("dram.backlog", "per_channel", {"per_channel", "shared"},
+                                    "AT: requests waiting for full channel queues: per_channel (each channel admits in "
+                                    "arrival order; a request waits only behind earlier ones for its channels) or shared "
+                                    "(one FIFO for all channels, head of line, as DRAMsim3's trace reader)."));
     p.fixedLatencyNs = c.getDouble("dram.fixed_latency_ns", 100, 0, 1e6, "model = fixed: latency of every access in ns.");
     p.fixedGbps = c.getDouble("dram.fixed_gbps", 64, 0.001, 1e6, "model = fixed: total bandwidth in GB/s (1e9 bytes/s).");
     DramPower& w = p.power;
@@ -218,6 +222,7 @@ DramConfig DramParams::toConfig() const
     c.tRefi = uint32_t(d.tRefi);
     c.tRfc = uint32_t(d.tRfc);
     c.queueDepth = uint32_t(d.queueDepth);
+    c.backlog = d.backlog == DramParams::Backlog::Shared ? DramBacklog::Shared : DramBacklog::PerChannel;
     c.fixedLatencyPs = uint64_t(d.fixedLatencyNs * 1000.0 + 0.5);
     c.fixedBytesPerSecond = uint64_t(d.fixedGbps * 1e9);
     c.power = d.power;

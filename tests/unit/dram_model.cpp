@@ -13,6 +13,7 @@
 #include "AddressDecoder.h"
 #include "DramChannel.h"
 #include "DramConfig.h"
+#include "DramFrontEnd.h"
 #include "DramModel.h"
 #include "DramReservation.h"
 #include "DramTestUtil.h"
@@ -599,4 +600,68 @@ TEST(DramConfig, NonsenseIsAnInputError)
     bad.banks = 3;
     EXPECT_THROW(DramModel{bad}, InputError);
     EXPECT_THROW((DramReservation{bad, true}), InputError);
+}
+
+namespace {
+// Runs a DramFrontEnd on requests all pushed at once (in the order given), as the
+// replay does; returns each request's finish time by id.
+std::map<uint64_t, uint64_t> frontEnd(const DramConfig& c, const std::vector<DramRequest>& reqs,
+                                      std::vector<DramBacklogStats>* backlog = nullptr)
+{
+    DramFrontEnd fe(c);
+    for (const DramRequest& r : reqs) fe.push(r);
+    std::map<uint64_t, uint64_t> finish;
+    std::vector<DramCompletion> done;
+    uint64_t now = 0;
+    for (;;) {
+        done.clear();
+        fe.step(now, done);
+        for (const DramCompletion& d : done) finish[d.id] = d.finishPs;
+        const uint64_t next = fe.nextEventPs(now);
+        if (next == kNeverPs) break;
+        now = next;
+    }
+    if (backlog) *backlog = fe.backlogStats();
+    return finish;
+}
+} // namespace
+
+// Head of line: with one shared backlog a request for an idle channel waits behind one
+// for a full channel; per channel it enters at once, and a request spanning both
+// channels completes when its waiting piece has been read.
+TEST(DramFrontEnd, PerChannelBacklogHasNoHeadOfLineBlocking)
+{
+    DramConfig c = DramConfig::preset("gddr3");
+    c.refresh = false;
+    c.channels = 2;
+    c.queueDepth = 1;
+    DramModel m(c);
+    const uint64_t a0 = at(m, 0, 0, 0, 0), b0 = at(m, 1, 0, 0, 0), a1 = at(m, 0, 0, 0, 1);
+    // A fills channel 0; B waits for it; C is for idle channel 1.
+    const std::vector<DramRequest> reqs = {req(1, a0, 0), req(2, b0, 0), req(3, a1, 0)};
+    c.backlog = DramBacklog::Shared;
+    std::vector<DramBacklogStats> bl;
+    auto shared = frontEnd(c, reqs, &bl);
+    // B enters when A's RD leaves the queue (tRCD), C right behind it; B's ACT takes
+    // the next command-bus clock after that RD.
+    EXPECT_EQ(shared[1], clocks(c, idleClocks(c)));
+    EXPECT_EQ(shared[2], clocks(c, c.tRcd + 1 + idleClocks(c)));
+    EXPECT_EQ(shared[3], clocks(c, c.tRcd + idleClocks(c)));
+    EXPECT_EQ(bl[1].waited, 1u);
+    EXPECT_EQ(bl[1].totalWaitPs, clocks(c, c.tRcd));
+    c.backlog = DramBacklog::PerChannel;
+    auto per = frontEnd(c, reqs, &bl);
+    EXPECT_EQ(per[1], shared[1]);
+    EXPECT_EQ(per[2], shared[2]);
+    EXPECT_EQ(per[3], clocks(c, idleClocks(c))); // no wait behind channel 0
+    EXPECT_EQ(bl[1].waited, 0u);
+    EXPECT_EQ(bl[0].waited, 1u);
+
+    // A two-channel request behind A: its channel-1 piece enters at once, its
+    // channel-0 piece after A's RD; it completes with that piece.
+    const std::vector<DramRequest> span = {req(1, a0, 0), req(2, at(m, 1, 0, 0, 0), 0, 2 * c.burstBytes)};
+    auto s = frontEnd(c, span, &bl);
+    EXPECT_EQ(bl[1].waited, 0u);
+    EXPECT_EQ(bl[0].waited, 1u);
+    EXPECT_EQ(s[2], clocks(c, c.tRcd + 1 + idleClocks(c)));
 }

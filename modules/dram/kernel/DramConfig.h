@@ -11,6 +11,8 @@ namespace grug {
 enum class DramModelKind { Banked, Fixed };
 enum class DramScheduler { FrFcfs, Fcfs };
 enum class DramPagePolicy { Open, Closed };
+// AT: the backlog in front of full channel queues (DramFrontEnd.h).
+enum class DramBacklog { PerChannel, Shared };
 
 // Device timings converted once to picoseconds; every model works in these.
 struct DramTimingPs {
@@ -73,6 +75,7 @@ struct DramConfig {
     uint32_t tRefi = 7800;
     uint32_t tRfc = 110;
     uint32_t queueDepth = 32;    // requests per channel
+    DramBacklog backlog = DramBacklog::PerChannel;
     uint64_t fixedLatencyPs = 100000;
     uint64_t fixedBytesPerSecond = 64000000000ull;
     DramPower power;

@@ -44,11 +44,47 @@ void DramModel::enqueue(const DramRequest& r)
         perChannel[a.channel].push_back(a);
     }
     Open& o = m_open[r.id];
+    o.firstEntryPs = r.arrivalPs;
     for (uint32_t c = 0; c < m_cfg.channels; ++c) {
         if (perChannel[c].empty()) continue;
         m_channels[c]->enqueueBursts(r, perChannel[c]);
         ++o.piecesLeft;
     }
+}
+
+uint64_t DramModel::channelMask(uint64_t addr, uint32_t bytes) const
+{
+    if (m_fixed) return 1;
+    const uint64_t base = m_decoder.burstBase(addr);
+    const uint64_t n = m_decoder.burstCount(addr, std::max<uint32_t>(bytes, 1));
+    uint64_t mask = 0;
+    for (uint64_t i = 0; i < n; ++i) mask |= uint64_t(1) << m_decoder.channelOf(base + i * m_decoder.burstBytes());
+    return mask;
+}
+
+void DramModel::open(const DramRequest& r)
+{
+    GRUG_CHECK(!m_fixed, "per-channel admission needs the banked model");
+    GRUG_CHECK(m_open.count(r.id) == 0, "DRAM request id " << r.id << " is already outstanding");
+    const uint64_t mask = channelMask(r.addr, r.bytes);
+    Open& o = m_open[r.id];
+    for (uint32_t c = 0; c < m_cfg.channels; ++c) o.piecesLeft += uint32_t(mask >> c & 1);
+}
+
+void DramModel::enqueuePiece(const DramRequest& r, uint32_t channel)
+{
+    auto it = m_open.find(r.id);
+    GRUG_CHECK(it != m_open.end(), "piece of a DRAM request " << r.id << " that was not opened");
+    std::vector<DramAddress>& bursts = m_pieceScratch;
+    bursts.clear();
+    const uint64_t base = m_decoder.burstBase(r.addr);
+    const uint64_t n = m_decoder.burstCount(r.addr, r.bytes);
+    for (uint64_t i = 0; i < n; ++i) {
+        const DramAddress a = m_decoder.decode(base + i * m_decoder.burstBytes());
+        if (a.channel == channel) bursts.push_back(a);
+    }
+    m_channels.at(channel)->enqueueBursts(r, bursts);
+    it->second.firstEntryPs = std::min(it->second.firstEntryPs, r.arrivalPs);
 }
 
 uint64_t DramModel::nextEventPs() const
@@ -72,7 +108,7 @@ void DramModel::advanceTo(uint64_t nowPs, std::vector<DramCompletion>& done)
             GRUG_CHECK(it != m_open.end(), "completion of unknown DRAM request " << piece.id);
             it->second.finishPs = std::max(it->second.finishPs, piece.finishPs);
             if (--it->second.piecesLeft > 0) continue;
-            done.push_back({piece.id, piece.source, piece.arrivalPs, it->second.finishPs});
+            done.push_back({piece.id, piece.source, it->second.firstEntryPs, it->second.finishPs});
             m_open.erase(it);
         }
     }

@@ -25,6 +25,13 @@ public:
     // Room for a request of `bytes` at addr in every channel it touches.
     bool canAccept(uint64_t addr, uint32_t bytes = 1) const;
     void enqueue(const DramRequest& r);
+    // Per-channel admission (DramFrontEnd): open(r) registers a request, then each
+    // channel it touches takes its piece with enqueuePiece(r, c) on its own, r.arrivalPs
+    // being that piece's entry. The completion's arrivalPs is the first piece's entry.
+    // channelMask(r): bit c set when r has a burst in channel c (banked model).
+    uint64_t channelMask(uint64_t addr, uint32_t bytes) const;
+    void open(const DramRequest& r);
+    void enqueuePiece(const DramRequest& r, uint32_t channel);
     uint64_t nextEventPs() const;
     // Completions are appended in (finish, id) order.
     void advanceTo(uint64_t nowPs, std::vector<DramCompletion>& done);
@@ -42,6 +49,7 @@ private:
     struct Open {
         uint32_t piecesLeft = 0;
         uint64_t finishPs = 0;
+        uint64_t firstEntryPs = kNeverPs;
     };
 
     DramConfig m_cfg;
@@ -51,6 +59,7 @@ private:
     std::map<uint64_t, Open> m_open; // banked requests by id, until their last piece
     std::vector<DramCompletion> m_scratch;
     DramStats m_requestStats;        // reads and latency per whole request
+    std::vector<DramAddress> m_pieceScratch;
 };
 
 } // namespace grug
