@@ -259,10 +259,12 @@ values = [2]
 TEST(SweepSpec, ShippedSweepsExpand)
 {
     const fs::path src = fs::path(grug::test::sourceDir()) / "configs" / "sweeps";
-    for (const char* name : {"grid_resolution.toml", "cores_ports.toml", "latency_inflight.toml"}) {
+    for (const char* name : {"grid_resolution.toml", "cores_ports.toml", "latency_inflight.toml", "grug_in_time.toml"}) {
         SCOPED_TRACE(name);
         EXPECT_NO_THROW(EXPECT_GT(SweepSpec::fromFile((src / name).string()).expand().size(), 1u));
     }
+    // docs/paper/TIMED.md's sweep: 2 DDA modes x 2 step rates x 3 table caches x 3 grids x 2 fits.
+    EXPECT_EQ(SweepSpec::fromFile((src / "grug_in_time.toml").string()).expand().size(), 72u);
 }
 
 // A product of axes past a million points is refused before it is formed: seven
