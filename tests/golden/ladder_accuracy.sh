@@ -3,7 +3,9 @@
 # in its own process), the ladder reports identical functional figures on every rung,
 # writes ladder.csv/json/png, and LT at q = 10 and 100 ns stays within 6 % of the
 # reference's total cycles for both schemes (docs/LADDER.md; measured 1-3.4 % at
-# 64x48), and the calibrated fixed-DRAM rung beats the default one. Speed is not asserted here (bench, not tests): see docs/LADDER.md.
+# 64x48), the calibrated fixed-DRAM rung beats the default one, and the energy rows
+# appear: on-chip energy's error is 0 (identical counts), DRAM energy's error is reported.
+# Speed is not asserted here (bench, not tests): see docs/LADDER.md.
 # Usage: ladder_accuracy.sh GRUGSIM WORK_DIR
 set -euo pipefail
 grugsim=$1 work=$2
@@ -28,6 +30,20 @@ for r in rows:
             sys.exit(f"ladder_accuracy: {r['rung']} {r['scheme']}: cycles error {100 * err:.1f} % > 6 %")
 if seen != 4:
     sys.exit(f"ladder_accuracy: expected 4 LT rows with contention, found {seen}")
+# Energy (issue 17): every timed rung reports the energy errors. On-chip energy comes from
+# counts every mode shares (no caches here), so its error is exactly 0; DRAM energy is
+# timed (activates, standby) and its error is reported, a number on every timed rung.
+timed = [r for r in rows if r["err_cycles"]]
+for r in timed:
+    for k in ("err_dram_energy_per_ray", "err_on_chip_energy_per_ray", "err_energy_per_ray"):
+        if r.get(k, "") == "":
+            sys.exit(f"ladder_accuracy: {r['rung']} {r['scheme']}: no {k}")
+    if float(r["err_on_chip_energy_per_ray"]) != 0.0:
+        sys.exit(f"ladder_accuracy: {r['rung']} {r['scheme']}: on-chip energy error {r['err_on_chip_energy_per_ray']} != 0")
+lt_dram = [float(r["err_dram_energy_per_ray"]) for r in timed if r["rung"].startswith("lt q=")]
+if not lt_dram or max(lt_dram) <= 0.0:
+    sys.exit("ladder_accuracy: LT's DRAM energy error should be a measured, non-zero number")
+print(f"energy: on-chip error 0 on {len(timed)} timed rows; LT DRAM energy error up to {100 * max(lt_dram):.1f} %")
 if not any(r["rung"] == "at (reference)" for r in rows):
     sys.exit("ladder_accuracy: no reference rung")
 # The fixed-latency DRAM set from the reference's mean latency is closer than the

@@ -44,12 +44,18 @@ nlohmann::json readJson(const fs::path& p)
 // The timed figures compared against the reference, per scheme.
 struct Figures {
     double cycles = 0, raysPerSecond = 0, tableWait = 0, nocWait = 0, dramLatency = 0, overlap = 0;
+    double dramPj = 0, onChipPj = 0, totalPj = 0; // energy per ray (schemes.*.energy.per_ray_pj)
     std::vector<double> channelGbps;
 };
 
-Figures figures(const nlohmann::json& t)
+// t: the scheme's timed report; energy: its schemes.*.energy block.
+Figures figures(const nlohmann::json& t, const nlohmann::json& energy)
 {
     Figures f;
+    const auto& e = energy["per_ray_pj"];
+    f.dramPj = e["dram"].get<double>();
+    f.onChipPj = e["on_chip"].get<double>();
+    f.totalPj = e["total"].get<double>();
     f.cycles = double(t["total_cycles"].get<uint64_t>());
     f.raysPerSecond = t["rays_per_second_modelled"].get<double>();
     f.nocWait = t["interconnect"]["request_wait"]["mean_ns"].get<double>();
@@ -196,20 +202,22 @@ int ladderCommand(const LadderOptions& opt)
     nlohmann::json out = {{"scene", stats[0]["scene"]["source"]}, {"rays", rays}, {"identical_functional_figures", identical}};
     std::ostringstream csv;
     csv << "rung,scheme,wall_s,rays_per_wall_s,speedup_vs_ref,err_cycles,err_rays_per_s,err_bandwidth_max_channel,"
-           "err_table_wait,err_noc_wait,err_dram_latency,err_overlap\n";
+           "err_table_wait,err_noc_wait,err_dram_latency,err_overlap,err_dram_energy_per_ray,err_on_chip_energy_per_ray,"
+           "err_energy_per_ray\n";
     char buf[512];
-    std::printf("%-22s %-5s %9s %11s %8s %9s %9s %9s %9s %9s %9s %9s\n", "rung", "schem", "wall s", "rays/wall-s",
-                "speedup", "cycles", "rays/s", "bw/chan", "table", "noc", "dram lat", "overlap");
+    std::printf("%-22s %-5s %9s %11s %8s %9s %9s %9s %9s %9s %9s %9s %9s %9s %9s\n", "rung", "schem", "wall s",
+                "rays/wall-s", "speedup", "cycles", "rays/s", "bw/chan", "table", "noc", "dram lat", "overlap", "E dram",
+                "E chip", "E ray");
     for (size_t i = 0; i < rungs.size(); ++i) {
         const double w = wall(i);
         for (const auto& s : schemes) {
             nlohmann::json row = {{"rung", rungs[i].name}, {"scheme", s}, {"wall_seconds", w},
                                   {"rays_per_wall_second", w > 0 ? rays / w : 0.0},
                                   {"speedup_vs_reference", w > 0 ? wall(ref) / w : 0.0}};
-            std::string errs = "       -         -         -         -         -         -         -";
+            std::string errs = "       -         -         -         -         -         -         -         -         -         -";
             if (stats[i]["schemes"][s].contains("timed")) {
-                const Figures f = figures(stats[i]["schemes"][s]["timed"]);
-                const Figures r = figures(stats[ref]["schemes"][s]["timed"]);
+                const Figures f = figures(stats[i]["schemes"][s]["timed"], stats[i]["schemes"][s]["energy"]);
+                const Figures r = figures(stats[ref]["schemes"][s]["timed"], stats[ref]["schemes"][s]["energy"]);
                 double bw = 0;
                 for (size_t c = 0; c < f.channelGbps.size() && c < r.channelGbps.size(); ++c)
                     bw = std::max(bw, relErr(f.channelGbps[c], r.channelGbps[c]));
@@ -219,12 +227,18 @@ int ladderCommand(const LadderOptions& opt)
                                 {"table_wait", relErr(f.tableWait, r.tableWait)},
                                 {"noc_wait", relErr(f.nocWait, r.nocWait)},
                                 {"dram_latency", relErr(f.dramLatency, r.dramLatency)},
-                                {"overlap", relErr(f.overlap, r.overlap)}};
+                                {"overlap", relErr(f.overlap, r.overlap)},
+                                {"dram_energy_per_ray", relErr(f.dramPj, r.dramPj)},
+                                {"on_chip_energy_per_ray", relErr(f.onChipPj, r.onChipPj)},
+                                {"energy_per_ray", relErr(f.totalPj, r.totalPj)}};
+                row["energy_per_ray_pj"] = {{"dram", f.dramPj}, {"on_chip", f.onChipPj}, {"total", f.totalPj}};
                 const auto& e = row["error"];
-                std::snprintf(buf, sizeof buf, "%8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%%",
+                std::snprintf(buf, sizeof buf, "%8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%%",
                               100 * e["total_cycles"].get<double>(), 100 * e["rays_per_second"].get<double>(),
                               100 * bw, 100 * e["table_wait"].get<double>(), 100 * e["noc_wait"].get<double>(),
-                              100 * e["dram_latency"].get<double>(), 100 * e["overlap"].get<double>());
+                              100 * e["dram_latency"].get<double>(), 100 * e["overlap"].get<double>(),
+                              100 * e["dram_energy_per_ray"].get<double>(), 100 * e["on_chip_energy_per_ray"].get<double>(),
+                              100 * e["energy_per_ray"].get<double>());
                 errs = buf;
             }
             std::printf("%-22s %-5s %9.3f %11.0f %7.1fx %s\n", rungs[i].name.c_str(), s.c_str(), w,
@@ -234,10 +248,11 @@ int ladderCommand(const LadderOptions& opt)
             if (row.contains("error")) {
                 const auto& e = row["error"];
                 for (const char* k : {"total_cycles", "rays_per_second", "bandwidth_per_channel_max", "table_wait", "noc_wait",
-                                      "dram_latency", "overlap"})
+                                      "dram_latency", "overlap", "dram_energy_per_ray", "on_chip_energy_per_ray",
+                                      "energy_per_ray"})
                     csv << "," << e[k].get<double>();
             } else {
-                csv << ",,,,,,,";
+                csv << ",,,,,,,,,,";
             }
             csv << "\n";
             out["rungs"].push_back(row);
