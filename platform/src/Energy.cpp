@@ -309,7 +309,25 @@ nlohmann::json areaJson(const Params& p, const SchemeStats& st, uint64_t tableBy
     double tableMm2 = 0;
     if (grug && tableInSram(p))
         tableMm2 = e.tableAreaMm2 > 0 ? e.tableAreaMm2 : sramAreaUm2(e, tableBytes, p.table.ports, p.table.banks) * mm2;
-    const double total = unitMm2 * units + doneMm2 * units + tableMm2;
+    // Caches (when on): each data array by the SRAM area rule at its capacity, one port and
+    // one bank, as the energy rule sees it (tags and MSHRs are not counted). L1 and L2 serve
+    // either scheme; the table cache only GrUG's table in DRAM.
+    nlohmann::json levels = nlohmann::json::object();
+    double cacheMm2 = 0;
+    const auto level = [&](const char* name, bool on, int count, uint64_t bytes) {
+        if (!on || bytes == 0) return;
+        const double each = sramAreaUm2(e, bytes, 1, 1) * mm2;
+        levels[name] = {{"count", count}, {"kib_each", double(bytes) / 1024.0}, {"mm2_each", each}, {"mm2", each * count}};
+        cacheMm2 += each * count;
+    };
+    level("l1", p.l1.enabled, units, uint64_t(p.l1.sizeKib) * 1024);
+    level("l2", p.l2.enabled, 1, uint64_t(p.l2.sizeKib) * 1024);
+    level("table_cache", grug && !tableInSram(p), 1, uint64_t(p.table.cacheKib) * 1024);
+    nlohmann::json cache = {{"mm2", cacheMm2}, {"levels", levels}};
+    cache["note"] = levels.empty() ? "no cache in this configuration"
+                                   : "data arrays by the area.sram rule at each capacity, one port, one bank (tags and "
+                                     "MSHRs not counted); an L1 per core";
+    const double total = unitMm2 * units + doneMm2 * units + tableMm2 + cacheMm2;
     return {
         {"technology", e.technology},
         {"note", "the GrUG hardware a scheme uses, CACTI-class (docs/ENERGY.md); the cores' own area is not "
@@ -325,7 +343,7 @@ nlohmann::json areaJson(const Params& p, const SchemeStats& st, uint64_t tableBy
                                         : "not in mm2: what grug_unit.dda = group would add to each unit"}}},
         {"done_buffers", {{"count", grug ? units : 0}, {"mm2_each", doneMm2}, {"mm2", doneMm2 * units}}},
         {"table_memory", {{"mm2", tableMm2}}},
-        {"cache", {{"mm2", 0.0}, {"note", "cache area is not modelled yet (cache energy is, in lt and at)"}}},
+        {"cache", cache},
         {"total_mm2", total},
     };
 }

@@ -217,3 +217,32 @@ TEST(Energy, TimedCachesCostTheirAccessesAndFills)
     const nlohmann::json functional = energyJson(p, tinyGrug(), 1 << 20, nullptr);
     EXPECT_DOUBLE_EQ(functional["components"]["cache"]["pj"].get<double>(), 0);
 }
+
+// Cache area (issue 17): each enabled level's data array by the SRAM area rule,
+// bytes x 8 x um2_per_bit + one bank, one port; an L1 per core; the table cache only for
+// GrUG's table in DRAM; all of it in total_mm2 of both schemes (kd: L1 and L2).
+TEST(Energy, CacheAreaIsTheSramRuleAtEachCapacity)
+{
+    const std::vector<std::string> s = {"core.count=4", "area.sram.um2_per_bit=0.5", "area.sram.bank_um2=1000",
+                                        "cache.l1.enabled=true", "cache.l1.size_kib=16", "cache.l2.enabled=true",
+                                        "cache.l2.size_kib=512", "table_memory.organisation=dram",
+                                        "table_memory.cache_kib=64"};
+    const Params p = params(s);
+    // um^2: L1 16 KiB = 131072 bits x 0.5 + 1000 = 66536; L2 512 KiB = 2097152 + 1000; table cache 64 KiB = 262144 + 1000.
+    const double l1 = 66536e-6, l2 = 2098152e-6, tc = 263144e-6;
+    const nlohmann::json g = areaJson(p, tinyGrug(), 1 << 20);
+    EXPECT_DOUBLE_EQ(g["cache"]["levels"]["l1"]["mm2_each"].get<double>(), l1);
+    EXPECT_EQ(g["cache"]["levels"]["l1"]["count"].get<int>(), 4);
+    EXPECT_DOUBLE_EQ(g["cache"]["levels"]["l2"]["mm2"].get<double>(), l2);
+    EXPECT_DOUBLE_EQ(g["cache"]["levels"]["table_cache"]["mm2"].get<double>(), tc);
+    EXPECT_DOUBLE_EQ(g["cache"]["mm2"].get<double>(), 4 * l1 + l2 + tc);
+    const double grugLogic = g["grug_units"]["mm2"].get<double>() + g["done_buffers"]["mm2"].get<double>();
+    EXPECT_DOUBLE_EQ(g["total_mm2"].get<double>(), grugLogic + 4 * l1 + l2 + tc);
+    SchemeStats kd;
+    kd.scheme = Scheme::Kd;
+    const nlohmann::json k = areaJson(p, kd, 1 << 20);
+    EXPECT_FALSE(k["cache"]["levels"].contains("table_cache"));
+    EXPECT_DOUBLE_EQ(k["total_mm2"].get<double>(), 4 * l1 + l2);
+    // Caches off: no cache area.
+    EXPECT_DOUBLE_EQ(areaJson(params({}), tinyGrug(), 1 << 20)["cache"]["mm2"].get<double>(), 0);
+}
