@@ -59,6 +59,11 @@ INTENDED = [
     ("image.grug_build.cells_inside_fraction", "*",
      "new stat: share of the grid's cells that overlap the scene box (issue 13 item 4)"),
     ("image.grug_build.table_mb", "*", "new stat: the hash table's size (= memory_mb.hash_table_mb)"),
+    ("image.grug_build.table", "*", "new stat: the hash table's encoding (build.grug.table; direct in every case here)"),
+    ("image.regions.table_bricks", "*",
+     "new region of the brick table encoding (issue 13 item 3): listed, empty, for a direct table"),
+    ("image.regions.table_cells", "*",
+     "new region of the brick table encoding (issue 13 item 3): listed, empty, for a direct table"),
     ("effects.reflections.reasons", "*",
      "the mirror rule names roughness: a metal needs roughness <= effects.mirror_max_roughness (issue 15)"),
 ]

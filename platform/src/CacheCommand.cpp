@@ -50,9 +50,18 @@ Described describeEntry(const CacheEntry& e)
         if (m.contains("grug_build")) {
             const auto& g = m["grug_build"];
             std::ostringstream os;
-            os << (b.empty() ? "" : " + ") << "grug " << g.value("cells_per_axis", 0) << "^3 N"
-               << g.value("fixed_bits", 0) << " " << g.value("threshold", std::string("?")) << ":"
+            os << (b.empty() ? "" : " + ") << "grug ";
+            // The grid's real cells, from the header's constants (a bounds grid has fewer
+            // than cells_per_axis along some axes), and the table's encoding.
+            const GridSpace grid = info.constants.grid();
+            if (info.constants.hasGrug && grid.fitMode == GridFit::Bounds)
+                os << grid.cells[0] << "x" << grid.cells[1] << "x" << grid.cells[2];
+            else
+                os << g.value("cells_per_axis", 0) << "^3";
+            os << " N" << g.value("fixed_bits", 0) << " " << g.value("threshold", std::string("?")) << ":"
                << g.value("threshold_value", 0);
+            if (info.constants.hasGrug && info.constants.tableEncoding != 0)
+                os << " " << info.constants.tableLayout().name();
             b += os.str();
         }
         d.build = b.empty() ? "-" : b;

@@ -134,7 +134,9 @@ OnChipEnergy onChipEnergy(const Params& p, const SchemeStats& st, uint64_t table
                   {"dda_step", group ? 0 : o.ddaSteps, e.pjDdaStep * n},
                   {"dda_group", group ? o.groupsVisited : 0, e.pjDdaGroup * n},
                   {"done_check", o.groupsVisited, e.pjDoneCheck}};
-    const uint64_t tableReads = st.reads[int(Region::HashTable)];
+    uint64_t tableReads = 0; // every level of the table's encoding
+    for (int i = 0; i < kRegionCount; ++i)
+        if (isTableRegion(Region(i))) tableReads += st.reads[size_t(i)];
     r.tableMemory = {"table_memory", tableInSram(p) ? tableReads : 0, tableReadPj(p, tableBytes)};
     r.doneBuffer = {"done_buffer", o.groupsVisited, doneBufferPj(p)};
     r.cache = {"cache", 0, 0}; // from the counts alone: none (timed caches: energyJson, from their report)
@@ -185,7 +187,7 @@ nlohmann::json functionalDram(const Params& p, const SchemeStats& st)
 {
     uint64_t bursts = 0, bytes = 0;
     for (int i = 0; i < kRegionCount; ++i) {
-        if (Region(i) == Region::HashTable && tableInSram(p)) continue;
+        if (isTableRegion(Region(i)) && tableInSram(p)) continue;
         bursts += st.bursts[size_t(i)];
         bytes += st.bytes[size_t(i)];
     }

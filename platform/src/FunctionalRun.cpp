@@ -27,7 +27,10 @@ std::unique_ptr<Kernel> makeKernel(Scheme s, const MemoryImage& img)
         GrugKernelConfig cfg;
         cfg.grid = img.constants.grid();
         cfg.marginUnits = img.constants.marginUnits;
-        cfg.tableBase = img.base(Region::HashTable);
+        cfg.table = img.constants.tableLayout();
+        const bool direct = cfg.table.encoding == TableEncoding::Direct;
+        cfg.tableBase = img.base(direct ? Region::HashTable : Region::TableBricks);
+        cfg.cellsBase = img.base(Region::TableCells);
         cfg.recordBase = img.base(Region::GrugRecords);
         cfg.refs = {img.base(Region::GrugNodes), img.base(Region::GrugLeafLists), img.base(Region::Triangles),
                     Region::GrugNodes, Region::GrugLeafLists};

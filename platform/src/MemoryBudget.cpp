@@ -1,5 +1,6 @@
 #include "MemoryBudget.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -75,7 +76,18 @@ MemoryBound memoryBound(int64_t maxMemoryMb, uint64_t physicalBytes)
     return b;
 }
 
-MemoryEstimate estimateRunMemory(const RunShape& s, uint32_t gridCells)
+uint64_t tableEstimateBytes(const GrugBuildCfg& g, const uint32_t cells[3], int buildThreads)
+{
+    const uint64_t n[3] = {cells[0], cells[1], cells[2]};
+    if (g.table == TableEncoding::Direct) return n[0] * n[1] * n[2] * kHashEntryBytes;
+    const uint64_t b = g.tableBrick;
+    const uint64_t bricks = ((n[0] + b - 1) / b) * ((n[1] + b - 1) / b) * ((n[2] + b - 1) / b);
+    const uint64_t slabs = uint64_t(std::max(1, buildThreads)) * std::min(b, n[0]) * n[1] * n[2];
+    const uint64_t entry = g.table == TableEncoding::BrickKd ? kBrickKdEntryBytes : kTableEntryBytes;
+    return bricks * entry + slabs * kTableEntryBytes;
+}
+
+MemoryEstimate estimateRunMemory(const RunShape& s, uint64_t tableBytes)
 {
     MemoryEstimate e;
     if (s.cameraRays) {
@@ -89,7 +101,7 @@ MemoryEstimate estimateRunMemory(const RunShape& s, uint32_t gridCells)
     } else {
         e.bufferBytes = kStreamChunkRays * kStreamBytesPerJob * uint64_t(s.schemes);
     }
-    if (s.grug) e.tableBytes = uint64_t(gridCells) * gridCells * gridCells * 4;
+    if (s.grug) e.tableBytes = tableBytes;
     return e;
 }
 
@@ -105,7 +117,11 @@ uint64_t cacheTagBytes(const Params& p, int schemes)
 
 void checkRunMemory(const Params& p, const RunShape& s, const MemoryBound& bound)
 {
-    MemoryEstimate e = estimateRunMemory(s, p.grugBuild.gridCells);
+    const GrugBuildCfg& g = p.grugBuild;
+    uint32_t cells[3] = {s.cells[0], s.cells[1], s.cells[2]};
+    if (!cells[0] && g.gridFit == GridFit::Pow2) cells[0] = cells[1] = cells[2] = g.gridCells;
+    const uint64_t tableBytes = cells[0] ? tableEstimateBytes(g, cells, s.buildThreads) : 0; // bounds: once loaded
+    MemoryEstimate e = estimateRunMemory(s, tableBytes);
     if (s.timed) e.cacheBytes = cacheTagBytes(p, s.schemes);
     if (e.total() <= bound.bytes) return;
     std::ostringstream m;
@@ -127,9 +143,12 @@ void checkRunMemory(const Params& p, const RunShape& s, const MemoryBound& bound
           << " holds every ray for the whole simulation)";
         fix = "fewer rays, or run.mode = \"functional\" (which streams the rays file)";
     } else if (e.tableBytes >= e.bufferBytes) {
-        m << "the GrUG hash table of build.grug.grid_cells = " << p.grugBuild.gridCells << " takes "
-          << bytesText(e.tableBytes);
-        fix = "a smaller build.grug.grid_cells";
+        m << "the GrUG hash table of build.grug.grid_cells = " << g.gridCells;
+        if (g.gridFit == GridFit::Bounds)
+            m << " (grid_fit = \"bounds\": " << cells[0] << " x " << cells[1] << " x " << cells[2] << " cells)";
+        m << ", build.grug.table = \"" << tableEncodingName(g.table) << "\", takes " << bytesText(e.tableBytes);
+        fix = g.table == TableEncoding::Direct ? "a smaller build.grug.grid_cells, build.grug.table = \"brick\""
+                                               : "a smaller build.grug.grid_cells";
     } else {
         m << "the functional run's ray buffers take " << bytesText(e.bufferBytes);
     }

@@ -11,7 +11,11 @@
 //  * a timed run: every primary ray, its job and its result in each machine, for the
 //    whole simulation (secondary rays add to this as they are spawned);
 //  * a functional run streams its rays in chunks: a fixed buffer, whatever the count;
-//  * GrUG: the hash table, grid_cells^3 entries of 4 bytes;
+//  * GrUG: the hash table (tableEstimateBytes): direct, nx * ny * nz entries of 4 bytes
+//    (grid_cells^3 for the pow2 fit; for the bounds fit the counts are known only from
+//    the scene's box, so the table is checked once the scene is loaded, before the
+//    image is built); brick, its first level and the build's slabs (its second level
+//    grows with the group boundaries and is known only once built, like the forest);
 //  * a timed run with caches: their tags, 24 bytes a line (cacheTagBytes).
 // The scene and the rest of its memory image are not known before loading and are
 // not counted; nor are the rays of a rays file that is a pipe (read once, by the run).
@@ -23,6 +27,7 @@
 namespace grug {
 
 struct Params;
+struct GrugBuildCfg;
 
 // Bytes of a timed run's result per ray (RayResult in modules/core/engine/CoreEngine.h;
 // TimedRun.cpp checks the size at compile time).
@@ -45,6 +50,11 @@ struct RunShape {
     bool cameraRays = true;
     uint64_t pixels = 0;        // camera rays: width * height
     uint64_t fileRays = 0;      // a timed run from a rays file: rays in it
+    // The grid's cells per axis when known: always for the pow2 fit (grid_cells each,
+    // filled by checkRunMemory when 0), for the bounds fit once the scene is loaded
+    // (GridSpace::fit); {0, 0, 0} for a bounds grid before that: no table counted yet.
+    uint32_t cells[3] = {0, 0, 0};
+    int buildThreads = 1;       // image build threads (the brick encoder's slabs)
 };
 
 struct MemoryEstimate {
@@ -58,11 +68,17 @@ constexpr uint64_t kCacheTagBytesPerLine = 24;
 // The tags of every enabled cache of one machine (L1 per core, L2, table cache) times
 // `schemes` machines.
 uint64_t cacheTagBytes(const Params& p, int schemes);
-MemoryEstimate estimateRunMemory(const RunShape& shape, uint32_t gridCells);
+// The GrUG table of a grid of cells[3] cells per axis, in build.grug.table's encoding:
+// direct, 4 bytes a cell; brick, 4 bytes a brick (b_a = ceil(n_a / table_brick)) plus
+// the build's slabs, buildThreads x table_brick x ny x nz entries (the second level,
+// a block per non-uniform brick, is not known before the build and is not counted).
+uint64_t tableEstimateBytes(const GrugBuildCfg& g, const uint32_t cells[3], int buildThreads);
+MemoryEstimate estimateRunMemory(const RunShape& shape, uint64_t tableBytes);
 
 // Throws InputError when the estimate exceeds the bound, naming what to change:
 // workload.width/height for a frame, workload.rays_file (and run.mode) for a timed
-// run's rays, build.grug.grid_cells for the table, and always run.max_memory_mb.
+// run's rays, build.grug.grid_cells (or build.grug.table) for the table, and always
+// run.max_memory_mb.
 void checkRunMemory(const Params& p, const RunShape& shape, const MemoryBound& bound);
 
 // "1.50 GB" (10^9 bytes), "12.0 MB", "800 kB", "12 B".

@@ -158,6 +158,8 @@ GrugBuildParams GrugBuildCfg::buildParams(const KdBuildCfg& subtree) const
     b.marginUnits = marginUnits;
     b.subtree = subtree.buildParams();
     b.maxTableBytes = maxTableMib << 20;
+    b.table = table;
+    b.tableBrickLog2 = log2Exact(tableBrick);
     return b;
 }
 
@@ -188,7 +190,18 @@ GrugBuildCfg GrugBuildCfg::fromConfig(Config& c)
     p.marginUnits = uint32_t(c.getInt("build.grug.margin_units", 0, 0, 1 << 20,
                                       "Group triangle-list margin in integer grid units; 0 = default (8)."));
     p.maxTableMib = uint64_t(c.getInt("build.grug.max_table_mib", 2048, 1, 1 << 20,
-                                      "Refuse to build a hash table larger than this many MiB (4 bytes per cell)."));
+                                      "Refuse to build a hash table larger than this many MiB (every table region of its encoding; direct: 4 bytes per cell)."));
+    p.table = choice<TableEncoding>(c, "build.grug.table", "direct", {"direct", "brick", "brick_kd"},
+                                    "Hash-table encoding: direct = one 4-byte record index per cell (the paper's, "
+                                    "table region hash_table); brick = a 4-byte entry per brick of table_brick^3 cells "
+                                    "holding a uniform brick's record (one read) or pointing to the brick's block of "
+                                    "per-cell entries (a second, dependent read), regions table_bricks and table_cells; "
+                                    "brick_kd = the same with a 16-byte entry that holds the brick's groups inline as "
+                                    "a small kd tree when it fits (one read), else the block pointer (docs/GRUG.md).");
+    p.tableBrick = uint32_t(c.getPow2("build.grug.table_brick", 8, uint64_t(1) << kMinBrickLog2,
+                                      uint64_t(1) << kMaxBrickLog2,
+                                      "build.grug.table = \"brick\" or \"brick_kd\": cells per brick edge (a brick is table_brick^3 "
+                                      "cells; at the grid's max faces partial)."));
     return p;
 }
 

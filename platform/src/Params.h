@@ -67,6 +67,8 @@ struct GrugBuildCfg {
     uint32_t thresholdValue = 8;
     uint32_t marginUnits = 0; // 0: kDefaultMarginUnits
     uint64_t maxTableMib = 2048;
+    TableEncoding table = TableEncoding::Direct;
+    uint32_t tableBrick = 8; // brick: cells per brick edge, power of two
 
     // The forest's free subtrees use the kd build's cost model.
     GrugBuildParams buildParams(const KdBuildCfg& subtree) const;

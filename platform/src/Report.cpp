@@ -92,7 +92,7 @@ nlohmann::json figure5Json(const MemoryImage& img)
     const double kd = double(img.size(Region::KdNodes) + img.size(Region::KdLeafLists)) * mb;
     const double tree = double(img.size(Region::GrugNodes) + img.size(Region::GrugLeafLists)) * mb;
     const double boundary = double(img.size(Region::GrugRecords)) * mb;
-    const double table = double(img.size(Region::HashTable)) * mb;
+    const double table = double(img.tableBytes()) * mb; // every region of the table's encoding
     return {{"kd_tree_mb", kd},     {"grug_tree_mb", tree},          {"boundary_mb", boundary},
             {"hash_table_mb", table}, {"grug_total_mb", tree + boundary + table},
             {"triangles_mb", double(img.size(Region::Triangles)) * mb}};

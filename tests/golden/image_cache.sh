@@ -34,6 +34,15 @@ listing
 if grep -q "$ka" "$work/list.txt" && grep -q "$kb" "$work/list.txt" && grep -q "2 images" "$work/list.txt" &&
    grep -q "cap" "$work/list.txt"; then ok "cache list shows both images and the cap"; else fail "cache list"; cat "$work/list.txt"; fi
 [ "$(grep -c 'grug 32^3' "$work/list.txt")" = 2 ] && ok "cache list shows the build parameters" || fail "no build parameters listed"
+# A bounds grid is listed with its real cells per axis, a brick table with its encoding.
+"$grugsim" run --scene $A --grid 32 --width 4 --height 4 --scheme grug -q --cache-dir "$cache" \
+  --set build.grug.grid_fit=bounds --set build.grug.table=brick --set build.grug.table_brick=4 \
+  --out "$work/fit" > /dev/null 2>&1 || fail "bounds + brick run"
+cells=$(/usr/bin/python3 -c "import json,sys; print('x'.join(str(c) for c in json.load(open(sys.argv[1]))['image']['grug_build']['cells']))" "$work/fit/stats.json")
+listing
+grep -q "grug $cells N24 sah:8 brick4" "$work/list.txt" && ok "cache list shows a bounds grid's cells ($cells) and the table" \
+  || { fail "cache list of a bounds + brick image"; cat "$work/list.txt"; }
+rm -f "$cache"/img-"$(field "$work/fit/stats.json" "['image']['cache_key']")".*
 
 # Using A makes B the least recently used: pruning to the size of one image keeps A.
 run a3 $A || fail "third run of $A"

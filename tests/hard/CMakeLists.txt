@@ -23,5 +23,12 @@ foreach(f ${_hard_files})
     hard_sc_test(hard ${f})
   else()
     grug_gtest(hard ${f} LIBS grug::workloads grug::core_kernel grug::grug_kernel grug_platform)
+    # The whole file again with every case on each compact table (GRUG_HARD_TABLE,
+    # HardSupport.h): one ctest entry per file, hard_table_brick_<name>, hard_table_brick_kd_<name>.
+    get_filename_component(_stem ${f} NAME_WE)
+    foreach(_table brick brick_kd)
+      add_test(NAME hard_table_${_table}_${_stem} COMMAND hard_${_stem} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+      set_tests_properties(hard_table_${_table}_${_stem} PROPERTIES LABELS hard ENVIRONMENT GRUG_HARD_TABLE=${_table} TIMEOUT 900)
+    endforeach()
   endif()
 endforeach()

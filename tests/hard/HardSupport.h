@@ -60,13 +60,39 @@ struct GridCase {
     uint32_t thresholdValue = 1;
     uint32_t marginUnits = 0; // 0: the default margin
     GridFit fit = GridFit::Pow2; // bounds: n_a <= 2^log2Cells cells fitted to the scene (GridSpace.h)
+    TableEncoding table = TableEncoding::Direct; // brick: the two-level table (TableEncoding.h)
+    int brickLog2 = 1;                           // brick: 2^b cells per brick edge
 
     std::string name() const
     {
         return "grid 2^" + std::to_string(log2Cells) + " N=" + std::to_string(bits) + " " +
                thresholdName(threshold) + ":" + std::to_string(thresholdValue) +
                (marginUnits ? " margin=" + std::to_string(marginUnits) : std::string()) +
-               (fit == GridFit::Bounds ? " fit=bounds" : "");
+               (fit == GridFit::Bounds ? " fit=bounds" : "") + tableName();
+    }
+    // GRUG_HARD_TABLE=brick[B] or brick_kd[B] (B cells per brick edge, default 2 for
+    // brick, 4 for brick_kd: both inline and block bricks) runs every case of the suite
+    // on that table encoding.
+    static bool envTable(TableEncoding& e, int& log2)
+    {
+        const char* v = std::getenv("GRUG_HARD_TABLE");
+        if (!v || std::string(v).rfind("brick", 0) != 0) return false;
+        const bool kd = std::string(v).rfind("brick_kd", 0) == 0;
+        e = kd ? TableEncoding::BrickKd : TableEncoding::Brick;
+        const size_t skip = kd ? 8 : 5;
+        const int edge = std::string(v).size() > skip ? std::atoi(v + skip) : (kd ? 4 : 2);
+        log2 = 0;
+        while ((2 << log2) <= edge) ++log2;
+        log2 = std::max(kMinBrickLog2, std::min(kMaxBrickLog2, log2));
+        return true;
+    }
+    std::string tableName() const
+    {
+        TableEncoding e = table;
+        int b = brickLog2;
+        envTable(e, b);
+        return e == TableEncoding::Direct ? std::string()
+                                          : std::string(" table=") + tableEncodingName(e) + std::to_string(1 << b);
     }
     GrugBuildParams params() const
     {
@@ -79,20 +105,29 @@ struct GridCase {
         p.gridFit = fit;
         // GRUG_HARD_FIT=bounds runs every case of the suite on the bounds fit.
         if (const char* e = std::getenv("GRUG_HARD_FIT"); e && std::string(e) == "bounds") p.gridFit = GridFit::Bounds;
+        p.table = table;
+        p.tableBrickLog2 = brickLog2;
+        envTable(p.table, p.tableBrickLog2);
         return p;
     }
 };
 
 // The standard sweep: 2^0, 2^3, 2^6 at 16, 24 and 32 bits, under all three thresholds,
 // for the pow2 fit, and four of them again for the bounds fit (on the unit-cube scenes
-// the two fits give the same grid; on the others the bounds grid has n_a < 2^k cells).
+// the two fits give the same grid; on the others the bounds grid has n_a < 2^k cells),
+// two on the brick table (2-cell bricks on 2^3 cells; 4-cell bricks on a bounds 2^6
+// grid, whose max-face bricks are partial) and one on brick_kd (4-cell bricks, cells:1
+// groups: inline trees and blocks).
 inline std::vector<GridCase> standardGrids()
 {
-    const GridFit b = GridFit::Bounds;
+    const GridFit b = GridFit::Bounds, p2 = GridFit::Pow2;
+    const TableEncoding brick = TableEncoding::Brick;
     return {{0, 16, Threshold::Cells, 1},       {3, 16, Threshold::Cells, 1},       {3, 24, Threshold::Prims, 1},
             {3, 32, Threshold::Sah, 8},         {6, 16, Threshold::Prims, 1},       {6, 24, Threshold::Cells, 1},
             {6, 32, Threshold::Sah, 1},         {0, 24, Threshold::Cells, 1, 0, b}, {3, 16, Threshold::Cells, 1, 0, b},
-            {6, 24, Threshold::Prims, 1, 0, b}, {6, 32, Threshold::Sah, 1, 0, b}};
+            {6, 24, Threshold::Prims, 1, 0, b}, {6, 32, Threshold::Sah, 1, 0, b},
+            {3, 24, Threshold::Cells, 1, 0, p2, brick, 1}, {6, 24, Threshold::Prims, 1, 0, b, brick, 2},
+            {6, 24, Threshold::Cells, 1, 0, b, TableEncoding::BrickKd, 2}};
 }
 // The standard sweep plus 2^9 (512^3, a 512 MiB table): only for scenes whose aligned
 // build stays small.
@@ -102,6 +137,8 @@ inline std::vector<GridCase> gridsWith512()
     g.push_back({9, 24, Threshold::Sah, 1});
     g.push_back({9, 32, Threshold::Prims, 1});
     g.push_back({9, 24, Threshold::Sah, 1, 0, GridFit::Bounds});
+    g.push_back({9, 24, Threshold::Sah, 1, 0, GridFit::Bounds, TableEncoding::Brick, 3});
+    g.push_back({9, 24, Threshold::Sah, 1, 0, GridFit::Bounds, TableEncoding::BrickKd, 2});
     return g;
 }
 
@@ -161,7 +198,7 @@ public:
                 const MemRequest& rq = m_kernel->request();
                 if (rq.region == Region::GrugRecords)
                     out.records.push_back(uint32_t((rq.addr - m_img.base(rq.region)) / kGroupRecordBytes));
-                if (rq.region == Region::HashTable) ++out.tableReads;
+                if (isTableRegion(rq.region)) ++out.tableReads;
                 const uint8_t* data = m_img.at(rq.region, rq.addr, rq.bytes);
                 ++out.reads;
                 m_kernel->supply(data);
@@ -196,7 +233,9 @@ inline uint32_t structureReadBound(const MemoryImage& img, Scheme s)
 {
     if (s == Scheme::Kd)
         return uint32_t(2 * img.elements(Region::KdNodes) + 2 * img.elements(Region::KdLeafLists) + 1);
-    return uint32_t(2 * img.elements(Region::GrugRecords) + 2 * img.elements(Region::GrugNodes) +
+    // A brick table's lookup may take a second table read.
+    const uint32_t perGroup = img.constants.tableEncoding ? 3 : 2;
+    return uint32_t(perGroup * img.elements(Region::GrugRecords) + 2 * img.elements(Region::GrugNodes) +
                     2 * img.elements(Region::GrugLeafLists) + 1);
 }
 
@@ -334,9 +373,7 @@ inline std::vector<GroupRecord> groupRecords(const MemoryImage& img)
 
 inline uint32_t tableEntry(const MemoryImage& img, const uint32_t cell[3])
 {
-    const GridSpace g = img.constants.grid();
-    const uint64_t addr = img.base(Region::HashTable) + g.hash(cell[0], cell[1], cell[2]) * kHashEntryBytes;
-    return loadU32(img.at(Region::HashTable, addr, 4));
+    return img.tableRecord(cell);
 }
 
 // Every triangle a group's subtree lists (the union of its leaves).

@@ -31,9 +31,11 @@ bool checkStart(Driver& drv, const MemoryImage& img, const Ray& r, const std::st
         }
     }
     const MemRequest& rq = k.request();
-    EXPECT_EQ(rq.region, Region::HashTable) << what;
-    EXPECT_GE(rq.addr, img.base(Region::HashTable)) << what;
-    EXPECT_LE(rq.addr + rq.bytes, img.base(Region::HashTable) + img.size(Region::HashTable))
+    // The first table read: the cell's entry (direct) or its brick's (brick).
+    const Region first = img.constants.tableEncoding ? Region::TableBricks : Region::HashTable;
+    EXPECT_EQ(rq.region, first) << what;
+    EXPECT_GE(rq.addr, img.base(first)) << what;
+    EXPECT_LE(rq.addr + rq.bytes, img.base(first) + img.size(first))
         << what << ": out-of-range hash for " << describeRay(r);
     return true;
 }

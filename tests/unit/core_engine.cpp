@@ -194,3 +194,89 @@ TEST(CoreEngine, DdaModesChargeCellsOrGroups)
     t.ddaGroupCycles = 0;
     EXPECT_EQ(ddaBusyPs(t, 2, 400), 2u * 4 * 1000) << "0 cycles per group is allowed: the init alone";
 }
+
+namespace {
+
+// A GrUG-like lookup: the table's reads `regions` (a direct entry; or a brick's entry,
+// then its block's), then the group record, then done.
+class FakeLookupKernel : public Kernel {
+public:
+    explicit FakeLookupKernel(std::vector<Region> table) : m_table(std::move(table)) {}
+    void start(const Ray&, Query) override
+    {
+        m_step = 0;
+        ++m_ops.hashLookups;
+        m_req = {0x3000, 4, m_table[0]};
+    }
+    bool done() const override { return m_step > m_table.size(); }
+    const MemRequest& request() const override { return m_req; }
+    void supply(const uint8_t*) override
+    {
+        ++m_step;
+        if (m_step < m_table.size()) m_req = {0x4000, 4, m_table[m_step]};
+        else if (m_step == m_table.size()) m_req = {0x2000, 16, Region::GrugRecords};
+        else ++m_ops.groupsVisited;
+    }
+    const Hit& hit() const override { return m_hit; }
+
+private:
+    std::vector<Region> m_table;
+    size_t m_step = 0;
+    MemRequest m_req;
+    Hit m_hit;
+};
+
+// The issue times of a single ray's reads when each is answered 10 ns after it issues.
+std::vector<CoreEngine::Issue> lookupIssues(const std::vector<Region>& table, uint32_t hashCycles)
+{
+    CoreTiming t;
+    t.grug = true;
+    t.raysInFlight = 1;
+    t.cyclesRaySetup = 0;
+    t.hashInitCycles = 0;
+    t.hashCycles = hashCycles;
+    std::vector<RayJob> jobs(1);
+    jobs[0].ray.d = {1, 0, 0};
+    RaySource rays(jobs, nullptr);
+    CoreEngine engine(t, [&] { return std::make_unique<FakeLookupKernel>(table); }, rays);
+    engine.begin();
+    std::vector<CoreEngine::Issue> out;
+    CoreEngine::Issue is;
+    while (engine.peek(is)) {
+        out.push_back(is);
+        engine.issued(is.slot);
+        engine.respond(is.slot, is.timePs + 10000, kData);
+    }
+    EXPECT_TRUE(engine.finished());
+    return out;
+}
+
+} // namespace
+
+// A brick table's second-level read depends on the first: it issues when the brick's
+// entry is back, plus grug_unit.hash_cycles to form its address; the table memory
+// serves both levels (Issue::table). A direct entry's record read issues at once.
+TEST(CoreEngine, SecondTableReadIssuesHashCyclesAfterTheFirstReturns)
+{
+    const auto direct = lookupIssues({Region::HashTable}, 3);
+    ASSERT_EQ(direct.size(), 2u);
+    EXPECT_TRUE(direct[0].table);
+    EXPECT_EQ(direct[0].timePs, 3000u) << "the first lookup: hash_init + hash cycles";
+    EXPECT_FALSE(direct[1].table);
+    EXPECT_EQ(direct[1].req.region, Region::GrugRecords);
+    EXPECT_EQ(direct[1].timePs, 13000u) << "the record read follows the entry at once";
+
+    const auto brick = lookupIssues({Region::TableBricks, Region::TableCells}, 3);
+    ASSERT_EQ(brick.size(), 3u);
+    EXPECT_TRUE(brick[0].table);
+    EXPECT_EQ(brick[0].timePs, 3000u);
+    EXPECT_TRUE(brick[1].table) << "the block is served by the table memory too";
+    EXPECT_EQ(brick[1].req.region, Region::TableCells);
+    EXPECT_EQ(brick[1].timePs, 13000u + 3000u) << "entry back at 13 ns, then hash_cycles";
+    EXPECT_FALSE(brick[2].table);
+    EXPECT_EQ(brick[2].timePs, 26000u) << "the record read follows the block's entry at once";
+
+    const auto uniform = lookupIssues({Region::TableBricks}, 3);
+    ASSERT_EQ(uniform.size(), 2u);
+    EXPECT_EQ(uniform[1].timePs, 13000u) << "a uniform brick: as direct";
+}

@@ -57,25 +57,58 @@ TEST(MemoryBudget, EstimateCountsFramePixelsTimedRaysAndTheTable)
     RunShape s;
     s.schemes = 2;
     s.pixels = 1000;
-    const MemoryEstimate f = estimateRunMemory(s, 64);
+    const MemoryEstimate f = estimateRunMemory(s, 1000000);
     EXPECT_EQ(f.bytesPerPixel, 12u + 4 + 4 + 12 + 2 * 4 + 7u) << "colour, depth, id, normal, a reads layer each, PNG";
     EXPECT_EQ(f.frameBytes, 1000 * f.bytesPerPixel);
     EXPECT_EQ(f.rayBytes, 0u) << "a functional run streams its rays";
     EXPECT_EQ(f.bufferBytes, kStreamChunkRays * kStreamBytesPerJob * 2);
-    EXPECT_EQ(f.tableBytes, 0u);
+    EXPECT_EQ(f.tableBytes, 0u) << "no GrUG, no table";
     s.timed = true;
     s.grug = true;
-    const MemoryEstimate t = estimateRunMemory(s, 64);
+    const MemoryEstimate t = estimateRunMemory(s, 1000000);
     EXPECT_EQ(t.bytesPerPixel, f.bytesPerPixel + 2 * 4) << "a cycles layer per scheme";
     EXPECT_GT(t.bytesPerRay, 2 * (sizeof(RayJob) + kTimedResultBytes)) << "each machine holds a job and a result";
     EXPECT_EQ(t.rayBytes, 1000 * t.bytesPerRay);
-    EXPECT_EQ(t.tableBytes, 64u * 64 * 64 * 4);
+    EXPECT_EQ(t.tableBytes, 1000000u);
     s.cameraRays = false;
     s.pixels = 0;
     s.fileRays = 10000000;
-    EXPECT_EQ(estimateRunMemory(s, 64).rayBytes, 10000000 * t.bytesPerRay);
+    EXPECT_EQ(estimateRunMemory(s, 0).rayBytes, 10000000 * t.bytesPerRay);
     s.timed = false;
-    EXPECT_EQ(estimateRunMemory(s, 64).rayBytes, 0u) << "ten million streamed rays cost nothing per ray";
+    EXPECT_EQ(estimateRunMemory(s, 0).rayBytes, 0u) << "ten million streamed rays cost nothing per ray";
+}
+
+// The table of each encoding: direct 4 B a cell (a bounds grid's real counts), brick
+// 4 B a brick (partial bricks at the max faces count) plus the build's slabs.
+TEST(MemoryBudget, TableEstimateFollowsTheEncodingAndTheFittedCells)
+{
+    const Params direct = params({"build.grug.grid_cells=512"});
+    const uint32_t cube[3] = {512, 512, 512}, fitted[3] = {319, 317, 495};
+    EXPECT_EQ(tableEstimateBytes(direct.grugBuild, cube, 2), 512ull * 512 * 512 * 4);
+    EXPECT_EQ(tableEstimateBytes(direct.grugBuild, fitted, 2), 319ull * 317 * 495 * 4);
+    const Params brick = params({"build.grug.grid_cells=512", "build.grug.table=brick", "build.grug.table_brick=8"});
+    EXPECT_EQ(tableEstimateBytes(brick.grugBuild, cube, 2), (64ull * 64 * 64 + 2ull * 8 * 512 * 512) * 4);
+    EXPECT_EQ(tableEstimateBytes(brick.grugBuild, fitted, 3), (40ull * 40 * 62 + 3ull * 8 * 317 * 495) * 4);
+
+    // grid_cells = 1024: direct takes 4.3 GB, refused under 1000 MB; brick is not.
+    RunShape s;
+    s.grug = true;
+    s.pixels = 64;
+    s.buildThreads = 2;
+    const Params big = params({"build.grug.grid_cells=1024"});
+    expectNames(failure(big, s, memoryBound(1000, 0)),
+                {"build.grug.grid_cells = 1024", "build.grug.table = \"direct\"", "build.grug.table = \"brick\"",
+                 "run.max_memory_mb"});
+    EXPECT_EQ(failure(params({"build.grug.grid_cells=1024", "build.grug.table=brick"}), s, memoryBound(1000, 0)), "");
+    // A bounds grid: unknown before the scene (nothing counted), then its real cells.
+    const Params bounds = params({"build.grug.grid_cells=1024", "build.grug.grid_fit=bounds"});
+    EXPECT_EQ(failure(bounds, s, memoryBound(1000, 0)), "") << "the cells are known only from the scene";
+    s.cells[0] = 1024;
+    s.cells[1] = 1024;
+    s.cells[2] = 100;
+    EXPECT_EQ(failure(bounds, s, memoryBound(1000, 0)), "") << "1024 x 1024 x 100 cells: 419 MB";
+    s.cells[2] = 300;
+    expectNames(failure(bounds, s, memoryBound(1000, 0)), {"grid_fit = \"bounds\": 1024 x 1024 x 300 cells"});
 }
 
 TEST(MemoryBudget, RefusalNamesTheKeysToChange)

@@ -133,20 +133,28 @@ TEST(MemoryImage, DamageIsDetected)
     std::string old = bytes;
     old[8] = 2;
     writeAll(dir + "/old.grugimg", old);
-    expectInputError(dir + "/old.grugimg", "memory image version 2, this grugsim reads version 3");
+    expectInputError(dir + "/old.grugimg",
+                     "memory image version 2, this grugsim reads version " + std::to_string(kImageFormatVersion));
 
     expectInputError(dir + "/missing.grugimg", "cannot open");
 }
 
 // The content hash is FNV-1a 64 over the constants, then each region's base, size and
 // bytes: the same value as before it was stored, so images can be compared across versions.
+// Regions added after layout 2 (the compact tables') count only when they hold bytes, so
+// a direct image's hash is what it was before they existed; a brick image's covers them.
 TEST(MemoryImage, ContentHashIsFnvOverConstantsAndRegions)
 {
-    const MemoryImage img = buildImage(test::randomSoup(120, 6), ImageBuildParams{});
+    ImageBuildParams brick;
+    brick.grug.table = TableEncoding::Brick;
+    brick.grug.tableBrickLog2 = 2;
+    for (const ImageBuildParams& bp : {ImageBuildParams{}, brick}) {
+    const MemoryImage img = buildImage(test::randomSoup(120, 6), bp);
     Fnv1a h;
     h.add(img.constants);
     for (int r = 0; r < kRegionCount; ++r) {
         const Region reg = Region(r);
+        if (r >= int(kFirstLaterRegion) && img.size(reg) == 0) continue;
         h.add(img.base(reg));
         h.add(img.size(reg));
         for (uint64_t a = 0; a < img.size(reg); ++a) h.add(*img.at(reg, img.base(reg) + a, 1));
@@ -157,6 +165,7 @@ TEST(MemoryImage, ContentHashIsFnvOverConstantsAndRegions)
     MemoryImage other = img;
     other.constants.kdRoot = 7;
     EXPECT_NE(other.contentHash(), img.contentHash());
+    }
 }
 
 // A loaded image reports the content hash its header stores; it does not recompute it.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <string>
 #include <system_error>
@@ -246,18 +247,138 @@ private:
     std::vector<size_t> m_nl, m_nr; // scratch: counts
 };
 
+// The records' cells with x in [x0, x1), as direct entries: slab[((x - x0) * ny + y) * nz + z].
+void fillSlab(const GrugForest& f, uint32_t x0, uint32_t x1, uint32_t* slab)
+{
+    const GridSpace& g = f.grid;
+    const uint64_t plane = uint64_t(g.cells[1]) * g.cells[2];
+    for (size_t i = 0; i < f.records.size(); ++i) {
+        const GroupRecord& rec = f.records[i];
+        const uint32_t lo = std::max<uint32_t>(rec.lo[0], x0), hi = std::min<uint32_t>(rec.hi[0] + 1u, x1);
+        for (uint32_t x = lo; x < hi; ++x)
+            for (uint32_t y = rec.lo[1]; y <= rec.hi[1]; ++y) {
+                uint32_t* row = slab + (x - x0) * plane + uint64_t(y) * g.cells[2] + rec.lo[2];
+                std::fill(row, row + (rec.hi[2] - rec.lo[2] + 1), uint32_t(i));
+            }
+    }
+}
+
+// The brick encoding (TableEncoding.h), one slab of bricks along x per task: the slab's
+// direct entries (B x ny x nz, never the whole grid), then per brick either the uniform
+// entry or a block. Blocks are numbered in brick order (slab by slab), so the bytes do
+// not depend on the threads.
+void encodeBrickTable(GrugForest& f, int threads)
+{
+    const GridSpace& g = f.grid;
+    const TableLayout& t = f.tableLayout;
+    GRUG_CHECK(f.records.size() < kBrickUniform, "too many groups for the brick table");
+    const uint32_t B = t.brickEdge();
+    const uint64_t perSlab = uint64_t(t.bricks[1]) * t.bricks[2];
+    const bool kd = t.encoding == TableEncoding::BrickKd;
+    const uint32_t words = t.level1Bytes() / 4; // level-1 words per brick
+    f.tableBricks.assign(t.brickCount() * words, 0);
+    std::vector<std::vector<uint32_t>> blocks(t.bricks[0]);
+    std::vector<uint64_t> uniform(t.bricks[0], 0);
+    parallelFor(t.bricks[0], threads, {}, [&](size_t s) {
+        const uint32_t x0 = uint32_t(s) * B, x1 = std::min<uint32_t>(x0 + B, g.cells[0]);
+        std::vector<uint32_t> slab(uint64_t(x1 - x0) * g.cells[1] * g.cells[2]);
+        fillSlab(f, x0, x1, slab.data());
+        std::vector<uint32_t>& out = blocks[s];
+        uint32_t* entries = &f.tableBricks[s * perSlab * words];
+        std::vector<BrickBox> boxes;
+        auto direct = [&](uint32_t x, uint32_t y, uint32_t z) {
+            return slab[(uint64_t(x - x0) * g.cells[1] + y) * g.cells[2] + z];
+        };
+        for (uint32_t by = 0; by < t.bricks[1]; ++by)
+            for (uint32_t bz = 0; bz < t.bricks[2]; ++bz) {
+                const uint32_t y0 = by * B, y1 = std::min<uint32_t>(y0 + B, g.cells[1]);
+                const uint32_t z0 = bz * B, z1 = std::min<uint32_t>(z0 + B, g.cells[2]);
+                const uint32_t first = direct(x0, y0, z0);
+                bool same = true;
+                for (uint32_t x = x0; x < x1 && same; ++x)
+                    for (uint32_t y = y0; y < y1 && same; ++y)
+                        for (uint32_t z = z0; z < z1; ++z)
+                            if (direct(x, y, z) != first) {
+                                same = false;
+                                break;
+                            }
+                uint32_t* e = &entries[(uint64_t(by) * t.bricks[2] + bz) * words];
+                if (same) ++uniform[s];
+                if (same && !kd) {
+                    *e = first | kBrickUniform;
+                    continue;
+                }
+                if (kd) {
+                    // The groups meeting the brick, as boxes in its local cells (clipped to
+                    // the brick and the grid): inline when their kd tree fits.
+                    boxes.clear();
+                    for (uint32_t x = x0; x < x1; ++x)
+                        for (uint32_t y = y0; y < y1; ++y)
+                            for (uint32_t z = z0; z < z1; ++z) {
+                                const uint32_t r = direct(x, y, z);
+                                bool known = false;
+                                for (const BrickBox& bb : boxes) known = known || bb.record == r;
+                                if (known) continue;
+                                const GroupRecord& rec = f.records[r];
+                                const uint32_t o[3] = {x0, y0, z0}, end[3] = {x1, y1, z1};
+                                BrickBox bb;
+                                bb.record = r;
+                                for (int a = 0; a < 3; ++a) {
+                                    bb.lo[a] = std::max<uint32_t>(rec.lo[a], o[a]) - o[a];
+                                    bb.hi[a] = std::min<uint32_t>(rec.hi[a], end[a] - 1) - o[a];
+                                }
+                                boxes.push_back(bb);
+                            }
+                    uint8_t bytes[16];
+                    if (encodeBrickTree(boxes.data(), boxes.size(), t.brickLog2, t.recordBits, bytes)) {
+                        std::memcpy(e, bytes, 16);
+                        continue;
+                    }
+                }
+                const uint64_t block = out.size() >> (3 * t.brickLog2); // local to the slab for now
+                // brick: the entry is the block index; brick_kd: word 0 = 0 (a block), word 1 the index
+                e[kd ? 1 : 0] = uint32_t(block);
+                out.resize(out.size() + t.cellsPerBrick(), kNoRecordEntry);
+                for (uint32_t x = x0; x < x1; ++x)
+                    for (uint32_t y = y0; y < y1; ++y)
+                        for (uint32_t z = z0; z < z1; ++z)
+                            out[t.blockEntry(uint32_t(block), x, y, z)] = direct(x, y, z);
+            }
+    });
+    uint64_t nBlocks = 0, cells = 0;
+    for (const auto& b : blocks) cells += b.size();
+    f.tableCells.reserve(cells);
+    for (size_t s = 0; s < blocks.size(); ++s) {
+        GRUG_CHECK(nBlocks + (blocks[s].size() >> (3 * t.brickLog2)) < kBrickUniform, "too many table blocks");
+        for (uint64_t i = s * perSlab; i < (s + 1) * perSlab; ++i) {
+            uint32_t* e = &f.tableBricks[i * words];
+            if (!kd && !(e[0] & kBrickUniform)) e[0] += uint32_t(nBlocks);
+            if (kd && !(e[0] & 1u)) e[1] += uint32_t(nBlocks);
+        }
+        nBlocks += blocks[s].size() >> (3 * t.brickLog2);
+        f.tableCells.insert(f.tableCells.end(), blocks[s].begin(), blocks[s].end());
+        std::vector<uint32_t>().swap(blocks[s]);
+        f.uniformBricks += uniform[s];
+    }
+}
+
 } // namespace
 
 GrugForest buildGrug(const Scene& scene, const GrugBuildParams& p)
 {
     GrugForest f;
     f.grid = GridSpace::fit(scene.bounds(), p.log2Cells, p.fixedBits, p.gridFit);
-    const uint64_t tableBytes = f.grid.cellCount() * kHashEntryBytes;
+    f.tableLayout = TableLayout::of(f.grid, p.table, p.tableBrickLog2);
+    const bool direct = p.table == TableEncoding::Direct;
+    // Direct: the whole table; brick: its first level (the second is checked once built).
+    const uint64_t tableBytes = direct ? f.grid.cellCount() * kHashEntryBytes
+                                       : f.tableLayout.brickCount() * f.tableLayout.level1Bytes();
     if (tableBytes > p.maxTableBytes)
         throw InputError("GrUG hash table of " + std::to_string(tableBytes >> 20) + " MiB (" +
                          std::to_string(f.grid.cells[0]) + " x " + std::to_string(f.grid.cells[1]) + " x " +
-                         std::to_string(f.grid.cells[2]) + " cells) exceeds the limit of " +
-                         std::to_string(p.maxTableBytes >> 20) + " MiB (grug.max_table_mib)");
+                         std::to_string(f.grid.cells[2]) + " cells" + (direct ? "" : ", first level") +
+                         ") exceeds the limit of " + std::to_string(p.maxTableBytes >> 20) +
+                         " MiB (grug.max_table_mib)");
     f.marginUnits = p.effectiveMargin();
     const int threads = threadCount(p.threads);
 
@@ -344,8 +465,16 @@ GrugForest buildGrug(const Scene& scene, const GrugBuildParams& p)
 
     // 3. The hash table, in slabs of x on every thread (each cell is written once, by the
     //    thread that owns its slab, so the first touch of each page is spread too).
-    f.table.resize(f.grid.cellCount()); // default-initialised: every entry is written below
-    {
+    if (!direct) {
+        f.tableLayout = TableLayout::of(f.grid, p.table, p.tableBrickLog2, f.records.size()); // brick_kd: W
+        encodeBrickTable(f, threads);
+        const uint64_t bytes = (f.tableBricks.size() + f.tableCells.size()) * kTableEntryBytes;
+        if (bytes > p.maxTableBytes)
+            throw InputError("GrUG hash table (" + f.tableLayout.name() + ") of " + std::to_string(bytes >> 20) +
+                             " MiB exceeds the limit of " + std::to_string(p.maxTableBytes >> 20) +
+                             " MiB (grug.max_table_mib)");
+    } else {
+        f.table.resize(f.grid.cellCount()); // default-initialised: every entry is written below
         const uint32_t n = f.grid.cells[0];
         const int slabs = int(std::min<uint32_t>(n, uint32_t(threads) * 4));
         const GridSpace& g = f.grid;

@@ -3,7 +3,8 @@
 // aligned top is then dropped, leaving a forest of free SAH subtrees, one per
 // threshold node ("group"), a record per group with its six bounds in cell units,
 // and a hash table with one 4-byte entry per cell naming the cell's group (nx * ny * nz
-// entries: 2^3k for the pow2 fit, fewer for the bounds fit, GridSpace.h).
+// entries: 2^3k for the pow2 fit, fewer for the bounds fit, GridSpace.h), or the same
+// map in a compact encoding (build.grug.table, TableEncoding.h).
 //
 // Threshold criterion (the paper leaves it open; it is a design-space axis):
 //   sah    (default) a node becomes a threshold when no aligned split has a lower SAH
@@ -25,8 +26,10 @@
 // Phases: (1) the aligned top, serially, in depth-first order (below child first), which
 // fixes the groups and their record order; (2) the groups' subtrees, on `threads` threads
 // (largest first), spliced into one node array in record order; (3) the hash table, in
-// slabs of x on every thread. The output is bit-identical at any thread count and to the
-// serial builder this replaced (tests/unit/image_threads.cpp).
+// slabs of x on every thread (the brick encoding: slabs one brick thick, each encoded
+// from its own slab of direct entries, so the full per-cell table is never held). The
+// output is bit-identical at any thread count and to the serial builder this replaced
+// (tests/unit/image_threads.cpp).
 #pragma once
 
 #include <cstdint>
@@ -35,6 +38,7 @@
 
 #include "build/GridSpace.h"
 #include "build/KdBuilder.h"
+#include "build/TableEncoding.h"
 #include "geometry/DefaultInit.h"
 #include "geometry/Scene.h"
 
@@ -51,7 +55,9 @@ struct GrugBuildParams {
     uint32_t thresholdValue = 8;
     uint32_t marginUnits = 0; // 0: default
     KdBuildParams subtree;    // the free splits below threshold nodes
-    uint64_t maxTableBytes = uint64_t(2) << 30; // refuse bigger tables
+    uint64_t maxTableBytes = uint64_t(2) << 30; // refuse bigger tables (every table region together)
+    TableEncoding table = TableEncoding::Direct; // how the table maps cells to records (TableEncoding.h)
+    int tableBrickLog2 = 3;                      // brick: 2^b cells per brick edge
     int threads = 0; // build threads; 0: hardware concurrency. The output does not depend on it
 
     uint32_t effectiveMargin() const;
@@ -87,8 +93,13 @@ struct GrugForest {
     std::vector<KdNode> nodes;         // all subtrees, each self-contained
     std::vector<uint32_t> leafIndices; // their leaf lists
     std::vector<GroupRecord> records;
-    // cellCount() entries: record index per cell (not zero-filled first: every entry is written)
+    TableLayout tableLayout; // the encoding of the table below
+    // direct: cellCount() entries, record index per cell (not zero-filled first: every
+    // entry is written); empty for the other encodings
     std::vector<uint32_t, DefaultInitAllocator<uint32_t>> table;
+    // brick: level 1 (one entry per brick) and level 2 (a block per non-uniform brick)
+    std::vector<uint32_t> tableBricks, tableCells;
+    uint64_t uniformBricks = 0;
     GrugBuildStats stats;
 };
 

@@ -63,6 +63,8 @@ std::string ImageBuildParams::canonical() const
         const KdBuildParams& st = grug.subtree;
         os << ";k=" << grug.log2Cells << ";n=" << grug.fixedBits;
         if (grug.gridFit != GridFit::Pow2) os << ";fit=" << gridFitName(grug.gridFit); // pow2 keys stay as they were
+        if (grug.table != TableEncoding::Direct) // direct keys stay as they were
+            os << ";table=" << tableEncodingName(grug.table) << ";tb=" << grug.tableBrickLog2;
         os << ";th=" << thresholdName(grug.threshold)
            << ";thv=" << grug.thresholdValue << ";margin=" << grug.effectiveMargin() << ";skt=" << st.traversalCost
            << ";ski=" << st.intersectCost << ";seb=" << st.emptyBonus << ";smd=" << st.maxDepth
@@ -151,8 +153,14 @@ MemoryImage buildImage(const Scene& scene, const ImageBuildParams& pIn)
         img.setRegion(Region::GrugNodes, std::move(f.nodes), kKdNodeBytes);
         img.setRegion(Region::GrugLeafLists, std::move(f.leafIndices), kLeafIndexBytes);
         img.setRegion(Region::GrugRecords, std::move(f.records), kGroupRecordBytes);
-        img.setRegion(Region::HashTable, std::move(f.table), kHashEntryBytes);
+        if (f.tableLayout.encoding == TableEncoding::Direct) {
+            img.setRegion(Region::HashTable, std::move(f.table), kHashEntryBytes);
+        } else {
+            img.setRegion(Region::TableBricks, std::move(f.tableBricks), f.tableLayout.level1Bytes());
+            img.setRegion(Region::TableCells, std::move(f.tableCells), kTableEntryBytes);
+        }
         ImageConstants& c = img.constants;
+        c.tableEncoding = f.tableLayout.word();
         c.hasGrug = 1;
         c.setGrid(f.grid);
         c.marginUnits = f.marginUnits;

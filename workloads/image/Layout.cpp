@@ -4,7 +4,8 @@ namespace grug {
 
 namespace {
 const char* const kNames[kRegionCount] = {"kd_nodes",   "kd_leaf_lists",   "triangles",  "grug_nodes",
-                                          "grug_leaf_lists", "grug_records", "hash_table"};
+                                          "grug_leaf_lists", "grug_records", "hash_table",
+                                          "table_bricks", "table_cells"};
 }
 
 const char* regionName(Region r) { return kNames[int(r)]; }

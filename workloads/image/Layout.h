@@ -28,9 +28,14 @@ enum class Region : uint8_t {
     GrugNodes,
     GrugLeafLists,
     GrugRecords,
-    HashTable,
+    HashTable,   // build.grug.table = "direct": one entry per cell
+    TableBricks, // "brick": one entry per brick (build/TableEncoding.h)
+    TableCells,  // "brick": a block of per-cell entries per non-uniform brick
     Count
 };
+// The first region added after image layout 2: the content hash of an image leaves out
+// regions from here on while they are empty, so images without them keep their hash.
+constexpr Region kFirstLaterRegion = Region::TableBricks;
 constexpr int kRegionCount = int(Region::Count);
 
 const char* regionName(Region r);
@@ -39,6 +44,11 @@ bool regionFromName(const std::string& name, Region& out);
 
 // Regions whose reads the paper counts as traversal reads (everything but triangles).
 inline bool isTraversalRegion(Region r) { return r != Region::Triangles; }
+// Regions of the GrUG hash table, whatever its encoding: served by the table memory.
+inline bool isTableRegion(Region r)
+{
+    return r == Region::HashTable || r == Region::TableBricks || r == Region::TableCells;
+}
 
 constexpr uint32_t kKdNodeBytes = 8;
 constexpr uint32_t kTriangleBytes = 36;

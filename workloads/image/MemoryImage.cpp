@@ -200,11 +200,48 @@ uint64_t MemoryImage::totalBytes() const
     return n;
 }
 
+uint64_t MemoryImage::tableBytes() const
+{
+    uint64_t n = 0;
+    for (int i = 0; i < kRegionCount; ++i)
+        if (isTableRegion(Region(i))) n += m_regions[i].size;
+    return n;
+}
+
+uint32_t MemoryImage::tableRecord(const uint32_t cell[3], int* reads) const
+{
+    const GridSpace g = constants.grid();
+    const TableLayout t = constants.tableLayout();
+    for (int a = 0; a < 3; ++a) GRUG_CHECK(cell[a] < g.cells[a], "table lookup of a cell outside the grid");
+    if (reads) *reads = 1;
+    if (t.encoding == TableEncoding::Direct)
+        return loadU32(at(Region::HashTable, base(Region::HashTable) + g.hash(cell[0], cell[1], cell[2]) * 4, 4));
+    const uint32_t n = t.level1Bytes();
+    const uint8_t* p = at(Region::TableBricks, base(Region::TableBricks) + t.brickIndex(cell[0], cell[1], cell[2]) * n, n);
+    uint32_t block = loadU32(p);
+    if (t.encoding == TableEncoding::BrickKd) {
+        if (block & 1u) {
+            const uint32_t m = t.brickEdge() - 1;
+            const uint32_t local[3] = {cell[0] & m, cell[1] & m, cell[2] & m};
+            return decodeBrickTree(p, t.brickLog2, t.recordBits, local);
+        }
+        block = loadU32(p + 4);
+    } else if (block & kBrickUniform) {
+        return block & ~kBrickUniform;
+    }
+    if (reads) *reads = 2;
+    return loadU32(at(Region::TableCells, base(Region::TableCells) + t.blockEntry(block, cell[0], cell[1], cell[2]) * 4, 4));
+}
+
 uint64_t MemoryImage::computeContentHash() const
 {
     Fnv1a h;
     h.add(constants);
-    for (const auto& d : m_regions) {
+    for (int i = 0; i < kRegionCount; ++i) {
+        const RegionData& d = m_regions[i];
+        // A region added after layout 2 counts only when it holds bytes: an image without
+        // it (a direct table's) has the hash it had before the region existed.
+        if (i >= int(kFirstLaterRegion) && d.size == 0) continue;
         h.add(d.base);
         h.add(uint64_t(d.size));
         h.addWordRuns(d.data, d.size); // = addBytes, faster on the hash table
@@ -327,6 +364,7 @@ ImageFileInfo MemoryImage::peek(const std::string& path)
         const Header h = openImage(path, fd, info.fileBytes);
         info.version = h.version;
         info.contentHash = h.contentHash;
+        info.constants = h.constants;
         std::string man(size_t(h.manifestBytes), '\0');
         if (!preadAll(fd.get(), man.data(), man.size(), h.manifestOffset))
             throw InputError(path + ": cannot read the manifest");
@@ -397,7 +435,15 @@ nlohmann::json MemoryImage::describe() const
         gb["grid_fit"] = gridFitName(g.fitMode);
         gb["cells"] = {g.cells[0], g.cells[1], g.cells[2]};
         gb["cells_inside_fraction"] = g.cellsInsideFraction(constants.sceneBox());
-        gb["table_mb"] = double(size(Region::HashTable)) / double(1 << 20);
+        gb["table_mb"] = double(tableBytes()) / double(1 << 20);
+        const TableLayout t = constants.tableLayout();
+        gb["table"] = tableEncodingName(t.encoding);
+        if (t.bricked()) {
+            // Level-2 blocks = non-uniform bricks; the rest take one read.
+            gb["table_brick"] = t.brickEdge();
+            gb["table_bricks"] = t.brickCount();
+            gb["table_blocks"] = size(Region::TableCells) / (uint64_t(kTableEntryBytes) * t.cellsPerBrick());
+        }
     }
     nlohmann::json regions = nlohmann::json::object();
     for (int i = 0; i < kRegionCount; ++i) {

@@ -3,7 +3,7 @@
 // registers (scene box, grid parameters), plus a JSON manifest describing how it
 // was built.
 //
-// File format (little-endian), version kImageFormatVersion (3):
+// File format (little-endian), version kImageFormatVersion (4):
 //   char[8]  magic "GRUGIMG\0"
 //   u32      version
 //   u32      region count R
@@ -42,13 +42,16 @@
 #include <nlohmann/json.hpp>
 
 #include "build/GridSpace.h"
+#include "build/TableEncoding.h"
 #include "geometry/Aabb.h"
 #include "geometry/Error.h"
 #include "image/Layout.h"
 
 namespace grug {
 
-constexpr uint32_t kImageFormatVersion = 3; // the file container (v2: no content hash, copied on load)
+// The file container (v2: no content hash, copied on load; v3: 7 regions, before the
+// table encodings' table_bricks and table_cells).
+constexpr uint32_t kImageFormatVersion = 4;
 constexpr uint32_t kImageLayoutVersion = 2; // the bytes of simulated memory (cache keys say "format=")
 constexpr uint64_t kRegionAlign = 4096;
 constexpr uint64_t kFirstBase = 0x10000; // address 0 is never valid
@@ -71,7 +74,9 @@ struct ImageConstants {
     uint32_t gridCells = 0;
     int64_t gridOriginUnits[3] = {0, 0, 0};
     uint32_t grugRecords = 0;
-    uint32_t reserved = 0;
+    // The hash table's encoding, TableLayout::word() (build/TableEncoding.h): 0 for
+    // direct (this word was padding before the encodings, so direct images keep their bytes).
+    uint32_t tableEncoding = 0;
 
     GridSpace grid() const
     {
@@ -99,6 +104,8 @@ struct ImageConstants {
         if (g.fitMode == GridFit::Bounds) gridCells |= 1u << 31;
     }
 
+    TableLayout tableLayout() const { return TableLayout::fromWord(tableEncoding, grid()); }
+
     Aabb sceneBox() const
     {
         return {{sceneLo[0], sceneLo[1], sceneLo[2]}, {sceneHi[0], sceneHi[1], sceneHi[2]}};
@@ -115,6 +122,7 @@ struct ImageFileInfo {
     uint32_t version = 0;
     uint64_t fileBytes = 0;
     uint64_t contentHash = 0;
+    ImageConstants constants;
     nlohmann::json manifest = nlohmann::json::object();
 };
 
@@ -138,6 +146,12 @@ public:
     uint64_t elements(Region r) const { return size(r) / m_regions[int(r)].elementBytes; }
     uint32_t elementBytes(Region r) const { return m_regions[int(r)].elementBytes; }
     uint64_t totalBytes() const;
+    // Bytes of the GrUG hash table, every region of its encoding (isTableRegion).
+    uint64_t tableBytes() const;
+    // The record index the table holds for a cell, decoded on the host, and the table
+    // reads a lookup of it takes (1, or 2 for a non-uniform brick). For tests and
+    // reports only: kernels read the table through their memory port.
+    uint32_t tableRecord(const uint32_t cell[3], int* reads = nullptr) const;
 
     // The bytes at [addr, addr + n) of region r. A request outside the region is a
     // model bug (a kernel decoded garbage), reported loudly.

@@ -113,7 +113,7 @@ bool CoreEngine::peek(Issue& out) const
     }
     if (found) {
         out.req = m_slots[out.slot].kernel->request();
-        out.table = out.req.region == Region::HashTable;
+        out.table = isTableRegion(out.req.region);
     }
     return found;
 }
@@ -177,6 +177,12 @@ void CoreEngine::respond(uint32_t slot, uint64_t timePs, const uint8_t* data)
     const uint64_t end = alu(timePs, cycles);
 
     const bool done = s.kernel->done();
+    // A second table read right after a table read (a non-uniform brick's block): the
+    // unit forms its address from the first entry and issues it, one more lookup issue.
+    if (m_t.grug && !done && isTableRegion(req.region) && isTableRegion(s.kernel->request().region)) {
+        s.readyPs = end + uint64_t(m_t.hashCycles) * period;
+        return;
+    }
     if (m_t.grug && s.inGroup && (d.hashLookups > 0 || done)) {
         // The done buffer has both results once the walk and the DDA are finished.
         const uint64_t lo = std::max(s.ddaStartPs, s.walkStartPs), hi = std::min(s.ddaEndPs, end);

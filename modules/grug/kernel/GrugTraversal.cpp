@@ -60,18 +60,50 @@ void GrugTraversal::requestTable(const uint32_t cell[3])
 {
     ++m_ops.hashLookups;
     m_state = State::TableRead;
-    m_req = {m_cfg.tableBase + m_cfg.grid.hash(cell[0], cell[1], cell[2]) * kHashEntryBytes, kHashEntryBytes,
-             Region::HashTable};
+    if (m_cfg.table.encoding == TableEncoding::Direct) {
+        m_req = {m_cfg.tableBase + m_cfg.grid.hash(cell[0], cell[1], cell[2]) * kHashEntryBytes, kHashEntryBytes,
+                 Region::HashTable};
+        return;
+    }
+    for (int a = 0; a < 3; ++a) m_cell[a] = cell[a];
+    const uint32_t bytes = m_cfg.table.level1Bytes();
+    m_req = {m_cfg.tableBase + m_cfg.table.brickIndex(cell[0], cell[1], cell[2]) * bytes, bytes, Region::TableBricks};
+}
+
+void GrugTraversal::requestRecord(uint32_t record)
+{
+    m_state = State::RecordRead;
+    m_req = {m_cfg.recordBase + uint64_t(record) * kGroupRecordBytes, kGroupRecordBytes, Region::GrugRecords};
 }
 
 void GrugTraversal::supply(const uint8_t* data)
 {
     switch (m_state) {
     case State::TableRead: {
-        const uint32_t record = loadU32(data);
-        m_state = State::RecordRead;
-        m_req = {m_cfg.recordBase + uint64_t(record) * kGroupRecordBytes, kGroupRecordBytes, Region::GrugRecords};
+        const uint32_t entry = loadU32(data);
+        const TableLayout& t = m_cfg.table;
+        if (t.encoding == TableEncoding::Direct) return requestRecord(entry);
+        uint32_t block = entry;
+        if (t.encoding == TableEncoding::BrickKd) {
+            if (entry & 1u) { // the brick's groups inline: the cell's low bits walk its tree
+                const uint32_t mask = t.brickEdge() - 1;
+                const uint32_t local[3] = {m_cell[0] & mask, m_cell[1] & mask, m_cell[2] & mask};
+                return requestRecord(decodeBrickTree(data, t.brickLog2, t.recordBits, local));
+            }
+            block = loadU32(data + 4);
+        } else if (entry & kBrickUniform) {
+            return requestRecord(entry & ~kBrickUniform); // a uniform brick: one read
+        }
+        // The brick's block: the cell's low bits select its entry (a dependent read).
+        m_state = State::CellRead;
+        m_req = {m_cfg.cellsBase + t.blockEntry(block, m_cell[0], m_cell[1], m_cell[2]) * kTableEntryBytes,
+                 kTableEntryBytes, Region::TableCells};
         return;
+    }
+    case State::CellRead: {
+        const uint32_t record = loadU32(data);
+        GRUG_CHECK(record != kNoRecordEntry, "brick table: a cell outside the grid was looked up");
+        return requestRecord(record);
     }
     case State::RecordRead: {
         ++m_ops.groupsVisited;

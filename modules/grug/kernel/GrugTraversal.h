@@ -1,5 +1,6 @@
 // GrUG traversal as a step machine, in the order of the paper's Fig. 4:
-//   hash init + DDA init -> hash -> table read -> group-record read ->
+//   hash init + DDA init -> hash -> table read (a brick table's non-uniform brick:
+//   a second, dependent table read, build/TableEncoding.h) -> group-record read ->
 //   subtree walk and intersection within the group (while the DDA runs to the
 //   group's exit) -> done-buffer decision -> re-hash of the exit cell -> ...
 // It ends with a hit certainly inside the groups visited so far, or when the ray
@@ -16,7 +17,9 @@ namespace grug {
 struct GrugKernelConfig {
     GridSpace grid;
     uint32_t marginUnits = 0;
-    uint64_t tableBase = 0;
+    TableLayout table;       // the table's encoding (ImageConstants::tableLayout())
+    uint64_t tableBase = 0;  // direct: hash_table; brick: table_bricks
+    uint64_t cellsBase = 0;  // brick: table_cells
     uint64_t recordBase = 0;
     KdTreeRefs refs; // the GrUG forest and the shared triangles
     Aabb sceneBox;
@@ -35,7 +38,8 @@ public:
     const uint32_t* startUnits() const { return m_q; }
 
 private:
-    enum class State : uint8_t { TableRead, RecordRead, Walk, Done };
+    enum class State : uint8_t { TableRead, CellRead, RecordRead, Walk, Done };
+    void requestRecord(uint32_t record);
     void requestTable(const uint32_t cell[3]);
     void afterGroup();
     void runDda(const uint32_t lo[3], const uint32_t hi[3]);
@@ -51,6 +55,7 @@ private:
     float m_tExit = 0;
     float m_tGridExit = 0; // the real ray's exit from the grid box (widened)
     uint32_t m_q[3] = {0, 0, 0};
+    uint32_t m_cell[3] = {0, 0, 0}; // the cell being looked up
     MemRequest m_req;
     State m_state = State::Done;
     Hit m_best;

@@ -259,8 +259,9 @@ uint64_t raysInFile(const std::string& path)
 }
 
 // Before any work: the frame, the rays a timed run holds and the GrUG table must fit
-// run.max_memory_mb (MemoryBudget.h).
-void checkMemory(const RunOptions& opt, const Params& p, size_t schemes, bool timed)
+// run.max_memory_mb (MemoryBudget.h). A bounds grid's cells are known only from the
+// scene: called again with it once it is loaded, before the image is built.
+void checkMemory(const RunOptions& opt, const Params& p, size_t schemes, bool timed, const Scene* scene = nullptr)
 {
     RunShape shape;
     shape.timed = timed;
@@ -272,6 +273,12 @@ void checkMemory(const RunOptions& opt, const Params& p, size_t schemes, bool ti
                        ? uint64_t(p.workload.width) * uint64_t(p.workload.height)
                        : 0;
     if (!shape.cameraRays && timed) shape.fileRays = raysInFile(p.workload.raysFile);
+    shape.buildThreads = imageThreads();
+    if (scene && shape.grug) {
+        const GridSpace g = GridSpace::fit(scene->bounds(), p.grugBuild.log2Cells, p.grugBuild.fixedBits,
+                                           p.grugBuild.gridFit);
+        for (int a = 0; a < 3; ++a) shape.cells[a] = g.cells[a];
+    }
     checkRunMemory(p, shape, memoryBound(p.run.maxMemoryMb, physicalMemoryBytes()));
 }
 
@@ -452,7 +459,7 @@ nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResu
         j["schemes"][schemeName(st.scheme)] = schemeStatsJson(st);
         j["schemes"][schemeName(st.scheme)]["by_ray_type"] = typeStatsJson(st);
         if (timed) j["schemes"][schemeName(st.scheme)]["timed"] = r.timedReports[s];
-        const uint64_t tableBytes = img.image.size(Region::HashTable);
+        const uint64_t tableBytes = img.image.tableBytes();
         j["schemes"][schemeName(st.scheme)]["energy"] = energyJson(p, st, tableBytes, timed ? &r.timedReports[s] : nullptr);
         j["schemes"][schemeName(st.scheme)]["area"] = areaJson(p, st, tableBytes);
         timing["schemes"][schemeName(st.scheme)] = schemeTimingJson(st);
@@ -560,6 +567,7 @@ int runCommand(const RunOptions& opt)
     const Scene scene = loadSceneSpec(p.workload.scene, p.workload.camera);
     scene.validate(sceneName);
     for (const std::string& w : sceneWarnings(scene, sceneName)) warn(w);
+    if (p.grugBuild.gridFit == GridFit::Bounds) checkMemory(opt, p, schemes.size(), timed, &scene); // its table, now
     const bool cameraRays = p.workload.raysFile.empty();
     const Camera cam = cameraRays ? runCamera(p, scene) : Camera{};
     Primaries rays = openPrimaries(p, cam, timed);
