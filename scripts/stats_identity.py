@@ -46,20 +46,6 @@ INTENDED = [
      "on-chip energy (core, GrUG unit, table memory, done buffer, cache hook) and DRAM energy per component, "
      "per ray, Mrays/J and timed average power (issue 17): a new block"),
     ("schemes.*.area", "*", "area of the GrUG hardware per component (issue 17): a new block"),
-    # LT cases only: "*-lt*" and "lt-*" (a bare "*lt*" also matched the AT cases default-at and
-    # default-at-kd-hits, whose name has "lt" in "default").
-    ("schemes.*.timed", "*-lt*",
-     "a --scheme both timed run simulates each scheme alone: its LT figures are the scheme's own LT run, no "
-     "longer shifted by the other machine's processes interleaving in one kernel (AT was already independent)"),
-    ("schemes.*.timed", "lt-*",
-     "a --scheme both timed run simulates each scheme alone: its LT figures are the scheme's own LT run, no "
-     "longer shifted by the other machine's processes interleaving in one kernel (AT was already independent)"),
-    ("schemes.*.by_ray_type.*.cycles_per_ray", "*-lt*",
-     "a --scheme both timed run simulates each scheme alone: its LT figures are the scheme's own LT run, no "
-     "longer shifted by the other machine's processes interleaving in one kernel (AT was already independent)"),
-    ("schemes.*.by_ray_type.*.cycles_per_ray", "lt-*",
-     "a --scheme both timed run simulates each scheme alone: its LT figures are the scheme's own LT run, no "
-     "longer shifted by the other machine's processes interleaving in one kernel (AT was already independent)"),
     ("workload.invalid_rays", "*",
      "new stat: input rays that are not valid, by reason (all 0 for camera rays; issue 15)"),
     ("image.grug_build.grid_fit", "*", "new stat: the grid fit (build.grug.grid_fit; pow2 in every case here)"),
@@ -82,30 +68,30 @@ INTENDED = [
                 "queue_mean", "backlog", "banks")],
     ("schemes.*.timed.dram.backlog", "*", "new stat: the AT backlog's organisation (dram.backlog), mean wait and size"),
     ("schemes.*.timed.dram.banks", "*", "new stat: bursts per bank, the hottest banks and their regions (issue 13 item 5)"),
-    # The AT backlog per channel (dram.backlog = "per_channel", the new default): a request
-    # for an idle channel no longer waits behind one for a full channel, and a request
-    # spanning channels enters each channel's queue on its own. It moves every AT figure
-    # of the cases whose channel queues fill (queue_depth 2; the table in DRAM) and
-    # nothing in the others (their backlog is always empty). AT_MODEL_CHANGES lets their
-    # cycles move too.
-    ("schemes.*.timed", "queue-full-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
-    ("schemes.*.by_ray_type.*.cycles_per_ray", "queue-full-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
-    ("schemes.*.timed", "table-dram-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
-    ("schemes.*.by_ray_type.*.cycles_per_ray", "table-dram-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
-    ("schemes.*.timed", "paper-conf-at-*", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
-    ("schemes.*.by_ray_type.*.cycles_per_ray", "paper-conf-at-*", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+    # Changes of the model's timed figures are not listed here but in MODEL_CHANGES
+    # below: tolerated only when asked for, so later comparisons keep them exact.
 ]
 
-# Changes of the AT reference model itself: the AT_PROTECTED fields (cycles) may move in
-# these cases only, each with its reason (an INTENDED entry must list the case as well).
-AT_MODEL_CHANGES = [
-    ("schemes.*.timed", "queue-full-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
-    ("schemes.*.by_ray_type.*.cycles_per_ray", "queue-full-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
-    ("schemes.*.timed", "table-dram-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
-    ("schemes.*.by_ray_type.*.cycles_per_ray", "table-dram-at", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
-    ("schemes.*.timed", "paper-conf-at-*", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
-    ("schemes.*.by_ray_type.*.cycles_per_ray", "paper-conf-at-*", "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
-]
+# Changes of a timed model itself, each allowed only when the comparison names it
+# (`stats_identity.sh OLD NEW --allow-model-change NAME`, for the commit that made
+# it): then every timed figure of its cases, AT cycles included, may move.
+MODEL_CHANGES = {
+    # A --scheme both timed run simulates each scheme alone (TimedApart): its LT figures
+    # are the scheme's own LT run, no longer shifted by the other machine's processes
+    # interleaving in one kernel (AT was already independent). LT cases only: "*-lt*"
+    # and "lt-*" (a bare "*lt*" also matches default-at, "lt" in "default").
+    "schemes_apart": (["*-lt*", "lt-*"],
+                      "a --scheme both timed run simulates each scheme alone: its LT figures are the scheme's own "
+                      "LT run (AT was already independent)"),
+    # dram.backlog = "per_channel" (the new default): a request for an idle channel no
+    # longer waits behind one for a full channel, and a request spanning channels
+    # enters each channel's queue on its own. It moves every AT figure of the cases
+    # whose channel queues fill (queue_depth 2; the table in DRAM; paper-2009) and
+    # nothing in the others (their backlog is always empty). docs/paper/TIMED.md.
+    "backlog_per_channel": (["queue-full-at", "table-dram-at", "paper-conf-at-*"],
+                            "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+}
+MODEL_FIELDS = ["schemes.*.timed", "schemes.*.by_ray_type.*.cycles_per_ray"]
 
 # Renamed stats: old path -> new path.
 RENAMED = {
@@ -168,6 +154,14 @@ def main():
             if fnmatch.fnmatchcase(pat, prot) or fnmatch.fnmatchcase(prot, pat):
                 sys.exit(f"stats_identity: intended difference {pat} touches protected field {prot}")
     work, names = sys.argv[1], sys.argv[2:]
+    allowed = [a for a in os.environ.get("STATS_IDENTITY_MODEL_CHANGES", "").split(",") if a]
+    for a in allowed:
+        if a not in MODEL_CHANGES:
+            sys.exit(f"stats_identity: --allow-model-change {a}: unknown (known: {', '.join(MODEL_CHANGES)})")
+    at_cases = [c for a in allowed for c in MODEL_CHANGES[a][0]]
+    for a in allowed:
+        cases, why = MODEL_CHANGES[a]
+        INTENDED.extend((f, c, why) for c in cases for f in MODEL_FIELDS)
     bad = 0
     noted = {}
     for name in names:
@@ -181,7 +175,7 @@ def main():
         for o, n in RENAMED.items():
             if o in old:
                 old[n] = old.pop(o)
-        at_change = any(fnmatch.fnmatchcase(name, c) for _, c, _ in AT_MODEL_CHANGES)
+        at_change = any(fnmatch.fnmatchcase(name, c) for c in at_cases)
         protected = PROTECTED + (AT_PROTECTED if new.get("config.run.mode") == "at" and not at_change else [])
         diffs = []
         for k in sorted(set(old) | set(new)):

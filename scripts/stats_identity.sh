@@ -3,6 +3,7 @@
 # output folder and image cache, and compare every stats.json (and hits file).
 #
 #   scripts/stats_identity.sh OLD_BIN NEW_BIN [--quick] [--only REGEX] [--keep DIR] [--old-configs DIR]
+#                             [--allow-model-change NAME]...
 #
 # Compared: everything in stats.json except the echo of the resolved config
 # (`config`), the binary's version string and the image's format fields (see
@@ -19,18 +20,22 @@
 # --old-configs DIR: the old binary reads its configs from DIR (its own checkout's
 # configs/, e.g. `git worktree add /tmp/old OLD_COMMIT`), for when the new configs
 # carry keys the old binary does not know.
+# --allow-model-change NAME: this comparison spans a change of a timed model itself,
+# named in stats_identity.py (MODEL_CHANGES, each with its cases and reason): in those
+# cases every timed figure, AT cycles included, may move. Without it they are exact.
 set -uo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-usage() { echo "usage: scripts/stats_identity.sh OLD_BIN NEW_BIN [--quick] [--only REGEX] [--keep DIR]" >&2; exit 2; }
+usage() { echo "usage: scripts/stats_identity.sh OLD_BIN NEW_BIN [--quick] [--only REGEX] [--keep DIR] [--old-configs DIR] [--allow-model-change NAME]" >&2; exit 2; }
 [ $# -ge 2 ] || usage
 old=$(readlink -f "$1") new=$(readlink -f "$2"); shift 2
-quick=0 only='' keep='' oldcfg=''
+quick=0 only='' keep='' oldcfg='' atchanges=''
 while [ $# -gt 0 ]; do
   case $1 in
     --quick) quick=1 ;;
     --only) only=${2:?}; shift ;;
     --keep) keep=${2:?}; shift ;;
     --old-configs) oldcfg=$(readlink -f "${2:?}"); shift ;;
+    --allow-model-change) atchanges=${atchanges:+$atchanges,}${2:?}; shift ;;
     *) usage ;;
   esac
   shift
@@ -115,4 +120,4 @@ xargs -P "$jobs" -L 1 bash -c 'run_case "$@"' _ <"$list" || fail=1
 if [ $fail != 0 ]; then echo "stats_identity: a run failed (logs in $work; use --keep DIR to keep them)" >&2; exit 2; fi
 names=$(awk '$1=="old"{print $2}' "$list")
 # shellcheck disable=SC2086
-/usr/bin/python3 "$here/scripts/stats_identity.py" "$work" $names
+STATS_IDENTITY_MODEL_CHANGES=$atchanges /usr/bin/python3 "$here/scripts/stats_identity.py" "$work" $names

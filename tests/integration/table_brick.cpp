@@ -66,7 +66,9 @@ void check(TimedMode mode, GridFit fit, bool tableInDram, TableEncoding enc = Ta
     EXPECT_EQ(differTimed, 0u) << "timed hits equal functional hits";
     for (int r = 0; r < kRegionCount; ++r) {
         EXPECT_EQ(t.functional.reads[size_t(r)], f.reads[size_t(r)]) << regionName(Region(r));
-        if (!isTableRegion(Region(r))) EXPECT_EQ(f.reads[size_t(r)], d.reads[size_t(r)]) << regionName(Region(r));
+        if (!isTableRegion(Region(r))) {
+            EXPECT_EQ(f.reads[size_t(r)], d.reads[size_t(r)]) << regionName(Region(r));
+        }
     }
     const uint64_t level2 = f.reads[size_t(Region::TableCells)];
     ASSERT_GT(level2, 0u) << "some lookups land in non-uniform bricks";
