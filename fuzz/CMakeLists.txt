@@ -58,8 +58,8 @@ set(_dram ${GRUG_ROOT}/modules/dram/kernel/Dramsim3Ini.cpp ${GRUG_ROOT}/modules/
     ${GRUG_ROOT}/modules/dram/kernel/AddressDecoder.cpp)
 add_library(fuzz_config_lib STATIC ${GRUG_ROOT}/platform/src/Config.cpp ${GRUG_ROOT}/platform/src/ConfigOutput.cpp
             ${GRUG_ROOT}/platform/src/Params.cpp ${GRUG_ROOT}/platform/src/ParamsDram.cpp
-            ${GRUG_ROOT}/platform/src/SweepSpec.cpp ${GRUG_ROOT}/platform/src/TomlText.cpp ${_dram})
-target_include_directories(fuzz_config_lib PUBLIC ${GRUG_ROOT}/modules/dram/kernel)
+            ${GRUG_ROOT}/platform/src/sweep/SweepSpec.cpp ${GRUG_ROOT}/platform/src/TomlText.cpp ${_dram})
+target_include_directories(fuzz_config_lib PUBLIC ${GRUG_ROOT}/modules/dram/kernel ${GRUG_ROOT}/platform/src/sweep)
 target_compile_definitions(fuzz_config_lib PUBLIC TOML_HEADER_ONLY=1)
 target_link_libraries(fuzz_config_lib PUBLIC fuzz_grug)
 

@@ -1,11 +1,14 @@
 # platform: putting a machine together and running it: config, the grugsim
 # command, stats, reports and image outputs.
-file(GLOB GRUG_PLATFORM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# src/sweep: `grugsim sweep` (spec, backends, results.csv); it runs points as processes
+# and holds no SystemC.
+file(GLOB GRUG_PLATFORM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/sweep/*.cpp)
 list(FILTER GRUG_PLATFORM_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 if(GRUG_PLATFORM_SOURCES)
   add_library(grug_platform STATIC ${GRUG_PLATFORM_SOURCES})
   add_library(grug::platform ALIAS grug_platform)
-  target_include_directories(grug_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_include_directories(grug_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/src/sweep)
   target_link_libraries(grug_platform
     PUBLIC grug::workloads grug::core_kernel grug::grug_kernel grug::dram_kernel nlohmann_json::nlohmann_json
     PRIVATE OpenEXR::OpenEXR PNG::PNG CLI11::CLI11 tomlplusplus::tomlplusplus grug_warnings)
