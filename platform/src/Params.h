@@ -12,6 +12,8 @@
 #include "DramConfig.h"
 #include "build/GrugBuilder.h"
 #include "build/KdBuilder.h"
+#include "effects/EffectAnalysis.h"
+#include "geometry/Ray.h"
 
 namespace grug {
 
@@ -19,8 +21,9 @@ class Config;
 
 struct RunParams {
     enum class Mode { Functional, Lt, At };
+    // Which schemes a run traces: a selection (one traced scheme is grug::Scheme).
     enum class Scheme { Kd, Grug, Both };
-    enum class Query { Closest, Any };
+    using Query = grug::Query; // the kernels' own (geometry/Ray.h): no second enum, no converter
     Mode mode = Mode::Functional;
     Scheme scheme = Scheme::Both;
     Query query = Query::Closest;
@@ -190,7 +193,7 @@ struct StatsParams {
 };
 
 struct EffectsParams {
-    enum class Mode { Auto, Off, On }; // auto: on when the scene has the feature
+    using Mode = EffectPolicy::Mode; // auto: on when the scene has the feature (effects/EffectAnalysis.h)
     Mode shadows = Mode::Auto, reflections = Mode::Auto, refractions = Mode::Auto, ao = Mode::Off;
     int aoRays = 4;
     double metallicThreshold = 0.5;

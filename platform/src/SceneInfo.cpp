@@ -18,16 +18,6 @@ namespace {
 
 using nlohmann::json;
 
-EffectPolicy::Mode policyMode(EffectsParams::Mode m)
-{
-    switch (m) {
-    case EffectsParams::Mode::Auto: return EffectPolicy::Mode::Auto;
-    case EffectsParams::Mode::Off: return EffectPolicy::Mode::Off;
-    case EffectsParams::Mode::On: return EffectPolicy::Mode::On;
-    }
-    return EffectPolicy::Mode::Auto;
-}
-
 json vec3(const glm::vec3& v) { return json::array({v.x, v.y, v.z}); }
 
 json materialList(const Scene& s, const std::vector<uint32_t>& ids)
@@ -68,10 +58,10 @@ std::string pad(const std::string& s, size_t w) { return s.size() >= w ? s + " "
 EffectPolicy effectPolicyFrom(const EffectsParams& e)
 {
     EffectPolicy p;
-    p.shadows = policyMode(e.shadows);
-    p.reflections = policyMode(e.reflections);
-    p.refractions = policyMode(e.refractions);
-    p.ao = policyMode(e.ao);
+    p.shadows = e.shadows;
+    p.reflections = e.reflections;
+    p.refractions = e.refractions;
+    p.ao = e.ao;
     p.metallicThreshold = float(e.metallicThreshold);
     p.mirrorMaxRoughness = float(e.mirrorMaxRoughness);
     p.maxDepth = e.maxDepth;

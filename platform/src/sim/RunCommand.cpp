@@ -586,7 +586,7 @@ int runCommand(const RunOptions& opt)
     }
     const CacheResult img = buildOrLoadImage(scene, bp, cacheDir);
 
-    const Query query = p.run.query == RunParams::Query::Any ? Query::Any : Query::Closest;
+    const Query query = p.run.query;
     const RunInputs in{opt,       p,   scene,        img.image,  schemes, query, generator.any() ? &generator : nullptr,
                        cameraRays, cam, rays.stream.get(), &rays.timed};
     RunResults r = timed ? runTimedMode(in, spec) : runFunctionalMode(in);
