@@ -139,6 +139,10 @@ set_tests_properties(golden_sweep_messages PROPERTIES LABELS "golden" TIMEOUT 30
 # scene) and every traversal read count of both schemes, pinned exactly.
 grug_golden_script(golden_paper_direction paper_direction.sh paper_direction "golden" 300)
 
+# Every key of the timed machine reaches its module (a run with it changed moves the
+# timed figures, energy or area), and every such key in configs/README.md has a case.
+grug_golden_script(golden_keys_reach keys_reach.sh keys_reach "golden;integration" 300)
+
 # grug_unit.dda = "group": the same hits, reads and steps as the cell mode; the DDA's
 # busy time per group as the closed form says, in AT and LT.
 grug_golden_script(golden_dda_modes dda_modes.sh dda_modes "golden;integration" 300)
