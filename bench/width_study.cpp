@@ -55,7 +55,7 @@
 #include "GrugTraversal.h"
 #include "Intersect.h"
 #include "SceneSource.h"
-#include "build/GridSpace.h"
+#include "accel/GridSpace.h"
 #include "geometry/Error.h"
 #include "image/ImageBuilder.h"
 

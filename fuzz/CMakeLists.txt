@@ -30,7 +30,7 @@ add_link_options(${_san})
 
 # The sources under test, compiled again here with the flags above.
 file(GLOB _geometry CONFIGURE_DEPENDS ${GRUG_ROOT}/workloads/geometry/*.cpp)
-file(GLOB _build CONFIGURE_DEPENDS ${GRUG_ROOT}/workloads/build/*.cpp)
+file(GLOB _build CONFIGURE_DEPENDS ${GRUG_ROOT}/workloads/accel/*.cpp)
 file(GLOB _image CONFIGURE_DEPENDS ${GRUG_ROOT}/workloads/image/*.cpp)
 file(GLOB _rays CONFIGURE_DEPENDS ${GRUG_ROOT}/workloads/rays/*.cpp)
 file(GLOB _core CONFIGURE_DEPENDS ${GRUG_ROOT}/modules/core/kernel/*.cpp)

@@ -42,7 +42,7 @@
 
 #include "BruteForce.h"
 #include "FunctionalRun.h"
-#include "build/GridSpace.h"
+#include "accel/GridSpace.h"
 #include "geometry/Error.h"
 #include "geometry/Scene.h"
 #include "image/ImageBuilder.h"

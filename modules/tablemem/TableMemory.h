@@ -18,7 +18,7 @@
 #include "Calendar.h"
 #include "Txn.h"
 #include "WaitStats.h"
-#include "build/GrugBuilder.h"
+#include "accel/GrugBuilder.h"
 #include "image/MemoryImage.h"
 
 namespace grug {

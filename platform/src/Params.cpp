@@ -184,7 +184,7 @@ GrugBuildCfg GrugBuildCfg::fromConfig(Config& c)
                                 "Grid fit: pow2 = grid_cells per axis over power-of-two extents; bounds = the same "
                                 "cells, only those covering the scene's min..max (docs/GRUG.md).");
     p.threshold = choice<Threshold>(c, "build.grug.threshold", "sah", {"sah", "prims", "cells", "depth"},
-                                    "Where grid-aligned splitting stops (see workloads/build/GrugBuilder.h).");
+                                    "Where grid-aligned splitting stops (see workloads/accel/GrugBuilder.h).");
     p.thresholdValue = uint32_t(c.getInt("build.grug.threshold_value", 8, 0, 1 << 30,
                                          "Parameter of the threshold: triangles (sah, prims), cells (cells) or depth (depth)."));
     p.marginUnits = uint32_t(c.getInt("build.grug.margin_units", 0, 0, 1 << 20,

@@ -10,8 +10,8 @@
 #include <string>
 
 #include "DramConfig.h"
-#include "build/GrugBuilder.h"
-#include "build/KdBuilder.h"
+#include "accel/GrugBuilder.h"
+#include "accel/KdBuilder.h"
 #include "effects/EffectAnalysis.h"
 #include "geometry/Ray.h"
 

@@ -5,7 +5,7 @@
 #include <array>
 
 #include "HardCases.h"
-#include "build/Clip.h"
+#include "accel/Clip.h"
 
 using namespace grug;
 using namespace grug::hard;

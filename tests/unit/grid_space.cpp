@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "RayGenerators.h"
-#include "build/GridSpace.h"
+#include "accel/GridSpace.h"
 #include "geometry/Error.h"
 
 using namespace grug;

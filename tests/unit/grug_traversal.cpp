@@ -9,7 +9,7 @@
 #include "RayGenerators.h"
 #include "SceneFixtures.h"
 #include "TestSupport.h"
-#include "build/Clip.h"
+#include "accel/Clip.h"
 #include "image/ImageBuilder.h"
 #include "procedural/Procedural.h"
 #include "scene/GltfLoader.h"

@@ -13,8 +13,8 @@
 
 #include <gtest/gtest.h>
 
-#include "build/Clip.h"
-#include "build/KdBuilder.h"
+#include "accel/Clip.h"
+#include "accel/KdBuilder.h"
 
 namespace grug {
 namespace {

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "build/KdBuildDetail.h"
+#include "accel/KdBuildDetail.h"
 
 using namespace grug::kddetail;
 

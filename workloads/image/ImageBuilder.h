@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "build/GrugBuilder.h"
-#include "build/KdBuilder.h"
+#include "accel/GrugBuilder.h"
+#include "accel/KdBuilder.h"
 #include "geometry/Scene.h"
 #include "image/MemoryImage.h"
 

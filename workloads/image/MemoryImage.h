@@ -41,8 +41,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "build/GridSpace.h"
-#include "build/TableEncoding.h"
+#include "accel/GridSpace.h"
+#include "accel/TableEncoding.h"
 #include "geometry/Aabb.h"
 #include "geometry/Error.h"
 #include "image/Layout.h"

@@ -15,7 +15,7 @@
 
 #include <cstdint>
 
-#include "build/GridSpace.h"
+#include "accel/GridSpace.h"
 
 namespace grug {
 

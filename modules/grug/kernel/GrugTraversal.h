@@ -10,7 +10,7 @@
 #include "Dda.h"
 #include "KdWalker.h"
 #include "Kernel.h"
-#include "build/GrugBuilder.h"
+#include "accel/GrugBuilder.h"
 
 namespace grug {
 

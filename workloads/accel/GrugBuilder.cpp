@@ -1,4 +1,4 @@
-#include "build/GrugBuilder.h"
+#include "accel/GrugBuilder.h"
 
 #include <algorithm>
 #include <atomic>
@@ -9,7 +9,7 @@
 #include <system_error>
 #include <thread>
 
-#include "build/Clip.h"
+#include "accel/Clip.h"
 #include "geometry/Error.h"
 
 namespace grug {

@@ -1,4 +1,4 @@
-#include "build/GridSpace.h"
+#include "accel/GridSpace.h"
 
 #include <algorithm>
 #include <limits>

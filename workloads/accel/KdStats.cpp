@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <utility>
 
-#include "build/KdBuilder.h"
+#include "accel/KdBuilder.h"
 #include "geometry/Error.h"
 
 namespace grug {

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "build/KdBuilder.h"
+#include "accel/KdBuilder.h"
 
 namespace grug::kddetail {
 

@@ -36,9 +36,9 @@
 #include <string>
 #include <vector>
 
-#include "build/GridSpace.h"
-#include "build/KdBuilder.h"
-#include "build/TableEncoding.h"
+#include "accel/GridSpace.h"
+#include "accel/KdBuilder.h"
+#include "accel/TableEncoding.h"
 #include "geometry/DefaultInit.h"
 #include "geometry/Scene.h"
 

@@ -2,7 +2,7 @@
 // The clip planes are the box faces pushed out by a small tolerance (see Clip.h), so a
 // triangle that exactly touches a face survives even when rounding would put the touching
 // point a hair outside; the result is clamped back into the box.
-#include "build/Clip.h"
+#include "accel/Clip.h"
 
 #include <cmath>
 

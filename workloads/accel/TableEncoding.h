@@ -39,7 +39,7 @@
 #include <cstdint>
 #include <string>
 
-#include "build/GridSpace.h"
+#include "accel/GridSpace.h"
 
 namespace grug {
 

@@ -1,4 +1,4 @@
-#include "build/TableEncoding.h"
+#include "accel/TableEncoding.h"
 
 #include <algorithm>
 #include <vector>

@@ -4,7 +4,7 @@
 // Threads: subtrees below the grain are built independently (each into its own node and
 // leaf arrays) and spliced in preorder, relocating node indices and leaf-list offsets, so
 // the result is bit-identical to a sequential build whatever the thread count.
-#include "build/KdBuilder.h"
+#include "accel/KdBuilder.h"
 
 #include <algorithm>
 #include <atomic>
@@ -15,8 +15,8 @@
 #include <system_error>
 #include <thread>
 
-#include "build/Clip.h"
-#include "build/KdBuildDetail.h"
+#include "accel/Clip.h"
+#include "accel/KdBuildDetail.h"
 #include "geometry/Error.h"
 
 namespace grug {

@@ -11,8 +11,8 @@
 #include <cstring>
 #include <limits>
 
-#include "build/Clip.h"
-#include "build/KdBuildDetail.h"
+#include "accel/Clip.h"
+#include "accel/KdBuildDetail.h"
 #include "geometry/Error.h"
 
 namespace grug::kddetail {
