@@ -1,5 +1,7 @@
 #include "Oracle.h"
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 
 #include "BruteForce.h"
@@ -42,6 +44,22 @@ OracleResult compareWithBruteForce(const Scene& s, const MemoryImage& img, Schem
         }
     }
     return res;
+}
+
+void expectGrugMatchesOracleAndKd(const Scene& s, const MemoryImage& img, const std::vector<Ray>& rays,
+                                  const std::string& what)
+{
+    const OracleResult cl = compareWithBruteForce(s, img, Scheme::Grug, rays, Query::Closest);
+    EXPECT_EQ(cl.mismatches, 0u) << what << ": " << cl.firstMismatch;
+    EXPECT_GT(cl.hits, rays.size() / 20) << what;
+    const OracleResult any = compareWithBruteForce(s, img, Scheme::Grug, rays, Query::Any);
+    EXPECT_EQ(any.mismatches, 0u) << what << " (any hit): " << any.firstMismatch;
+    std::vector<Hit> kd, gr;
+    runFunctional(img, Scheme::Kd, rays, Query::Closest, &kd);
+    runFunctional(img, Scheme::Grug, rays, Query::Closest, &gr);
+    size_t differ = 0;
+    for (size_t i = 0; i < rays.size(); ++i) differ += !sameHit(kd[i], gr[i]);
+    EXPECT_EQ(differ, 0u) << what << ": GrUG and kd must return identical hits";
 }
 
 } // namespace grug::test

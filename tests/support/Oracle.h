@@ -22,4 +22,11 @@ struct OracleResult {
 OracleResult compareWithBruteForce(const Scene& s, const MemoryImage& img, Scheme scheme,
                                    const std::vector<Ray>& rays, Query q = Query::Closest);
 
+// The GrUG oracle check of the hard and grid tests, as gtest expectations: closest and
+// any-hit GrUG agree with brute force, at least 1 in 20 rays hits (the rays are not
+// vacuous), and GrUG's closest hits equal the kd-tree's bit for bit. `what` names the
+// case in the messages.
+void expectGrugMatchesOracleAndKd(const Scene& s, const MemoryImage& img, const std::vector<Ray>& rays,
+                                  const std::string& what);
+
 } // namespace grug::test

@@ -198,17 +198,7 @@ void checkBounds(const Scene& s, int k, size_t nRays, uint64_t seed)
     const auto inPlane = test::inPlaneRays(s, planes, nRays / 2, seed + 2);
     rays.insert(rays.end(), inPlane.begin(), inPlane.end());
 
-    const auto cl = test::compareWithBruteForce(s, img, Scheme::Grug, rays, Query::Closest);
-    EXPECT_EQ(cl.mismatches, 0u) << "bounds grid 2^" << k << ": " << cl.firstMismatch;
-    EXPECT_GT(cl.hits, rays.size() / 20);
-    const auto any = test::compareWithBruteForce(s, img, Scheme::Grug, rays, Query::Any);
-    EXPECT_EQ(any.mismatches, 0u) << any.firstMismatch;
-    std::vector<Hit> kd, gr;
-    runFunctional(img, Scheme::Kd, rays, Query::Closest, &kd);
-    runFunctional(img, Scheme::Grug, rays, Query::Closest, &gr);
-    size_t differ = 0;
-    for (size_t i = 0; i < rays.size(); ++i) differ += !sameHit(kd[i], gr[i]);
-    EXPECT_EQ(differ, 0u) << "GrUG and kd must return identical hits";
+    test::expectGrugMatchesOracleAndKd(s, img, rays, "bounds grid 2^" + std::to_string(k));
 }
 
 } // namespace

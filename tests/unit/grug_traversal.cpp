@@ -47,18 +47,7 @@ void checkGrug(const Scene& s, int log2Cells, size_t nRays, uint64_t seed)
     const auto planes = gridPlaneRays(s, img.constants.grid(), nRays / 2, seed + 2);
     rays.insert(rays.end(), planes.begin(), planes.end());
 
-    const auto g = test::compareWithBruteForce(s, img, Scheme::Grug, rays, Query::Closest);
-    EXPECT_EQ(g.mismatches, 0u) << "grid 2^" << log2Cells << ": " << g.firstMismatch;
-    EXPECT_GT(g.hits, rays.size() / 20);
-    const auto any = test::compareWithBruteForce(s, img, Scheme::Grug, rays, Query::Any);
-    EXPECT_EQ(any.mismatches, 0u) << any.firstMismatch;
-
-    std::vector<Hit> kd, gr;
-    runFunctional(img, Scheme::Kd, rays, Query::Closest, &kd);
-    runFunctional(img, Scheme::Grug, rays, Query::Closest, &gr);
-    size_t differ = 0;
-    for (size_t i = 0; i < rays.size(); ++i) differ += !sameHit(kd[i], gr[i]);
-    EXPECT_EQ(differ, 0u) << "GrUG and kd must return identical hits";
+    test::expectGrugMatchesOracleAndKd(s, img, rays, "grid 2^" + std::to_string(log2Cells));
 }
 
 } // namespace
