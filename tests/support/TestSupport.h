@@ -5,7 +5,17 @@
 
 #include <gtest/gtest.h>
 
+namespace grug {
+struct GrugForest;
+}
+
 namespace grug::test {
+
+// The GrUG forest tiles its grid: every cell's table entry names a group whose box
+// contains the cell and ends inside the grid (per axis n_a: pow2 or fitted), and each
+// group's box is covered exactly by the cells that point to it (so the groups are
+// disjoint and tile the grid). gtest expectations.
+void expectForestTilesGrid(const GrugForest& f);
 
 // Folder of the shared benchmark scenes, or "" when it is absent.
 std::string sharedScenesDir();

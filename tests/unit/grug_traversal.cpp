@@ -98,30 +98,7 @@ TEST(GrugForest, HashTableTilesTheGridWithDisjointGroups)
         GrugBuildParams p;
         p.log2Cells = k;
         const GrugForest f = buildGrug(s, p);
-        const GridSpace& g = f.grid;
-        ASSERT_EQ(f.table.size(), g.cellCount());
-        std::vector<uint64_t> cellsPerRecord(f.records.size(), 0);
-        for (uint32_t x = 0; x < g.cells[0]; ++x)
-            for (uint32_t y = 0; y < g.cells[1]; ++y)
-                for (uint32_t z = 0; z < g.cells[2]; ++z) {
-                    const uint32_t r = f.table[g.hash(x, y, z)];
-                    ASSERT_LT(r, f.records.size());
-                    const GroupRecord& rec = f.records[r];
-                    const uint32_t c[3] = {x, y, z};
-                    for (int a = 0; a < 3; ++a) {
-                        ASSERT_GE(c[a], rec.lo[a]) << "the cell's group must contain it";
-                        ASSERT_LE(c[a], rec.hi[a]);
-                    }
-                    ++cellsPerRecord[r];
-                }
-        // Each record's box is covered exactly by the cells that point to it: with
-        // every cell pointing into its own group, the groups are disjoint and tile.
-        for (size_t r = 0; r < f.records.size(); ++r) {
-            const GroupRecord& rec = f.records[r];
-            const uint64_t volume = uint64_t(rec.hi[0] - rec.lo[0] + 1) * uint64_t(rec.hi[1] - rec.lo[1] + 1) *
-                                    uint64_t(rec.hi[2] - rec.lo[2] + 1);
-            EXPECT_EQ(cellsPerRecord[r], volume) << "record " << r;
-        }
+        test::expectForestTilesGrid(f);
     }
 }
 
