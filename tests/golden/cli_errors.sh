@@ -51,6 +51,9 @@ expect "proc:nope" -- --scene proc:nope
 expect "missing.toml" -- --config "$work/missing.toml"
 expect "grug_unit.dda: must be one of cell, group (got \"groups\")" -- --set grug_unit.dda=groups
 expect "build.grug.grid_fit: must be one of pow2, bounds (got \"tight\")" -- --set build.grug.grid_fit=tight
+expect "build.grug.table: must be one of direct, brick, brick_kd (got \"bricks\")" -- --set build.grug.table=bricks
+expect "build.grug.table_brick: must be a power of two in 2..64 (got 3)" -- --set build.grug.table_brick=3
+expect "dram.backlog: must be one of per_channel, shared" -- --set dram.backlog=fifo
 # sweep usage errors: exit 2, a message naming the value, nothing run.
 expect_sweep() {
   local phrase=$1; shift; shift
