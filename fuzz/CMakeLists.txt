@@ -37,9 +37,9 @@ file(GLOB _core CONFIGURE_DEPENDS ${GRUG_ROOT}/modules/core/kernel/*.cpp)
 file(GLOB _grug CONFIGURE_DEPENDS ${GRUG_ROOT}/modules/grug/kernel/*.cpp)
 
 add_library(fuzz_grug STATIC ${_geometry} ${_build} ${_image} ${_rays} ${_core} ${_grug}
-            ${GRUG_ROOT}/platform/src/FunctionalRun.cpp)
+            ${GRUG_ROOT}/platform/src/run/FunctionalRun.cpp)
 target_include_directories(fuzz_grug PUBLIC ${GRUG_ROOT}/workloads ${GRUG_ROOT}/modules/core/kernel
-                           ${GRUG_ROOT}/modules/grug/kernel ${GRUG_ROOT}/platform/src)
+                           ${GRUG_ROOT}/modules/grug/kernel ${GRUG_ROOT}/platform/src/run)
 target_link_libraries(fuzz_grug PUBLIC glm::glm nlohmann_json::nlohmann_json)
 
 # The glTF loader with tinygltf compiled from its header in this project, so that the
@@ -56,10 +56,11 @@ target_link_libraries(fuzz_gltf_loader PUBLIC fuzz_grug)
 # would link its uninstrumented shared library), so the TOML parser is instrumented too.
 set(_dram ${GRUG_ROOT}/modules/dram/kernel/Dramsim3Ini.cpp ${GRUG_ROOT}/modules/dram/kernel/DramConfig.cpp
     ${GRUG_ROOT}/modules/dram/kernel/AddressDecoder.cpp)
-add_library(fuzz_config_lib STATIC ${GRUG_ROOT}/platform/src/Config.cpp ${GRUG_ROOT}/platform/src/ConfigOutput.cpp
-            ${GRUG_ROOT}/platform/src/Params.cpp ${GRUG_ROOT}/platform/src/ParamsDram.cpp
-            ${GRUG_ROOT}/platform/src/sweep/SweepSpec.cpp ${GRUG_ROOT}/platform/src/TomlText.cpp ${_dram})
-target_include_directories(fuzz_config_lib PUBLIC ${GRUG_ROOT}/modules/dram/kernel ${GRUG_ROOT}/platform/src/sweep)
+add_library(fuzz_config_lib STATIC ${GRUG_ROOT}/platform/src/config/Config.cpp ${GRUG_ROOT}/platform/src/config/ConfigOutput.cpp
+            ${GRUG_ROOT}/platform/src/config/Params.cpp ${GRUG_ROOT}/platform/src/config/ParamsDram.cpp
+            ${GRUG_ROOT}/platform/src/commands/sweep/SweepSpec.cpp ${GRUG_ROOT}/platform/src/config/TomlText.cpp ${_dram})
+target_include_directories(fuzz_config_lib PUBLIC ${GRUG_ROOT}/modules/dram/kernel ${GRUG_ROOT}/platform/src/config
+                           ${GRUG_ROOT}/platform/src/commands/sweep)
 target_compile_definitions(fuzz_config_lib PUBLIC TOML_HEADER_ONLY=1)
 target_link_libraries(fuzz_config_lib PUBLIC fuzz_grug)
 
