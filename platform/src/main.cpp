@@ -45,19 +45,24 @@ std::string duplicateFlag(const CLI::App* app)
     return "";
 }
 
-} // namespace
-
-// SystemC's library provides main() and calls sc_main(); the kernel is only
-// elaborated when a timed mode runs.
-int sc_main(int argc, char** argv)
-{
-    CLI::App app{"grugsim: a transaction-level model of the Group Uniform Grid (GrUG) ray-traversal "
-                 "accelerator against a stack kd-tree baseline"};
-    app.require_subcommand(1);
-    app.set_version_flag("--version", GRUGSIM_VERSION);
-
+// Every command's options and the CLI11 (sub)commands that fill them.
+struct Commands {
     grug::RunOptions run;
-    CLI::App* runCmd = app.add_subcommand("run", "Simulate one workload and report reads, hits, timing and images");
+    grug::DramReplayOptions replay;
+    grug::SceneInfoOptions info;
+    grug::LadderOptions ladder;
+    grug::SweepOptions sweep;
+    grug::CacheOptions cache;
+    CLI::App *runCmd = nullptr, *replayCmd = nullptr, *ladderCmd = nullptr, *sweepCmd = nullptr;
+    CLI::App *sceneInfoCmd = nullptr, *cacheCmd = nullptr, *cacheListCmd = nullptr;
+    CLI::Option *sweepJobs = nullptr, *sweepMaxArray = nullptr;
+};
+
+void addRunCommand(CLI::App& app, Commands& c)
+{
+    grug::RunOptions& run = c.run;
+    CLI::App* runCmd = c.runCmd =
+        app.add_subcommand("run", "Simulate one workload and report reads, hits, timing and images");
     runCmd->add_option("--config,-c", run.configFile, "Experiment config (TOML); see configs/README.md");
     runCmd->add_option("--set", run.sets, "Override any config key: --set core.count=8 (repeatable)");
     keyFlag(runCmd, run, "--scene", "workload.scene",
@@ -81,8 +86,11 @@ int sc_main(int argc, char** argv)
     runCmd->add_option("--cache-dir", run.cacheDir,
                        "Memory-image cache folder (default $GRUG_CACHE_DIR or ~/.cache/grugsim; 'none' disables)");
     runCmd->add_flag("--quiet,-q", run.quiet, "No summary table and no progress (warnings and errors still print)");
+}
 
-    grug::DramReplayOptions replay;
+void addDramCommand(CLI::App& app, Commands& c)
+{
+    grug::DramReplayOptions& replay = c.replay;
     CLI::App* dramCmd = app.add_subcommand("dram", "The DRAM model alone: replay a request trace (docs/DRAM.md)");
     dramCmd->require_subcommand(1);
     CLI::App* replayCmd = dramCmd->add_subcommand(
@@ -94,10 +102,13 @@ int sc_main(int argc, char** argv)
     replayCmd->add_option("--mode", replay.mode, "at (the controller model) or lt (also AT, as the reference)");
     replayCmd->add_flag("--per-line", replay.perLine, "One request per line (never join a request's bursts)");
     replayCmd->add_flag("--quiet,-q", replay.quiet, "No summary");
+    c.replayCmd = replayCmd;
+}
 
-    grug::SceneInfoOptions info;
-    grug::LadderOptions ladder;
-    ladder.self = argc > 0 ? argv[0] : "grugsim";
+void addLadderCommand(CLI::App& app, Commands& c, const char* self)
+{
+    grug::LadderOptions& ladder = c.ladder;
+    ladder.self = self;
     CLI::App* ladderCmd = app.add_subcommand(
         "ladder", "Run one workload on every fidelity rung (functional, lt at several quanta, at) and report "
                   "wall time against the error of every timed figure");
@@ -116,9 +127,13 @@ int sc_main(int argc, char** argv)
     ladderCmd->add_option("--out", ladder.outDir, "Output folder: ladder.csv, ladder.json, one folder per rung");
     ladderCmd->add_option("--cache-dir", ladder.cacheDir, "Memory-image cache folder");
     ladderCmd->add_flag("--quiet,-q", ladder.quiet, "No per-rung progress lines");
+    c.ladderCmd = ladderCmd;
+}
 
-    grug::SweepOptions sweep;
-    sweep.self = argc > 0 ? argv[0] : "grugsim";
+void addSweepCommand(CLI::App& app, Commands& c, const char* self)
+{
+    grug::SweepOptions& sweep = c.sweep;
+    sweep.self = self;
     CLI::App* sweepCmd = app.add_subcommand(
         "sweep", "Run a design-space sweep (configs/sweeps/README.md): one `run` per point, locally or as one "
                  "Slurm job array (docs/sweeps/README.md), resumable, aggregated into DIR/results.csv");
@@ -147,7 +162,14 @@ int sc_main(int argc, char** argv)
     // What a Slurm array task runs: one point, written like a local one.
     sweepCmd->add_option("--run-point", sweep.runPoint, "Run only the point with this id (used by the slurm backend)")
         ->group("");
+    c.sweepCmd = sweepCmd;
+    c.sweepJobs = sweepJobs;
+    c.sweepMaxArray = sweepMaxArray;
+}
 
+void addSceneCommand(CLI::App& app, Commands& c)
+{
+    grug::SceneInfoOptions& info = c.info;
     CLI::App* sceneCmd = app.add_subcommand("scene", "Inspect a scene without simulating it");
     sceneCmd->require_subcommand(1);
     CLI::App* sceneInfoCmd = sceneCmd->add_subcommand(
@@ -162,41 +184,41 @@ int sc_main(int argc, char** argv)
     sceneInfoCmd->add_option("--set", info.sets, "Override a config key: --set effects.shadows=off (repeatable)")
         ->allow_extra_args(false);
     sceneInfoCmd->add_option("--json", info.jsonOut, "Also write the report as JSON (atomically)");
+    c.sceneInfoCmd = sceneInfoCmd;
+}
 
-    grug::CacheOptions cache;
+void addCacheCommand(CLI::App& app, Commands& c)
+{
+    grug::CacheOptions& cache = c.cache;
     CLI::App* cacheCmd = app.add_subcommand(
         "cache", "Show or trim the memory-image cache (size cap: $GRUG_CACHE_MAX_BYTES, default 4G)");
     cacheCmd->require_subcommand(1);
     CLI::App* cacheListCmd = cacheCmd->add_subcommand("list", "Each image (scene, build, size, last use) and the total");
     CLI::App* cachePruneCmd = cacheCmd->add_subcommand("prune", "Evict least recently used images down to the cap");
-    for (CLI::App* c : {cacheListCmd, cachePruneCmd})
-        c->add_option("--cache-dir", cache.cacheDir, "Cache folder (default $GRUG_CACHE_DIR or ~/.cache/grugsim)");
+    for (CLI::App* sub : {cacheListCmd, cachePruneCmd})
+        sub->add_option("--cache-dir", cache.cacheDir, "Cache folder (default $GRUG_CACHE_DIR or ~/.cache/grugsim)");
     cacheListCmd->add_flag("--long,-l", cache.longFormat, "Also print each image's build parameters");
     cachePruneCmd->add_option("--max", cache.max, "Evict down to SIZE (e.g. 2G) instead of the cap");
+    c.cacheCmd = cacheCmd;
+    c.cacheListCmd = cacheListCmd;
+}
 
+// Runs the command the line named. User mistakes exit 2, broken invariants 70.
+int dispatch(Commands& c)
+{
     try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        if (const std::string dup = duplicateFlag(&app); !dup.empty()) {
-            std::cerr << "grugsim: error: " << dup << "\n";
-            return 2;
+        if (*c.runCmd) return grug::runCommand(c.run);
+        if (*c.sceneInfoCmd) return grug::sceneInfoCommand(c.info);
+        if (*c.cacheCmd) {
+            c.cache.action = *c.cacheListCmd ? "list" : "prune";
+            return grug::cacheCommand(c.cache);
         }
-        const int rc = app.exit(e);
-        return rc == 0 ? 0 : 2;
-    }
-    try {
-        if (*runCmd) return grug::runCommand(run);
-        if (*sceneInfoCmd) return grug::sceneInfoCommand(info);
-        if (*cacheCmd) {
-            cache.action = *cacheListCmd ? "list" : "prune";
-            return grug::cacheCommand(cache);
-        }
-        if (*ladderCmd) return grug::ladderCommand(ladder);
-        if (*replayCmd) return grug::dramReplayCommand(replay);
-        if (*sweepCmd) {
-            sweep.jobsSet = sweepJobs->count() > 0;
-            sweep.slurmMaxArraySet = sweepMaxArray->count() > 0;
-            return grug::sweepCommand(sweep);
+        if (*c.ladderCmd) return grug::ladderCommand(c.ladder);
+        if (*c.replayCmd) return grug::dramReplayCommand(c.replay);
+        if (*c.sweepCmd) {
+            c.sweep.jobsSet = c.sweepJobs->count() > 0;
+            c.sweep.slurmMaxArraySet = c.sweepMaxArray->count() > 0;
+            return grug::sweepCommand(c.sweep);
         }
     } catch (const grug::InputError& e) {
         std::cerr << "grugsim: error: " << e.what() << "\n";
@@ -209,4 +231,35 @@ int sc_main(int argc, char** argv)
         return 2;
     }
     return 0;
+}
+
+} // namespace
+
+// SystemC's library provides main() and calls sc_main(); the kernel is only
+// elaborated when a timed mode runs.
+int sc_main(int argc, char** argv)
+{
+    CLI::App app{"grugsim: a transaction-level model of the Group Uniform Grid (GrUG) ray-traversal "
+                 "accelerator against a stack kd-tree baseline"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", GRUGSIM_VERSION);
+    const char* self = argc > 0 ? argv[0] : "grugsim";
+    Commands c;
+    addRunCommand(app, c);
+    addDramCommand(app, c);
+    addLadderCommand(app, c, self);
+    addSweepCommand(app, c, self);
+    addSceneCommand(app, c);
+    addCacheCommand(app, c);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (const std::string dup = duplicateFlag(&app); !dup.empty()) {
+            std::cerr << "grugsim: error: " << dup << "\n";
+            return 2;
+        }
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : 2;
+    }
+    return dispatch(c);
 }

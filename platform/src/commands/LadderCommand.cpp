@@ -117,9 +117,9 @@ double relErr(double x, double ref)
     return std::abs(x - ref) / std::abs(ref);
 }
 
-} // namespace
-
-int ladderCommand(const LadderOptions& opt)
+// The rungs: functional, LT at each quantum with and without contention, AT with a
+// fixed-latency DRAM, the AT reference, then the fixed DRAM calibrated from it.
+std::vector<Rung> ladderRungs(const LadderOptions& opt)
 {
     std::vector<Rung> rungs;
     rungs.push_back({"functional", {"--mode", "functional"}});
@@ -132,48 +132,45 @@ int ladderCommand(const LadderOptions& opt)
     }
     rungs.push_back({"at fixed-dram", {"--mode", "at", "--set", "dram.model=fixed"}});
     rungs.push_back({"at (reference)", {"--mode", "at"}});
-    const size_t ref = rungs.size() - 1;
     // The fixed-latency DRAM set from the reference run: its mean DRAM latency and the
     // banked model's peak bandwidth (what banks, rows and scheduling add beyond a mean).
-    // It runs after the reference, whose figures it needs.
-    const size_t calibrated = rungs.size();
+    // It runs after the reference, whose figures it needs; its arguments come from them.
     rungs.push_back({"at fixed-dram (cal.)", {}});
+    return rungs;
+}
 
-    fs::create_directories(opt.outDir);
+// The calibrated rung's arguments, from the reference rung's stats.
+std::vector<std::string> calibratedArgs(const nlohmann::json& refStats)
+{
+    double totalNs = 0, count = 0, peak = 0;
+    for (const auto& [_, sc] : refStats["schemes"].items()) {
+        const auto& d = sc["timed"]["dram"];
+        totalNs += d["latency"]["total_ns"].get<double>();
+        count += d["latency"]["count"].get<double>();
+        peak = std::max(peak, d["peak_gbps"].get<double>());
+    }
+    char lat[32], bw[32];
+    std::snprintf(lat, sizeof lat, "%.3f", count > 0 ? totalNs / count : 0.0);
+    std::snprintf(bw, sizeof bw, "%.3f", peak);
+    return {"--mode", "at", "--set", "dram.model=fixed", "--set", std::string("dram.fixed_latency_ns=") + lat,
+            "--set", std::string("dram.fixed_gbps=") + bw};
+}
+
+// `grugsim run` with the options every rung shares.
+std::string commonCommand(const LadderOptions& opt)
+{
     std::string common = quote(opt.self) + " run -q";
     if (!opt.configFile.empty()) common += " --config " + quote(opt.configFile);
     for (const FlagOverride& f : opt.flagOverrides) common += " " + f.flag + " " + quote(f.value);
     for (const auto& s : opt.sets) common += " --set " + quote(s);
     if (!opt.cacheDir.empty()) common += " --cache-dir " + quote(opt.cacheDir);
+    return common;
+}
 
-    std::vector<nlohmann::json> stats, timing;
-    for (size_t i = 0; i < rungs.size(); ++i) {
-        const fs::path dir = fs::path(opt.outDir) / ("rung" + std::to_string(i));
-        if (i == calibrated) {
-            double totalNs = 0, count = 0, peak = 0;
-            for (const auto& [_, sc] : stats[ref]["schemes"].items()) {
-                const auto& d = sc["timed"]["dram"];
-                totalNs += d["latency"]["total_ns"].get<double>();
-                count += d["latency"]["count"].get<double>();
-                peak = std::max(peak, d["peak_gbps"].get<double>());
-            }
-            char lat[32], bw[32];
-            std::snprintf(lat, sizeof lat, "%.3f", count > 0 ? totalNs / count : 0.0);
-            std::snprintf(bw, sizeof bw, "%.3f", peak);
-            rungs[i].args = {"--mode", "at", "--set", "dram.model=fixed", "--set", std::string("dram.fixed_latency_ns=") + lat,
-                             "--set", std::string("dram.fixed_gbps=") + bw};
-        }
-        std::string cmd = common + " --out " + quote(dir.string());
-        for (const auto& a : rungs[i].args) cmd += " " + quote(a);
-        if (!opt.quiet) std::cerr << "ladder: " << rungs[i].name << " ...\n";
-        if (const int rc = runRung(cmd, dir, rungs[i].name, i == 0); rc != 0) return rc;
-        stats.push_back(readJson(dir / "stats.json"));
-        timing.push_back(readJson(dir / "timing.json"));
-    }
-
-    // Functional figures must be identical on every rung.
-    std::vector<std::string> schemes;
-    for (const auto& [name, _] : stats[0]["schemes"].items()) schemes.push_back(name);
+// Whether every rung's functional figures equal the first rung's (each difference named).
+bool functionalIdentical(const std::vector<Rung>& rungs, const std::vector<nlohmann::json>& stats,
+                         const std::vector<std::string>& schemes)
+{
     bool identical = true;
     for (size_t i = 1; i < rungs.size(); ++i)
         for (const auto& s : schemes) {
@@ -190,77 +187,79 @@ int ladderCommand(const LadderOptions& opt)
                 std::cerr << "ladder: rung '" << rungs[i].name << "' changed the functional figures of " << s << "\n";
             }
         }
+    return identical;
+}
 
-    auto wall = [&](size_t i) {
-        const auto& t = timing[i];
-        if (t.contains("simulation_wall_seconds")) return t["simulation_wall_seconds"].get<double>();
-        double w = 0;
-        for (const auto& [_, s] : t["schemes"].items()) w += s["wall_seconds"].get<double>();
-        return w;
-    };
-    const double rays = double(stats[0]["workload"]["rays"].get<uint64_t>());
-    nlohmann::json out = {{"scene", stats[0]["scene"]["source"]}, {"rays", rays}, {"identical_functional_figures", identical}};
+// A rung's simulation seconds: the timed kernel's, or the schemes' functional walls.
+double wallSeconds(const nlohmann::json& t)
+{
+    if (t.contains("simulation_wall_seconds")) return t["simulation_wall_seconds"].get<double>();
+    double w = 0;
+    for (const auto& [_, s] : t["schemes"].items()) w += s["wall_seconds"].get<double>();
+    return w;
+}
+
+const char* const kErrorKeys[] = {"total_cycles",   "rays_per_second", "bandwidth_per_channel_max", "table_wait",
+                                  "noc_wait",       "dram_latency",    "overlap",                   "dram_energy_per_ray",
+                                  "on_chip_energy_per_ray", "energy_per_ray"};
+
+// The errors of a timed rung's figures against the reference's, for one scheme.
+nlohmann::json figureErrors(const Figures& f, const Figures& r)
+{
+    double bw = 0;
+    for (size_t c = 0; c < f.channelGbps.size() && c < r.channelGbps.size(); ++c)
+        bw = std::max(bw, relErr(f.channelGbps[c], r.channelGbps[c]));
+    return {{"total_cycles", relErr(f.cycles, r.cycles)},
+            {"rays_per_second", relErr(f.raysPerSecond, r.raysPerSecond)},
+            {"bandwidth_per_channel_max", bw},
+            {"table_wait", relErr(f.tableWait, r.tableWait)},
+            {"noc_wait", relErr(f.nocWait, r.nocWait)},
+            {"dram_latency", relErr(f.dramLatency, r.dramLatency)},
+            {"overlap", relErr(f.overlap, r.overlap)},
+            {"dram_energy_per_ray", relErr(f.dramPj, r.dramPj)},
+            {"on_chip_energy_per_ray", relErr(f.onChipPj, r.onChipPj)},
+            {"energy_per_ray", relErr(f.totalPj, r.totalPj)}};
+}
+
+// The ladder's table, ladder.csv and ladder.json rows: one per rung and scheme.
+struct LadderTable {
+    nlohmann::json out;
     std::ostringstream csv;
-    csv << "rung,scheme,wall_s,rays_per_wall_s,speedup_vs_ref,err_cycles,err_rays_per_s,err_bandwidth_max_channel,"
-           "err_table_wait,err_noc_wait,err_dram_latency,err_overlap,err_dram_energy_per_ray,err_on_chip_energy_per_ray,"
-           "err_energy_per_ray\n";
-    char buf[512];
-    std::printf("%-22s %-5s %9s %11s %8s %9s %9s %9s %9s %9s %9s %9s %9s %9s %9s\n", "rung", "schem", "wall s",
-                "rays/wall-s", "speedup", "cycles", "rays/s", "bw/chan", "table", "noc", "dram lat", "overlap", "E dram",
-                "E chip", "E ray");
-    for (size_t i = 0; i < rungs.size(); ++i) {
-        const double w = wall(i);
-        for (const auto& s : schemes) {
-            nlohmann::json row = {{"rung", rungs[i].name}, {"scheme", s}, {"wall_seconds", w},
-                                  {"rays_per_wall_second", w > 0 ? rays / w : 0.0},
-                                  {"speedup_vs_reference", w > 0 ? wall(ref) / w : 0.0}};
-            std::string errs = "       -         -         -         -         -         -         -         -         -         -";
-            if (stats[i]["schemes"][s].contains("timed")) {
-                const Figures f = figures(stats[i]["schemes"][s]["timed"], stats[i]["schemes"][s]["energy"]);
-                const Figures r = figures(stats[ref]["schemes"][s]["timed"], stats[ref]["schemes"][s]["energy"]);
-                double bw = 0;
-                for (size_t c = 0; c < f.channelGbps.size() && c < r.channelGbps.size(); ++c)
-                    bw = std::max(bw, relErr(f.channelGbps[c], r.channelGbps[c]));
-                row["error"] = {{"total_cycles", relErr(f.cycles, r.cycles)},
-                                {"rays_per_second", relErr(f.raysPerSecond, r.raysPerSecond)},
-                                {"bandwidth_per_channel_max", bw},
-                                {"table_wait", relErr(f.tableWait, r.tableWait)},
-                                {"noc_wait", relErr(f.nocWait, r.nocWait)},
-                                {"dram_latency", relErr(f.dramLatency, r.dramLatency)},
-                                {"overlap", relErr(f.overlap, r.overlap)},
-                                {"dram_energy_per_ray", relErr(f.dramPj, r.dramPj)},
-                                {"on_chip_energy_per_ray", relErr(f.onChipPj, r.onChipPj)},
-                                {"energy_per_ray", relErr(f.totalPj, r.totalPj)}};
-                row["energy_per_ray_pj"] = {{"dram", f.dramPj}, {"on_chip", f.onChipPj}, {"total", f.totalPj}};
-                const auto& e = row["error"];
-                std::snprintf(buf, sizeof buf, "%8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%% %8.1f%%",
-                              100 * e["total_cycles"].get<double>(), 100 * e["rays_per_second"].get<double>(),
-                              100 * bw, 100 * e["table_wait"].get<double>(), 100 * e["noc_wait"].get<double>(),
-                              100 * e["dram_latency"].get<double>(), 100 * e["overlap"].get<double>(),
-                              100 * e["dram_energy_per_ray"].get<double>(), 100 * e["on_chip_energy_per_ray"].get<double>(),
-                              100 * e["energy_per_ray"].get<double>());
-                errs = buf;
-            }
-            std::printf("%-22s %-5s %9.3f %11.0f %7.1fx %s\n", rungs[i].name.c_str(), s.c_str(), w,
-                        w > 0 ? rays / w : 0.0, w > 0 ? wall(ref) / w : 0.0, errs.c_str());
-            csv << '"' << rungs[i].name << "\"," << s << "," << w << "," << (w > 0 ? rays / w : 0.0) << ","
-                << (w > 0 ? wall(ref) / w : 0.0);
-            if (row.contains("error")) {
-                const auto& e = row["error"];
-                for (const char* k : {"total_cycles", "rays_per_second", "bandwidth_per_channel_max", "table_wait", "noc_wait",
-                                      "dram_latency", "overlap", "dram_energy_per_ray", "on_chip_energy_per_ray",
-                                      "energy_per_ray"})
-                    csv << "," << e[k].get<double>();
-            } else {
-                csv << ",,,,,,,,,,";
-            }
-            csv << "\n";
-            out["rungs"].push_back(row);
+};
+
+void addRow(LadderTable& tab, const std::string& rung, const std::string& s, double w, double refWall, double rays,
+            const nlohmann::json& stats, const nlohmann::json& refStats)
+{
+    nlohmann::json row = {{"rung", rung}, {"scheme", s}, {"wall_seconds", w},
+                          {"rays_per_wall_second", w > 0 ? rays / w : 0.0},
+                          {"speedup_vs_reference", w > 0 ? refWall / w : 0.0}};
+    std::string errs = "       -         -         -         -         -         -         -         -         -         -";
+    if (stats["schemes"][s].contains("timed")) {
+        const Figures f = figures(stats["schemes"][s]["timed"], stats["schemes"][s]["energy"]);
+        const Figures r = figures(refStats["schemes"][s]["timed"], refStats["schemes"][s]["energy"]);
+        row["error"] = figureErrors(f, r);
+        row["energy_per_ray_pj"] = {{"dram", f.dramPj}, {"on_chip", f.onChipPj}, {"total", f.totalPj}};
+        errs.clear();
+        for (const char* k : kErrorKeys) {
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "%s%8.1f%%", errs.empty() ? "" : " ", 100 * row["error"][k].get<double>());
+            errs += buf;
         }
     }
-    std::printf("functional figures identical on every rung: %s\n", identical ? "yes" : "NO");
-    writeFileAtomic((fs::path(opt.outDir) / "ladder.csv").string(), csv.str());
-    writeFileAtomic((fs::path(opt.outDir) / "ladder.json").string(), out.dump(2) + "\n");
+    std::printf("%-22s %-5s %9.3f %11.0f %7.1fx %s\n", rung.c_str(), s.c_str(), w, w > 0 ? rays / w : 0.0,
+                w > 0 ? refWall / w : 0.0, errs.c_str());
+    tab.csv << '"' << rung << "\"," << s << "," << w << "," << (w > 0 ? rays / w : 0.0) << "," << (w > 0 ? refWall / w : 0.0);
+    if (row.contains("error")) {
+        for (const char* k : kErrorKeys) tab.csv << "," << row["error"][k].get<double>();
+    } else {
+        tab.csv << ",,,,,,,,,,";
+    }
+    tab.csv << "\n";
+    tab.out["rungs"].push_back(row);
+}
+
+void plotLadder(const LadderOptions& opt)
+{
 #ifdef GRUG_SOURCE_DIR
     // The plot needs matplotlib; without it the CSV and JSON are the result.
     const std::string plot = std::string(GRUG_SOURCE_DIR) + "/scripts/plot_ladder.py";
@@ -268,7 +267,50 @@ int ladderCommand(const LadderOptions& opt)
         const std::string cmd = "/usr/bin/python3 " + quote(plot) + " " + quote(opt.outDir) + " 2>/dev/null";
         if (std::system(cmd.c_str()) == 0) std::printf("plot: %s\n", (fs::path(opt.outDir) / "ladder.png").c_str());
     }
+#else
+    (void)opt;
 #endif
+}
+
+} // namespace
+
+int ladderCommand(const LadderOptions& opt)
+{
+    std::vector<Rung> rungs = ladderRungs(opt);
+    const size_t calibrated = rungs.size() - 1, ref = calibrated - 1;
+    fs::create_directories(opt.outDir);
+    const std::string common = commonCommand(opt);
+    std::vector<nlohmann::json> stats, timing;
+    for (size_t i = 0; i < rungs.size(); ++i) {
+        const fs::path dir = fs::path(opt.outDir) / ("rung" + std::to_string(i));
+        if (i == calibrated) rungs[i].args = calibratedArgs(stats[ref]);
+        std::string cmd = common + " --out " + quote(dir.string());
+        for (const auto& a : rungs[i].args) cmd += " " + quote(a);
+        if (!opt.quiet) std::cerr << "ladder: " << rungs[i].name << " ...\n";
+        if (const int rc = runRung(cmd, dir, rungs[i].name, i == 0); rc != 0) return rc;
+        stats.push_back(readJson(dir / "stats.json"));
+        timing.push_back(readJson(dir / "timing.json"));
+    }
+    std::vector<std::string> schemes;
+    for (const auto& [name, _] : stats[0]["schemes"].items()) schemes.push_back(name);
+    const bool identical = functionalIdentical(rungs, stats, schemes);
+
+    const double rays = double(stats[0]["workload"]["rays"].get<uint64_t>());
+    LadderTable tab;
+    tab.out = {{"scene", stats[0]["scene"]["source"]}, {"rays", rays}, {"identical_functional_figures", identical}};
+    tab.csv << "rung,scheme,wall_s,rays_per_wall_s,speedup_vs_ref,err_cycles,err_rays_per_s,err_bandwidth_max_channel,"
+               "err_table_wait,err_noc_wait,err_dram_latency,err_overlap,err_dram_energy_per_ray,err_on_chip_energy_per_ray,"
+               "err_energy_per_ray\n";
+    std::printf("%-22s %-5s %9s %11s %8s %9s %9s %9s %9s %9s %9s %9s %9s %9s %9s\n", "rung", "schem", "wall s",
+                "rays/wall-s", "speedup", "cycles", "rays/s", "bw/chan", "table", "noc", "dram lat", "overlap", "E dram",
+                "E chip", "E ray");
+    for (size_t i = 0; i < rungs.size(); ++i)
+        for (const auto& s : schemes)
+            addRow(tab, rungs[i].name, s, wallSeconds(timing[i]), wallSeconds(timing[ref]), rays, stats[i], stats[ref]);
+    std::printf("functional figures identical on every rung: %s\n", identical ? "yes" : "NO");
+    writeFileAtomic((fs::path(opt.outDir) / "ladder.csv").string(), tab.csv.str());
+    writeFileAtomic((fs::path(opt.outDir) / "ladder.json").string(), tab.out.dump(2) + "\n");
+    plotLadder(opt);
     return identical ? 0 : 3;
 }
 

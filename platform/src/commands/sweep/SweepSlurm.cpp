@@ -131,22 +131,88 @@ std::string liveSlurmJob(const Layout& L, bool strict)
     return s == JobState::Active ? job : "";
 }
 
+namespace {
+
+// Waits for a job array, then gives a shared filesystem (NFS attribute caches) a
+// moment to show the last renames of points neither finished nor failed.
+void waitAndSettle(const SweepOptions& opt, const std::string& job, const std::vector<SweepPoint>& points,
+                   const std::set<std::string>& jobIds, const Layout& L)
+{
+    waitForSlurmJob(opt, job, points, jobIds, L);
+    auto unaccounted = [&] {
+        size_t n = 0;
+        for (const SweepPoint& p : points)
+            n += jobIds.count(p.id) && !pointFinished(L.points, p.id) && !fs::exists(L.points / (p.id + ".failed"));
+        return n;
+    };
+    for (int k = 0; k < 10 && unaccounted() > 0; ++k) std::this_thread::sleep_for(std::chrono::seconds(1));
+}
+
+// The job script: array task N runs the point on line N+1 of the list.
+std::string sbatchScript(const SweepOptions& opt, const Layout& L, const fs::path& listFile)
+{
+    const std::string self = selfPath(opt.self);
+    return
+        "#!/bin/bash\n"
+        "# Written by `grugsim sweep --backend slurm`: array task N runs the point on line N+1 of\n"
+        "# points.txt through `grugsim sweep --run-point`, which writes DIR/points/<id>/ atomically.\n"
+        "set -eu\n"
+        "id=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
+        shellQuote(fs::absolute(listFile).string()) +
+        ")\n"
+        "if [ -z \"$id\" ]; then echo \"no point for array index $SLURM_ARRAY_TASK_ID\" >&2; exit 2; fi\n"
+        "exec " +
+        shellQuote(self) + " sweep " + shellQuote(fs::absolute(opt.specFile).string()) + " --out " +
+        shellQuote(fs::absolute(L.dir).string()) + " --run-point \"$id\"\n";
+}
+
+// Submits one job array of `tasks` tasks; returns its job id.
+std::string submitArray(const SweepOptions& opt, const Layout& L, const fs::path& scriptFile, size_t tasks)
+{
+    std::string array = "--array=0-" + std::to_string(tasks - 1);
+    if (opt.jobsSet) array += "%" + std::to_string(std::max(1, opt.jobs));
+    std::vector<std::string> args = {"sbatch", "--parsable", array, "--job-name=grugsim-sweep",
+                                     "--output=" + fs::absolute(L.slurm / "logs" / "%A_%a.out").string()};
+    if (!opt.slurmPartition.empty()) args.push_back("--partition=" + opt.slurmPartition);
+    if (!opt.slurmTime.empty()) args.push_back("--time=" + opt.slurmTime);
+    for (const std::string& a : opt.sbatchArgs) args.push_back(a);
+    args.push_back(fs::absolute(scriptFile).string());
+    const Captured c = capture(args);
+    const std::string job = trim(c.out.substr(0, c.out.find(';'))); // --parsable: "jobid[;cluster]"
+    if (c.code != 0 || job.empty() || job.find_first_not_of("0123456789") != std::string::npos)
+        throw InputError("sweep: sbatch failed (exit " + std::to_string(c.code) +
+                         "): " + trim(c.err.empty() ? c.out : c.err));
+    return job;
+}
+
+// After the last array: what failed or went missing, and the exit code.
+int reportSlurmEnd(const std::vector<SweepPoint>& points, const std::set<std::string>& ids, const Layout& L)
+{
+    const Tally t = tally(points, L.points);
+    const size_t missing = t.total - t.done - t.failed;
+    for (const SweepPoint& p : points)
+        if (ids.count(p.id) && !pointFinished(L.points, p.id) && fs::exists(L.points / (p.id + ".failed")))
+            std::fprintf(stderr, "sweep: point %s failed (%s); see %s\n", p.id.c_str(),
+                         recordedFailure(L.points / (p.id + ".failed")).c_str(), (L.points / (p.id + ".failed")).c_str());
+    if (missing)
+        std::fprintf(stderr,
+                     "sweep: %s did not finish (cancelled, timed out or lost; see %s); re-run the same command "
+                     "to resubmit\n",
+                     nPoints(missing).c_str(), (L.slurm / "logs").c_str());
+    std::printf("sweep: %zu done, %zu failed of %zu; results: %s\n", t.done, t.failed, t.total,
+                (L.dir / "results.csv").c_str());
+    return t.failed || missing ? 1 : 0;
+}
+
+} // namespace
+
 int slurmSweep(const SweepOptions& opt, const SweepSpec& spec, const std::vector<SweepPoint>& points, const Layout& L)
 {
     fs::create_directories(L.slurm / "logs");
     const fs::path jobFile = L.slurm / "job", listFile = L.slurm / "points.txt";
     std::set<std::string> ids; // every point this invocation waited for
-    // Waits for a job array, then gives a shared filesystem (NFS attribute caches) a
-    // moment to show the last renames of points neither finished nor failed.
     auto waitFor = [&](const std::string& job, const std::set<std::string>& jobIds) {
-        waitForSlurmJob(opt, job, points, jobIds, L);
-        auto unaccounted = [&] {
-            size_t n = 0;
-            for (const SweepPoint& p : points)
-                n += jobIds.count(p.id) && !pointFinished(L.points, p.id) && !fs::exists(L.points / (p.id + ".failed"));
-            return n;
-        };
-        for (int k = 0; k < 10 && unaccounted() > 0; ++k) std::this_thread::sleep_for(std::chrono::seconds(1));
+        waitAndSettle(opt, job, points, jobIds, L);
     };
     std::set<std::string> waitedFailed; // failed in a job waited for here: not resubmitted by this invocation
     if (const std::string job = liveSlurmJob(L, true); !job.empty()) {
@@ -193,35 +259,11 @@ int slurmSweep(const SweepOptions& opt, const SweepSpec& spec, const std::vector
             fs::remove(L.points / (p.id + ".failed")); // progress counts this submission's failures
         }
         writeFileAtomic(listFile.string(), list);
-        const std::string self = selfPath(opt.self);
-        const std::string script =
-            "#!/bin/bash\n"
-            "# Written by `grugsim sweep --backend slurm`: array task N runs the point on line N+1 of\n"
-            "# points.txt through `grugsim sweep --run-point`, which writes DIR/points/<id>/ atomically.\n"
-            "set -eu\n"
-            "id=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
-            shellQuote(fs::absolute(listFile).string()) +
-            ")\n"
-            "if [ -z \"$id\" ]; then echo \"no point for array index $SLURM_ARRAY_TASK_ID\" >&2; exit 2; fi\n"
-            "exec " +
-            shellQuote(self) + " sweep " + shellQuote(fs::absolute(opt.specFile).string()) + " --out " +
-            shellQuote(fs::absolute(L.dir).string()) + " --run-point \"$id\"\n";
+        const std::string script = sbatchScript(opt, L, listFile);
         const fs::path scriptFile = L.slurm / "sweep.sbatch";
         writeFileAtomic(scriptFile.string(), script);
 
-        std::string array = "--array=0-" + std::to_string(to - from - 1);
-        if (opt.jobsSet) array += "%" + std::to_string(std::max(1, opt.jobs));
-        std::vector<std::string> args = {"sbatch", "--parsable", array, "--job-name=grugsim-sweep",
-                                         "--output=" + fs::absolute(L.slurm / "logs" / "%A_%a.out").string()};
-        if (!opt.slurmPartition.empty()) args.push_back("--partition=" + opt.slurmPartition);
-        if (!opt.slurmTime.empty()) args.push_back("--time=" + opt.slurmTime);
-        for (const std::string& a : opt.sbatchArgs) args.push_back(a);
-        args.push_back(fs::absolute(scriptFile).string());
-        const Captured c = capture(args);
-        const std::string job = trim(c.out.substr(0, c.out.find(';'))); // --parsable: "jobid[;cluster]"
-        if (c.code != 0 || job.empty() || job.find_first_not_of("0123456789") != std::string::npos)
-            throw InputError("sweep: sbatch failed (exit " + std::to_string(c.code) +
-                             "): " + trim(c.err.empty() ? c.out : c.err));
+        const std::string job = submitArray(opt, L, scriptFile, to - from);
         writeFileAtomic(jobFile.string(), job + "\n");
         const bool more = to < order.size();
         std::printf("sweep: submitted Slurm job array %s (%s%s); logs: %s\n", job.c_str(), nPoints(to - from).c_str(),
@@ -240,20 +282,7 @@ int slurmSweep(const SweepOptions& opt, const SweepSpec& spec, const std::vector
     std::fflush(stdout);
 
     writeResults(spec, points, L.dir);
-    const Tally t = tally(points, L.points);
-    const size_t missing = t.total - t.done - t.failed;
-    for (const SweepPoint& p : points)
-        if (ids.count(p.id) && !pointFinished(L.points, p.id) && fs::exists(L.points / (p.id + ".failed")))
-            std::fprintf(stderr, "sweep: point %s failed (%s); see %s\n", p.id.c_str(),
-                         recordedFailure(L.points / (p.id + ".failed")).c_str(), (L.points / (p.id + ".failed")).c_str());
-    if (missing)
-        std::fprintf(stderr,
-                     "sweep: %s did not finish (cancelled, timed out or lost; see %s); re-run the same command "
-                     "to resubmit\n",
-                     nPoints(missing).c_str(), (L.slurm / "logs").c_str());
-    std::printf("sweep: %zu done, %zu failed of %zu; results: %s\n", t.done, t.failed, t.total,
-                (L.dir / "results.csv").c_str());
-    return t.failed || missing ? 1 : 0;
+    return reportSlurmEnd(points, ids, L);
 }
 
 } // namespace grug::sweep

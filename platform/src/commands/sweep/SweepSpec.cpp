@@ -257,6 +257,70 @@ std::string canonicalOverrides(const std::vector<std::pair<std::string, std::str
     return s;
 }
 
+namespace {
+
+// [[axis]]: at least one, each key once; with combine = "zip", all of one length.
+void parseAxes(const toml::table& tbl, SweepSpec& s, const Where& w, std::set<std::string>& seen)
+{
+    const toml::node* axes = tbl.get("axis");
+    if (!axes) throw InputError(s.file + ":1: axis: at least one [[axis]] is required");
+    const toml::array* arr = axes->as_array();
+    if (!arr || arr->empty()) throw InputError(w.at(*axes) + ": axis: must be an array of tables ([[axis]])");
+    for (const toml::node& n : *arr) {
+        const toml::table* t = n.as_table();
+        if (!t) throw InputError(w.at(n) + ": axis: must be an array of tables ([[axis]])");
+        SweepAxis a = parseAxis(*t, n, w);
+        if (!seen.insert(a.key).second) throw InputError(w.at(n) + ": axis " + a.key + ": the key has two axes");
+        s.axes.push_back(std::move(a));
+    }
+    if (s.combine == SweepSpec::Combine::Zip)
+        for (const SweepAxis& a : s.axes)
+            if (a.toml.size() != s.axes[0].toml.size())
+                throw InputError(s.file + ":" + std::to_string(a.line) + ": axis " + a.key + ": combine = \"zip\" needs " +
+                                 "axes of equal length (" + std::to_string(a.toml.size()) + " values, first axis has " +
+                                 std::to_string(s.axes[0].toml.size()) + ")");
+}
+
+// [constraints] require = ["expr", ...].
+void parseConstraints(const toml::table& tbl, SweepSpec& s, const Where& w)
+{
+    const toml::node* c = tbl.get("constraints");
+    if (!c) return;
+    const toml::table* ct = c->as_table();
+    if (!ct) throw InputError(w.at(*c) + ": constraints: must be a table");
+    rejectUnknown(*ct, {"require"}, w, "constraints.");
+    const toml::node* req = ct->get("require");
+    if (!req) return;
+    const toml::array* ra = req->as_array();
+    if (!ra) throw InputError(w.at(*req) + ": constraints.require: must be an array of strings");
+    for (const toml::node& e : *ra) {
+        if (!e.as_string()) throw InputError(w.at(e) + ": constraints.require: must be an array of strings");
+        SweepConstraint k = parseConstraint(e.as_string()->get(), w.at(e));
+        k.line = int(e.source().begin.line);
+        s.constraints.push_back(std::move(k));
+    }
+}
+
+// [set] "key" = value: keys every point sets, none of them an axis.
+void parseSets(const toml::table& tbl, SweepSpec& s, const Where& w, const std::set<std::string>& axisKeys)
+{
+    const toml::node* st = tbl.get("set");
+    if (!st) return;
+    const toml::table* t = st->as_table();
+    if (!t) throw InputError(w.at(*st) + ": set: must be a table of \"key\" = value");
+    for (auto&& [k, node] : *t) {
+        const std::string key(k.str());
+        std::string tt, d;
+        if (!scalarText(node, tt, d))
+            throw InputError(w.at(node) + ": set." + key + ": must be a number, bool or string (quote dotted keys: \"run.mode\" = ...)");
+        if (axisKeys.count(key)) throw InputError(w.at(node) + ": set." + key + ": the key is also an axis");
+        s.sets.push_back({key, tt});
+        s.setLines.push_back(int(node.source().begin.line));
+    }
+}
+
+} // namespace
+
 SweepSpec SweepSpec::fromFile(const std::string& path)
 {
     std::error_code ec;
@@ -285,119 +349,144 @@ SweepSpec SweepSpec::fromFile(const std::string& path)
         ss << f.rdbuf();
         s.baseContent = ss.str();
     }
-
     if (const toml::node* c = tbl.get("combine")) {
         const auto* cs = c->as_string();
         if (!cs || (cs->get() != "product" && cs->get() != "zip"))
             throw InputError(w.at(*c) + ": combine: must be \"product\" or \"zip\"");
         s.combine = cs->get() == "zip" ? Combine::Zip : Combine::Product;
     }
-
-    const toml::node* axes = tbl.get("axis");
-    if (!axes) throw InputError(path + ":1: axis: at least one [[axis]] is required");
-    const toml::array* arr = axes->as_array();
-    if (!arr || arr->empty()) throw InputError(w.at(*axes) + ": axis: must be an array of tables ([[axis]])");
     std::set<std::string> seen;
-    for (const toml::node& n : *arr) {
-        const toml::table* t = n.as_table();
-        if (!t) throw InputError(w.at(n) + ": axis: must be an array of tables ([[axis]])");
-        SweepAxis a = parseAxis(*t, n, w);
-        if (!seen.insert(a.key).second) throw InputError(w.at(n) + ": axis " + a.key + ": the key has two axes");
-        s.axes.push_back(std::move(a));
-    }
-    if (s.combine == Combine::Zip)
-        for (const SweepAxis& a : s.axes)
-            if (a.toml.size() != s.axes[0].toml.size())
-                throw InputError(path + ":" + std::to_string(a.line) + ": axis " + a.key + ": combine = \"zip\" needs " +
-                                 "axes of equal length (" + std::to_string(a.toml.size()) + " values, first axis has " +
-                                 std::to_string(s.axes[0].toml.size()) + ")");
-
-    if (const toml::node* c = tbl.get("constraints")) {
-        const toml::table* ct = c->as_table();
-        if (!ct) throw InputError(w.at(*c) + ": constraints: must be a table");
-        rejectUnknown(*ct, {"require"}, w, "constraints.");
-        if (const toml::node* req = ct->get("require")) {
-            const toml::array* ra = req->as_array();
-            if (!ra) throw InputError(w.at(*req) + ": constraints.require: must be an array of strings");
-            for (const toml::node& e : *ra) {
-                if (!e.as_string()) throw InputError(w.at(e) + ": constraints.require: must be an array of strings");
-                SweepConstraint k = parseConstraint(e.as_string()->get(), w.at(e));
-                k.line = int(e.source().begin.line);
-                s.constraints.push_back(std::move(k));
-            }
-        }
-    }
-
-    if (const toml::node* st = tbl.get("set")) {
-        const toml::table* t = st->as_table();
-        if (!t) throw InputError(w.at(*st) + ": set: must be a table of \"key\" = value");
-        for (auto&& [k, node] : *t) {
-            const std::string key(k.str());
-            std::string tt, d;
-            if (!scalarText(node, tt, d))
-                throw InputError(w.at(node) + ": set." + key + ": must be a number, bool or string (quote dotted keys: \"run.mode\" = ...)");
-            if (seen.count(key)) throw InputError(w.at(node) + ": set." + key + ": the key is also an axis");
-            s.sets.push_back({key, tt});
-            s.setLines.push_back(int(node.source().begin.line));
-        }
-    }
+    parseAxes(tbl, s, w, seen);
+    parseConstraints(tbl, s, w);
+    parseSets(tbl, s, w, seen);
     return s;
 }
 
+namespace {
+
+// Index tuples in expansion order.
+std::vector<std::vector<size_t>> indexTuples(const SweepSpec& s)
+{
+    std::vector<std::vector<size_t>> tuples;
+    if (s.combine == SweepSpec::Combine::Zip) {
+        for (size_t i = 0; i < s.axes[0].toml.size(); ++i) tuples.push_back(std::vector<size_t>(s.axes.size(), i));
+        return tuples;
+    }
+    // A product past kMaxPoints is refused before it is formed (and before it overflows).
+    constexpr size_t kMaxPoints = 1000000;
+    size_t total = 1;
+    for (const SweepAxis& a : s.axes) {
+        if (a.toml.size() > kMaxPoints / total)
+            throw InputError(s.file + ":" + std::to_string(a.line) + ": axis " + a.key + ": the product of the axes " +
+                             "exceeds " + std::to_string(kMaxPoints) + " points; split the sweep");
+        total *= a.toml.size();
+    }
+    for (size_t n = 0; n < total; ++n) {
+        std::vector<size_t> idx(s.axes.size());
+        size_t r = n;
+        for (size_t d = s.axes.size(); d-- > 0;) { // last axis fastest
+            idx[d] = r % s.axes[d].toml.size();
+            r /= s.axes[d].toml.size();
+        }
+        tuples.push_back(idx);
+    }
+    return tuples;
+}
+
+// Values of keys no axis sets, for constraints: the base config with [set].
+std::map<std::string, std::string> baseValues(const SweepSpec& s)
+{
+    std::map<std::string, std::string> values;
+    if (s.constraints.empty()) return values;
+    Config c;
+    c.load(s.baseFile);
+    for (const auto& [k, v] : s.sets) c.set(k, v);
+    try {
+        (void)Params::fromConfig(c);
+    } catch (const InputError& e) {
+        throw InputError(s.file + ": base config with [set] is invalid: " + e.what());
+    }
+    for (const Config::KeyInfo& k : c.registeredKeys()) values[k.key] = k.effective.toml();
+    return values;
+}
+
+// Config names overrides "--set"; the user wrote them in the spec, so name the
+// spec line of the axis or [set] entry instead.
+std::string specOrigin(const SweepSpec& s, const std::string& msg)
+{
+    for (size_t a = 0; a < s.axes.size() + s.sets.size(); ++a) {
+        const std::string& key = a < s.axes.size() ? s.axes[a].key : s.sets[a - s.axes.size()].first;
+        const int line = a < s.axes.size() ? s.axes[a].line : s.setLines[a - s.axes.size()];
+        const std::string where = s.file + ":" + std::to_string(line) + ": ";
+        if (msg.rfind("--set: " + key + ":", 0) == 0) return where + msg.substr(7);
+        if (msg.find("unknown key '" + key + "'") != std::string::npos && msg.rfind("--set: ", 0) == 0)
+            return where + msg.substr(7);
+    }
+    return msg;
+}
+
+// Whether the point passes every constraint; counts each failed one in removedBy.
+bool passesConstraints(const SweepSpec& s, const SweepPoint& p, const std::map<std::string, std::string>& base,
+                       std::vector<size_t>& removedBy)
+{
+    bool keep = true;
+    for (const SweepConstraint& c : s.constraints) {
+        auto value = [&](const SweepConstraint::Operand& o) {
+            double v = o.number;
+            if (o.isKey) {
+                std::string text;
+                for (const auto& [k, x] : p.overrides)
+                    if (k == o.key) text = x;
+                if (text.empty()) {
+                    auto it = base.find(o.key);
+                    if (it == base.end())
+                        throw InputError(s.file + ":" + std::to_string(c.line) + ": constraints.require: " + o.key +
+                                         ": not a config key");
+                    text = it->second;
+                }
+                if (!numberOfText(text, v))
+                    throw InputError(s.file + ":" + std::to_string(c.line) + ": constraints.require: " + o.key +
+                                     ": not a number (got " + text + ")");
+            }
+            return o.log2 ? std::log2(v) : v;
+        };
+        const bool ok = compare(value(c.lhs), c.op, value(c.rhs));
+        removedBy[size_t(&c - s.constraints.data())] += !ok;
+        keep = keep && ok;
+    }
+    return keep;
+}
+
+// The validation a run does, so a bad value fails at expansion for every point at
+// once. Sets the point's build key and its id: the hash of the resolved config (every
+// key, after includes and overrides), so editing an included file makes the points
+// new, not stale. Throws InputError for an invalid point.
+void resolvePoint(const SweepSpec& s, SweepPoint& p)
+{
+    Config c;
+    c.load(s.baseFile);
+    for (const auto& [k, v] : p.overrides) c.set(k, v);
+    (void)Params::fromConfig(c);
+    c.checkAllRead();
+    std::string bk, resolved;
+    for (const Config::KeyInfo& k : c.registeredKeys()) {
+        const std::string kv = k.key + "=" + k.effective.toml() + ";";
+        resolved += kv;
+        if (k.key.rfind("build.", 0) == 0 || k.key == "workload.scene") bk += kv;
+    }
+    p.buildKey = bk;
+    Fnv1a h;
+    h.add(std::string("grugsim sweep point v2"));
+    h.add(resolved);
+    p.id = hex64(h.value());
+}
+
+} // namespace
+
 std::vector<SweepPoint> SweepSpec::expand() const
 {
-    // Index tuples in expansion order.
-    std::vector<std::vector<size_t>> tuples;
-    if (combine == Combine::Zip) {
-        for (size_t i = 0; i < axes[0].toml.size(); ++i) tuples.push_back(std::vector<size_t>(axes.size(), i));
-    } else {
-        // A product past kMaxPoints is refused before it is formed (and before it overflows).
-        constexpr size_t kMaxPoints = 1000000;
-        size_t total = 1;
-        for (const SweepAxis& a : axes) {
-            if (a.toml.size() > kMaxPoints / total)
-                throw InputError(file + ":" + std::to_string(a.line) + ": axis " + a.key + ": the product of the axes " +
-                                 "exceeds " + std::to_string(kMaxPoints) + " points; split the sweep");
-            total *= a.toml.size();
-        }
-        for (size_t n = 0; n < total; ++n) {
-            std::vector<size_t> idx(axes.size());
-            size_t r = n;
-            for (size_t d = axes.size(); d-- > 0;) { // last axis fastest
-                idx[d] = r % axes[d].toml.size();
-                r /= axes[d].toml.size();
-            }
-            tuples.push_back(idx);
-        }
-    }
-
-    // Values of keys no axis sets, for constraints: the base config with [set].
-    std::map<std::string, std::string> baseValues;
-    if (!constraints.empty()) {
-        Config c;
-        c.load(baseFile);
-        for (const auto& [k, v] : sets) c.set(k, v);
-        try {
-            (void)Params::fromConfig(c);
-        } catch (const InputError& e) {
-            throw InputError(file + ": base config with [set] is invalid: " + e.what());
-        }
-        for (const Config::KeyInfo& k : c.registeredKeys()) baseValues[k.key] = k.effective.toml();
-    }
-
-    // Config names overrides "--set"; the user wrote them in the spec, so name
-    // the spec line of the axis or [set] entry instead.
-    auto specOrigin = [&](const std::string& msg) {
-        for (size_t a = 0; a < axes.size() + sets.size(); ++a) {
-            const std::string& key = a < axes.size() ? axes[a].key : sets[a - axes.size()].first;
-            const int line = a < axes.size() ? axes[a].line : setLines[a - axes.size()];
-            const std::string where = file + ":" + std::to_string(line) + ": ";
-            if (msg.rfind("--set: " + key + ":", 0) == 0) return where + msg.substr(7);
-            if (msg.find("unknown key '" + key + "'") != std::string::npos && msg.rfind("--set: ", 0) == 0)
-                return where + msg.substr(7);
-        }
-        return msg;
-    };
+    const std::vector<std::vector<size_t>> tuples = indexTuples(*this);
+    const std::map<std::string, std::string> base = baseValues(*this);
     std::vector<SweepPoint> points;
     std::vector<std::string> errors;
     std::map<std::string, size_t> ids, sameOverrides;
@@ -409,33 +498,7 @@ std::vector<SweepPoint> SweepSpec::expand() const
             p.axisDisplay.push_back(axes[a].display[t[a]]);
         }
         for (const auto& kv : sets) p.overrides.push_back(kv);
-
-        bool keep = true;
-        for (const SweepConstraint& c : constraints) {
-            auto value = [&](const SweepConstraint::Operand& o) {
-                double v = o.number;
-                if (o.isKey) {
-                    std::string text;
-                    for (const auto& [k, x] : p.overrides)
-                        if (k == o.key) text = x;
-                    if (text.empty()) {
-                        auto it = baseValues.find(o.key);
-                        if (it == baseValues.end())
-                            throw InputError(file + ":" + std::to_string(c.line) + ": constraints.require: " + o.key +
-                                             ": not a config key");
-                        text = it->second;
-                    }
-                    if (!numberOfText(text, v))
-                        throw InputError(file + ":" + std::to_string(c.line) + ": constraints.require: " + o.key +
-                                         ": not a number (got " + text + ")");
-                }
-                return o.log2 ? std::log2(v) : v;
-            };
-            const bool ok = compare(value(c.lhs), c.op, value(c.rhs));
-            removedBy[size_t(&c - constraints.data())] += !ok;
-            keep = keep && ok;
-        }
-        if (!keep) continue;
+        if (!passesConstraints(*this, p, base, removedBy)) continue;
 
         std::string shown;
         for (const auto& [k, v] : p.overrides) shown += " " + k + "=" + v;
@@ -446,33 +509,14 @@ std::vector<SweepPoint> SweepSpec::expand() const
         }
         sameOverrides[canon] = points.size();
         {
-            // Until validated below: an id from the overrides and the base file.
+            // Until resolved: an id from the overrides and the base file.
             Fnv1a h;
             h.add(canon);
             h.add(baseContent);
             p.id = hex64(h.value());
         }
-
-        // The validation a run does, so a bad value fails here for every point at once.
         try {
-            Config c;
-            c.load(baseFile);
-            for (const auto& [k, v] : p.overrides) c.set(k, v);
-            (void)Params::fromConfig(c);
-            c.checkAllRead();
-            std::string bk, resolved;
-            for (const Config::KeyInfo& k : c.registeredKeys()) {
-                const std::string kv = k.key + "=" + k.effective.toml() + ";";
-                resolved += kv;
-                if (k.key.rfind("build.", 0) == 0 || k.key == "workload.scene") bk += kv;
-            }
-            p.buildKey = bk;
-            // The id is the hash of the resolved config (every key, after includes and
-            // overrides), so editing an included file makes the points new, not stale.
-            Fnv1a h;
-            h.add(std::string("grugsim sweep point v2"));
-            h.add(resolved);
-            p.id = hex64(h.value());
+            resolvePoint(*this, p);
             if (auto it = ids.find(p.id); it != ids.end()) {
                 errors.push_back("point" + shown + ": resolves to the same config as point " +
                                  std::to_string(it->second + 1));
@@ -480,7 +524,7 @@ std::vector<SweepPoint> SweepSpec::expand() const
             }
             ids[p.id] = points.size();
         } catch (const InputError& e) {
-            errors.push_back("point " + p.id + shown + ": " + specOrigin(e.what()));
+            errors.push_back("point " + p.id + shown + ": " + specOrigin(*this, e.what()));
         }
         points.push_back(std::move(p));
     }
