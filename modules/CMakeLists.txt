@@ -4,6 +4,7 @@ add_subdirectory(core)
 add_subdirectory(grug)
 add_subdirectory(cache)
 add_subdirectory(interconnect)
+add_subdirectory(tablemem)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dram/CMakeLists.txt)
   add_subdirectory(dram)
 endif()
@@ -21,7 +22,7 @@ add_library(grug::modules ALIAS grug_modules)
 target_include_directories(grug_modules PUBLIC ${GRUG_SC_INCLUDES})
 target_link_libraries(grug_modules
   PUBLIC PkgConfig::SystemC grug::core_engine grug::grug_kernel grug::cache_kernel grug::interconnect_kernel
-         nlohmann_json::nlohmann_json
+         grug::tablemem_kernel nlohmann_json::nlohmann_json
   PRIVATE grug_warnings)
 if(TARGET grug_dram_kernel)
   target_link_libraries(grug_modules PUBLIC grug_dram_kernel)

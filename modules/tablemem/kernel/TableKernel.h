@@ -1,0 +1,79 @@
+// The table memory's rules as data (no SystemC). Organisations:
+//   sram: on-chip, `banks` banks each accepting one access per cycle, at most
+//         `ports` accesses starting per cycle, fixed latency. Rules (picoseconds):
+//         an access starts on a clock edge (clockEdgePs) at or after its arrival,
+//         in bank (addr / kHashEntryBytes) % banks (bankOf), when both that bank
+//         and a port are free for one period; its data is ready latencyCycles
+//         periods after it starts (readyPs).
+//   dram: the table is resident in DRAM; lookups go through the interconnect (the
+//         wrapper forwards them) and only their waits are counted here (dramLookup).
+// AT calls reserve() in arrival order: each bank and port is busy until its last
+// access (exact FCFS). LT calls ltReserve() in any order (GrUG units run up to a
+// quantum apart): banks and ports are gap-filling calendars. Waits are recorded per
+// requesting unit. Bank conflicts: AT counts an access whose bank was busy at its
+// clock edge; LT one that could not start at its clock edge (bank or port).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "Calendar.h"
+#include "WaitStats.h"
+
+namespace grug {
+
+struct TableMemoryConfig {
+    bool inDram = false;
+    uint64_t periodPs = 1000;
+    uint32_t banks = 8;
+    uint32_t ports = 2;
+    uint32_t latencyCycles = 2;
+    uint64_t windowPs = 1000000;
+};
+
+class TableKernel {
+public:
+    TableKernel(const TableMemoryConfig& cfg, uint32_t units);
+    const TableMemoryConfig& config() const { return m_cfg; }
+
+    // --- the rules ---
+    uint64_t clockEdgePs(uint64_t tPs) const { return (tPs + m_cfg.periodPs - 1) / m_cfg.periodPs * m_cfg.periodPs; }
+    uint32_t bankOf(uint64_t addr) const;
+    uint64_t readyPs(uint64_t startPs) const { return startPs + uint64_t(m_cfg.latencyCycles) * m_cfg.periodPs; }
+
+    // --- sram ---
+    // AT: the access of `unit` to addr arriving at arrivePs (calls in arrival order);
+    // returns when its data is ready.
+    uint64_t reserve(uint64_t arrivePs, uint64_t addr, uint32_t unit);
+    // LT: the same in any call order; nowPs is the kernel's time (nothing is booked before it).
+    uint64_t ltReserve(uint64_t arrivePs, uint64_t addr, uint32_t unit, uint64_t nowPs);
+
+    // --- dram: a lookup of `unit` answered waitPs after it reached the table memory ---
+    void dramLookup(uint32_t unit, uint64_t waitPs);
+
+    // --- counters ---
+    uint64_t accesses() const { return m_accesses; }
+    uint64_t bankConflicts() const { return m_bankConflicts; }
+    const std::vector<uint64_t>& accessesPerBank() const { return m_perBank; }
+    const WaitStats& wait() const { return m_wait; }
+    const WaitStats& waitOfUnit(uint32_t unit) const { return m_waitPerUnit.at(unit); }
+    nlohmann::json stats() const;
+
+private:
+    // The earliest start >= t (a clock edge) with the bank and a port free for one period.
+    uint64_t ltEarliest(const Calendar& bank, uint64_t t, size_t& port) const;
+    // Counts an access in `bank` that starts at startPs; returns when its data is ready.
+    uint64_t start(uint32_t bank, uint32_t unit, uint64_t arrivePs, uint64_t startPs, bool conflict);
+
+    TableMemoryConfig m_cfg;
+    std::vector<uint64_t> m_bankFreePs, m_portFreePs; // AT: busy until
+    std::vector<Calendar> m_bankCal, m_portCal;       // LT bookings
+    std::vector<WaitStats> m_waitPerUnit;
+    WaitStats m_wait;
+    uint64_t m_accesses = 0, m_bankConflicts = 0;
+    std::vector<uint64_t> m_perBank;
+};
+
+} // namespace grug
