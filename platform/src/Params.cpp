@@ -275,7 +275,7 @@ InterconnectParams InterconnectParams::fromConfig(Config& c)
     p.bytesPerCycle = int(c.getInt("interconnect.bytes_per_cycle", 64, 1, 65536, "Interconnect bandwidth in bytes per core cycle."));
     p.latencyCycles = cycles(c, "interconnect.latency_cycles", 4, "Interconnect traversal latency in core cycles.");
     p.arbitration = choice<Arbitration>(c, "interconnect.arbitration", "round_robin", {"round_robin", "fixed_priority"},
-                                        "Arbitration between cores in AT: round robin, or fixed priority (lower core index first). LT has no arbiter: each request books the earliest free slot of the request and response calendars in call order, so this key does not change LT results.");
+                                        "Arbitration between cores in AT: round robin, or fixed priority (lower core index first). LT has no arbiter: each request books the earliest free slot of the request and response calendars in call order, so LT refuses fixed_priority.");
     return p;
 }
 
@@ -385,6 +385,9 @@ Params Params::fromConfig(Config& c)
     p.stats = StatsParams::fromConfig(c);
     p.effects = EffectsParams::fromConfig(c);
     p.energy = EnergyParams::fromConfig(c);
+    if (p.run.mode == RunParams::Mode::Lt && p.noc.arbitration == InterconnectParams::Arbitration::FixedPriority)
+        c.fail("interconnect.arbitration", "run.mode = \"lt\" cannot model it: LT books the request calendar in "
+                                           "call order and has no arbiter; use run.mode = \"at\"");
     return p;
 }
 

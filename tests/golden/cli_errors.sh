@@ -54,6 +54,9 @@ expect "build.grug.grid_fit: must be one of pow2, bounds (got \"tight\")" -- --s
 expect "build.grug.table: must be one of direct, brick, brick_kd (got \"bricks\")" -- --set build.grug.table=bricks
 expect "build.grug.table_brick: must be a power of two in 2..64 (got 3)" -- --set build.grug.table_brick=3
 expect "dram.backlog: must be one of per_channel, shared" -- --set dram.backlog=fifo
+expect "--set: interconnect.arbitration: run.mode = \"lt\" cannot model it: LT books the request calendar in call order and has no arbiter; use run.mode = \"at\" (got \"fixed_priority\")" -- --mode lt --set interconnect.arbitration=fixed_priority
+printf '[run]\nmode = "lt"\n[interconnect]\narbitration = "fixed_priority"\n' > "$work/fixed_lt.toml"
+expect "fixed_lt.toml:4: interconnect.arbitration: run.mode = \"lt\" cannot model it" -- --config "$work/fixed_lt.toml"
 # sweep usage errors: exit 2, a message naming the value, nothing run.
 expect_sweep() {
   local phrase=$1; shift; shift

@@ -284,6 +284,26 @@ TEST(Config, OtherCrossChecks)
     EXPECT_EQ(fileError("[dram]\nrefresh = true\nt_rp = 12\nt_rfc = 100\nt_refi = 113\n"), "");
 }
 
+TEST(Config, LtRefusesFixedPriorityArbitration)
+{
+    const std::string why = "interconnect.arbitration: run.mode = \"lt\" cannot model it: LT books the request "
+                            "calendar in call order and has no arbiter; use run.mode = \"at\" (got \"fixed_priority\")";
+    EXPECT_EQ(fileError("[run]\nmode = \"lt\"\n[interconnect]\narbitration = \"fixed_priority\"\n"),
+              "x.toml:4: " + why);
+    for (const char* mode : {"at", "functional"})
+        EXPECT_EQ(fileError(std::string("[run]\nmode = \"") + mode +
+                            "\"\n[interconnect]\narbitration = \"fixed_priority\"\n"),
+                  "")
+            << mode;
+    EXPECT_EQ(fileError("[run]\nmode = \"lt\"\n[interconnect]\narbitration = \"round_robin\"\n"), "");
+    // Whichever sets the mode (here --mode after the file), the error names the arbitration key.
+    const std::string path =
+        writeFile(test::makeTempDir("cfg"), "x.toml", "[interconnect]\narbitration = \"fixed_priority\"\n");
+    Config c = Config::fromFile(path);
+    c.set("run.mode", "lt", "--mode");
+    EXPECT_EQ(validationError(c), path + ":2: " + why);
+}
+
 TEST(Config, UnknownKeysAreListedWithSuggestions)
 {
     EXPECT_EQ(fileError("[core]\ncont = 4\n"), "x.toml:2: unknown key 'core.cont' (did you mean 'core.count'?)");
