@@ -57,6 +57,16 @@ expect "dram.backlog: must be one of per_channel, shared" -- --set dram.backlog=
 expect "--set: interconnect.arbitration: run.mode = \"lt\" cannot model it: LT books the request calendar in call order and has no arbiter; use run.mode = \"at\" (got \"fixed_priority\")" -- --mode lt --set interconnect.arbitration=fixed_priority
 printf '[run]\nmode = "lt"\n[interconnect]\narbitration = "fixed_priority"\n' > "$work/fixed_lt.toml"
 expect "fixed_lt.toml:4: interconnect.arbitration: run.mode = \"lt\" cannot model it" -- --config "$work/fixed_lt.toml"
+# The ladder runs LT rungs: a fixed_priority config fails before any rung runs (no output folder).
+rm -rf "$work/ladder"
+"$grugsim" ladder -q --cache-dir none --out "$work/ladder" --set interconnect.arbitration=fixed_priority \
+  > "$work/stdout" 2> "$work/stderr"
+rc=$?
+if [ $rc -ne 2 ] || ! grep -qF "ladder: rung 'lt q=1ns' (nothing run): --set: interconnect.arbitration: run.mode = \"lt\" cannot model it" "$work/stderr" || [ -e "$work/ladder" ]; then
+  echo "FAIL ($rc): ladder with fixed_priority arbitration"; cat "$work/stderr"; fails=$((fails+1))
+else
+  echo "ok: ladder refuses fixed_priority before its LT rungs"
+fi
 # sweep usage errors: exit 2, a message naming the value, nothing run.
 expect_sweep() {
   local phrase=$1; shift; shift

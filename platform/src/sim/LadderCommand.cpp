@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "AtomicFile.h"
+#include "Params.h"
 #include "geometry/Error.h"
 
 namespace fs = std::filesystem;
@@ -111,6 +112,29 @@ int runRung(const std::string& cmd, const fs::path& dir, const std::string& name
     return code == 0 ? 2 : code;
 }
 
+// Every rung's configuration, validated as its `run` will (--config, flags, --set;
+// the rung's --mode is a flag, its --set come last) before the first rung runs, so
+// a value a later rung refuses (fixed_priority arbitration in LT) fails up front.
+void validateRungs(const LadderOptions& opt, const std::vector<Rung>& rungs)
+{
+    for (const Rung& r : rungs) {
+        Config c;
+        if (!opt.configFile.empty()) c.load(opt.configFile);
+        for (const FlagOverride& f : opt.flagOverrides) c.set(f.key, f.value, f.flag);
+        for (size_t i = 0; i + 1 < r.args.size(); i += 2)
+            if (r.args[i] == "--mode") c.set("run.mode", r.args[i + 1], "--mode");
+        for (const auto& s : opt.sets) c.setAssignment(s);
+        for (size_t i = 0; i + 1 < r.args.size(); i += 2)
+            if (r.args[i] == "--set") c.setAssignment(r.args[i + 1]);
+        try {
+            (void)Params::fromConfig(c);
+            c.checkAllRead();
+        } catch (const InputError& e) {
+            throw InputError("ladder: rung '" + r.name + "' (nothing run): " + e.what());
+        }
+    }
+}
+
 double relErr(double x, double ref)
 {
     if (ref == 0.0) return x == 0.0 ? 0.0 : 1.0;
@@ -137,7 +161,8 @@ int ladderCommand(const LadderOptions& opt)
     // banked model's peak bandwidth (what banks, rows and scheduling add beyond a mean).
     // It runs after the reference, whose figures it needs.
     const size_t calibrated = rungs.size();
-    rungs.push_back({"at fixed-dram (cal.)", {}});
+    rungs.push_back({"at fixed-dram (cal.)", {"--mode", "at", "--set", "dram.model=fixed"}}); // + values, below
+    validateRungs(opt, rungs);
 
     fs::create_directories(opt.outDir);
     std::string common = quote(opt.self) + " run -q";
