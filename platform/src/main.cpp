@@ -21,11 +21,11 @@ namespace {
 const int kQuietBanner = ::setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
 
 // A convenience flag is shorthand for one config key.
-void keyFlag(CLI::App* app, grug::RunOptions& run, const std::string& flag, const std::string& key,
+void keyFlag(CLI::App* app, std::vector<grug::FlagOverride>& to, const std::string& flag, const std::string& key,
              const std::string& help)
 {
     app->add_option_function<std::string>(
-        flag, [&run, flag, key](const std::string& v) { run.flagOverrides.push_back({flag, key, v}); },
+        flag, [&to, flag, key](const std::string& v) { to.push_back({flag, key, v}); },
         help + " (config key " + key + ")");
 }
 
@@ -65,21 +65,21 @@ void addRunCommand(CLI::App& app, Commands& c)
         app.add_subcommand("run", "Simulate one workload and report reads, hits, timing and images");
     runCmd->add_option("--config,-c", run.configFile, "Experiment config (TOML); see configs/README.md");
     runCmd->add_option("--set", run.sets, "Override any config key: --set core.count=8 (repeatable)");
-    keyFlag(runCmd, run, "--scene", "workload.scene",
+    keyFlag(runCmd, run.flagOverrides, "--scene", "workload.scene",
             "Scene: a .gltf/.glb file, or proc:<room|terrain|forest|default>[:<triangles>[:<seed>]]; "
             "default: the embedded procedural scene");
-    keyFlag(runCmd, run, "--camera", "workload.camera", "Camera name in the scene");
-    keyFlag(runCmd, run, "--width", "workload.width", "Image width in pixels");
-    keyFlag(runCmd, run, "--height", "workload.height", "Image height in pixels");
-    keyFlag(runCmd, run, "--rays", "workload.rays_file", "Read rays from RAYS.csv (ox,oy,oz,dx,dy,dz,tmin,tmax)");
-    keyFlag(runCmd, run, "--scheme", "run.scheme", "Traversal scheme: kd, grug or both");
-    keyFlag(runCmd, run, "--mode", "run.mode", "Fidelity: functional, lt or at");
-    keyFlag(runCmd, run, "--query", "run.query", "closest or any");
-    keyFlag(runCmd, run, "--grid", "build.grug.grid_cells", "GrUG grid cells per axis, a power of two");
-    keyFlag(runCmd, run, "--fixed-bits", "build.grug.fixed_bits", "GrUG fixed-point bits per axis (N)");
-    keyFlag(runCmd, run, "--threshold", "build.grug.threshold", "GrUG threshold criterion");
-    keyFlag(runCmd, run, "--threshold-value", "build.grug.threshold_value", "Parameter of the threshold criterion");
-    keyFlag(runCmd, run, "--cores", "core.count", "Number of cores");
+    keyFlag(runCmd, run.flagOverrides, "--camera", "workload.camera", "Camera name in the scene");
+    keyFlag(runCmd, run.flagOverrides, "--width", "workload.width", "Image width in pixels");
+    keyFlag(runCmd, run.flagOverrides, "--height", "workload.height", "Image height in pixels");
+    keyFlag(runCmd, run.flagOverrides, "--rays", "workload.rays_file", "Read rays from RAYS.csv (ox,oy,oz,dx,dy,dz,tmin,tmax)");
+    keyFlag(runCmd, run.flagOverrides, "--scheme", "run.scheme", "Traversal scheme: kd, grug or both");
+    keyFlag(runCmd, run.flagOverrides, "--mode", "run.mode", "Fidelity: functional, lt or at");
+    keyFlag(runCmd, run.flagOverrides, "--query", "run.query", "closest or any");
+    keyFlag(runCmd, run.flagOverrides, "--grid", "build.grug.grid_cells", "GrUG grid cells per axis, a power of two");
+    keyFlag(runCmd, run.flagOverrides, "--fixed-bits", "build.grug.fixed_bits", "GrUG fixed-point bits per axis (N)");
+    keyFlag(runCmd, run.flagOverrides, "--threshold", "build.grug.threshold", "GrUG threshold criterion");
+    keyFlag(runCmd, run.flagOverrides, "--threshold-value", "build.grug.threshold_value", "Parameter of the threshold criterion");
+    keyFlag(runCmd, run.flagOverrides, "--cores", "core.count", "Number of cores");
     runCmd->add_option("--hits", run.hitsFile, "Write hits to HITS.csv (header ray,prim,t; miss: -1,inf)");
     runCmd->add_option("--out", run.outDir,
                        "Output folder: stats.json, timing.json, config.resolved.toml, frame.exr, PNG previews");
@@ -114,15 +114,9 @@ void addLadderCommand(CLI::App& app, Commands& c, const char* self)
                   "wall time against the error of every timed figure");
     ladderCmd->add_option("--config,-c", ladder.configFile, "Experiment config (TOML)");
     ladderCmd->add_option("--set", ladder.sets, "Override any config key (repeatable)")->allow_extra_args(false);
-    ladderCmd->add_option_function<std::string>(
-        "--scene", [&ladder](const std::string& v) { ladder.flagOverrides.push_back({"--scene", "workload.scene", v}); },
-        "Scene file or proc: spec (config key workload.scene)");
-    ladderCmd->add_option_function<std::string>(
-        "--width", [&ladder](const std::string& v) { ladder.flagOverrides.push_back({"--width", "workload.width", v}); },
-        "Image width (config key workload.width)");
-    ladderCmd->add_option_function<std::string>(
-        "--height", [&ladder](const std::string& v) { ladder.flagOverrides.push_back({"--height", "workload.height", v}); },
-        "Image height (config key workload.height)");
+    keyFlag(ladderCmd, ladder.flagOverrides, "--scene", "workload.scene", "Scene file or proc: spec");
+    keyFlag(ladderCmd, ladder.flagOverrides, "--width", "workload.width", "Image width");
+    keyFlag(ladderCmd, ladder.flagOverrides, "--height", "workload.height", "Image height");
     ladderCmd->add_option("--quanta", ladder.quantaNs, "LT quanta in ns (default 1 10 100 1000 10000)");
     ladderCmd->add_option("--out", ladder.outDir, "Output folder: ladder.csv, ladder.json, one folder per rung");
     ladderCmd->add_option("--cache-dir", ladder.cacheDir, "Memory-image cache folder");

@@ -69,7 +69,7 @@ TEST(Config, DefaultsWithoutAFile)
     EXPECT_EQ(p.grugBuild.gridCells, 64u);
     EXPECT_EQ(p.grugBuild.log2Cells, 6);
     EXPECT_EQ(p.run.scheme, RunParams::Scheme::Both);
-    EXPECT_EQ(p.dram.scheduler, DramParams::Scheduler::Frfcfs);
+    EXPECT_EQ(p.dram.scheduler, DramScheduler::FrFcfs);
     EXPECT_EQ(p.l1.sizeKib, 16);
     EXPECT_EQ(p.l2.sizeKib, 512);
     EXPECT_EQ(p.l2.ways, 16);
@@ -168,7 +168,7 @@ TEST(Config, SetOverridesIntStringBoolAndFiles)
     const Params p = Params::fromConfig(c);
     c.checkAllRead();
     EXPECT_EQ(p.core.count, 8);
-    EXPECT_EQ(p.dram.scheduler, DramParams::Scheduler::Fcfs);
+    EXPECT_EQ(p.dram.scheduler, DramScheduler::Fcfs);
     EXPECT_EQ(p.workload.camera, "Camera 2");
     EXPECT_TRUE(p.l1.enabled);
     EXPECT_EQ(p.core.clockMhz, 1500.0);
@@ -340,8 +340,8 @@ TEST(Config, ResolvedTomlRoundTripsAndIsIdempotent)
     EXPECT_EQ(p2.core.clockMhz, p.core.clockMhz);
     EXPECT_EQ(p2.grugBuild.gridCells, 256u);
     EXPECT_EQ(p2.grugBuild.threshold, Threshold::Cells);
-    EXPECT_EQ(p2.dram.tCl, 20);
-    EXPECT_EQ(p2.dram.tRcd, 22);
+    EXPECT_EQ(p2.dram.tCl, 20u);
+    EXPECT_EQ(p2.dram.tRcd, 22u);
     EXPECT_EQ(p2.dram.channels, 2u);
     EXPECT_EQ(p2.workload.camera, "a \"quoted\" name\\");
     EXPECT_EQ(p2.trace.timeEndNs, 1e9);
@@ -380,7 +380,7 @@ TEST(Config, DramPresetsApplyAndExplicitKeysOverrideThem)
         Config c;
         c.set("dram.preset", "gddr3");
         const DramParams d = Params::fromConfig(c).dram;
-        EXPECT_EQ(d.clockMhz, 1100.0);
+        EXPECT_EQ(d.clockMHz, 1100.0);
         EXPECT_EQ(d.channels, 8u);
         EXPECT_EQ(d.tRcd, 12);
         EXPECT_EQ(d.tRas, 28);
@@ -391,7 +391,7 @@ TEST(Config, DramPresetsApplyAndExplicitKeysOverrideThem)
         Config c;
         c.set("dram.preset", "gddr6");
         const DramParams d = Params::fromConfig(c).dram;
-        EXPECT_EQ(d.clockMhz, 1750.0);
+        EXPECT_EQ(d.clockMHz, 1750.0);
         EXPECT_EQ(d.banks, 16u);
         EXPECT_EQ(d.channels, 16u);
         EXPECT_EQ(d.tCl, 24);
@@ -402,7 +402,7 @@ TEST(Config, DramPresetsApplyAndExplicitKeysOverrideThem)
         Config c;
         c.set("dram.preset", "ddr4");
         const DramParams d = Params::fromConfig(c).dram;
-        EXPECT_EQ(d.clockMhz, 1600.0);
+        EXPECT_EQ(d.clockMHz, 1600.0);
         EXPECT_EQ(d.tRcd, 22);
         EXPECT_EQ(d.tRas, 52);
         EXPECT_EQ(d.burstBytes, 64u);
@@ -429,7 +429,7 @@ TEST(Config, DramPresetsApplyAndExplicitKeysOverrideThem)
         const DramParams d = Params::fromConfig(c).dram;
         EXPECT_EQ(d.tRp, 40);
         EXPECT_EQ(d.tCl, 22);
-        EXPECT_EQ(d.clockMhz, 1600.0);
+        EXPECT_EQ(d.clockMHz, 1600.0);
     }
     {
         // A preset value that breaks a cross-check with an explicit key names both.
@@ -488,7 +488,7 @@ TEST(Config, ShippedConfigsLoadAndValidate)
     EXPECT_EQ(pp.grugBuild.gridCells, 512u);
     EXPECT_EQ(pp.core.count, 30);
     EXPECT_EQ(pp.core.clockMhz, 1296.0);
-    EXPECT_EQ(pp.dram.clockMhz, 1100.0); // gddr3 preset over base.toml's explicit 1000
+    EXPECT_EQ(pp.dram.clockMHz, 1100.0); // gddr3 preset over base.toml's explicit 1000
     EXPECT_EQ(pp.table.organisation, TableMemoryParams::Organisation::Dram);
     EXPECT_EQ(pp.table.cacheKib, 0);
 
@@ -496,7 +496,7 @@ TEST(Config, ShippedConfigsLoadAndValidate)
     const Params pm = Params::fromConfig(modern);
     EXPECT_EQ(pm.core.count, 64);
     EXPECT_EQ(pm.dram.banks, 16u);
-    EXPECT_EQ(pm.dram.clockMhz, 1750.0);
+    EXPECT_EQ(pm.dram.clockMHz, 1750.0);
     EXPECT_TRUE(pm.l1.enabled && pm.l2.enabled);
     EXPECT_EQ(pm.table.banks, 16u);
 }
@@ -536,8 +536,8 @@ TEST(Config, DramRulesBetweenBanksAreCheckedWithTheirOrigin)
     c.set("dram.t_faw", "30");
     const Params p = Params::fromConfig(c);
     EXPECT_EQ(p.dram.bankGroups, 4u);
-    EXPECT_EQ(p.dram.tFaw, 30);
-    EXPECT_EQ(p.dram.tCcdL, 0); // off unless set
+    EXPECT_EQ(p.dram.tFaw, 30u);
+    EXPECT_EQ(p.dram.tCcdL, 0u); // off unless set
 }
 
 // dram.import acts as a preset written where it is: relative to the file naming it,
@@ -553,13 +553,13 @@ TEST(Config, DramImportIsAPresetAtItsPlace)
     c.set("dram.t_rcd", "18");
     const Params p = Params::fromConfig(c);
     c.checkAllRead();
-    EXPECT_EQ(p.dram.clockMhz, 1000.0 / 0.833);
+    EXPECT_EQ(p.dram.clockMHz, 1000.0 / 0.833);
     EXPECT_EQ(p.dram.bankGroups, 2u);
     EXPECT_EQ(p.dram.banks, 8u);
-    EXPECT_EQ(p.dram.tFaw, 36);
-    EXPECT_EQ(p.dram.tRp, 17);   // from the file
-    EXPECT_EQ(p.dram.tCl, 20);   // written beside the import
-    EXPECT_EQ(p.dram.tRcd, 18);  // --set
+    EXPECT_EQ(p.dram.tFaw, 36u);
+    EXPECT_EQ(p.dram.tRp, 17u);   // from the file
+    EXPECT_EQ(p.dram.tCl, 20u);   // written beside the import
+    EXPECT_EQ(p.dram.tRcd, 18u);  // --set
     EXPECT_EQ(p.dram.importProtocol, "DDR4");
     ASSERT_EQ(p.dram.warnings.size(), 1u); // one warning lists every unhonoured setting
     EXPECT_NE(p.dram.warnings[0].find("tWR = 18"), std::string::npos) << p.dram.warnings[0];
@@ -572,7 +572,7 @@ TEST(Config, DramImportIsAPresetAtItsPlace)
     // A preset written in a later file wins over the import; a missing file is an error.
     const std::string over = writeFile(dir, "exp/over.toml", "include = [\"top.toml\"]\n[dram]\npreset = \"gddr3\"\n");
     Config o = Config::fromFile(over);
-    EXPECT_EQ(Params::fromConfig(o).dram.clockMhz, 1100.0);
+    EXPECT_EQ(Params::fromConfig(o).dram.clockMHz, 1100.0);
     const std::string bad = writeFile(dir, "exp/bad.toml", "[dram]\nimport = \"nowhere.ini\"\n");
     Config b = Config::fromFile(bad);
     const std::string m = validationError(b);

@@ -176,7 +176,7 @@ int dramReplayCommand(const DramReplayOptions& opt)
     const Params p = Params::fromConfig(cfg);
     cfg.checkAllRead();
     std::vector<std::string> warnings = p.dram.warnings;
-    if (p.dram.model != DramParams::Model::Banked)
+    if (p.dram.model != DramModelKind::Banked)
         cfg.fail("dram.model", "a replay needs the banked model (a fixed-latency DRAM has no bursts)");
     const DramConfig d = p.dram.toConfig();
     checkFolderWritable(opt.outDir, "--out");

@@ -55,7 +55,7 @@ void rejectUnmodelled(const Params& p, Config& cfg, bool timed)
                                     {"trace.chrome", p.trace.chrome},
                                     {"trace.dram", p.trace.dram}})
         if (!timed && !path.empty()) cfg.fail(key, "traces need a timed mode (run.mode = lt or at)");
-    if (!p.trace.dram.empty() && p.dram.model == DramParams::Model::Fixed)
+    if (!p.trace.dram.empty() && p.dram.model == DramModelKind::Fixed)
         cfg.fail("trace.dram", "needs dram.model = \"banked\" (a fixed-latency DRAM has no bursts to trace)");
 }
 

@@ -132,38 +132,19 @@ struct CacheParams {
     static CacheParams fromConfig(Config& c, const std::string& level);
 };
 
-struct DramParams {
-    enum class Model { Banked, Fixed };
-    enum class Scheduler { Frfcfs, Fcfs };
-    enum class PagePolicy { Open, Closed };
-    enum class Backlog { PerChannel, Shared };
-    Model model = Model::Banked;
+// [dram]: the DRAM model's own configuration (DramConfig, declared once in
+// modules/dram/kernel/DramConfig.h), filled and checked here with each value's origin,
+// plus what only the config knows (the preset's name, the import and its warnings).
+struct DramParams : DramConfig {
     std::string preset; // "", gddr3, gddr6, ddr4: sets the defaults of the keys below
     std::string importPath, importProtocol;   // dram.import: a DRAMsim3 .ini read as a preset
     std::map<std::string, double> importPower; // its [power] section, as read
     std::vector<std::string> warnings;         // settings of the import the model does not honour
-    uint32_t channels = 4, banks = 8, rowBytes = 2048, burstBytes = 32;
-    double clockMhz = 1000;
-    // Timings in DRAM command-clock cycles.
-    int tRcd = 12, tCl = 12, tRp = 12, tRas = 28, tBurst = 4;
-    // DDR4/GDDR5 rules between banks; 0 = off (tCCD_S, tRTP: the burst).
-    uint32_t bankGroups = 1;
-    int tCcdS = 0, tCcdL = 0, tRrdS = 0, tRrdL = 0, tFaw = 0, tRtp = 0;
-    std::string addressMapping = "rarocobgbach";
-    uint64_t rows = 0;
-    Scheduler scheduler = Scheduler::Frfcfs;
-    PagePolicy pagePolicy = PagePolicy::Open;
-    bool refresh = false;
-    int tRefi = 7800, tRfc = 160;
-    int queueDepth = 32;
-    Backlog backlog = Backlog::PerChannel; // AT: the requests waiting for full channel queues
-    double fixedLatencyNs = 100, fixedGbps = 64; // model = fixed
-    DramPower power; // dram.power.*: the energy model's currents and voltage
 
-    // The DRAM model's configuration (validated).
+    // The DRAM model's configuration (validated again by the model's own rules).
     DramConfig toConfig() const;
     // Peak data bandwidth of all channels, GB/s (1e9 bytes per second).
-    double peakGbps() const { return double(channels) * burstBytes / tBurst * clockMhz * 1e-3; }
+    double peakGbps() const { return double(channels) * burstBytes / tBurst * clockMHz * 1e-3; }
     static DramParams fromConfig(Config& c);
 };
 

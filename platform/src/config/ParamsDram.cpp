@@ -48,9 +48,9 @@ Preset presetValues(const std::string& name)
     };
 }
 
-int clocks(Config& c, const std::string& key, int def, int64_t min, const char* doc)
+uint32_t clocks(Config& c, const std::string& key, int def, int64_t min, const char* doc)
 {
-    return int(c.getInt(key, def, min, 1000000, doc));
+    return uint32_t(c.getInt(key, def, min, 1000000, doc));
 }
 
 // dram.import: a DRAMsim3 device file read as a preset written where the key is. A
@@ -138,16 +138,8 @@ void checkDram(Config& c, const DramParams& p)
     }
     if (p.rows != 0 && (p.rows & (p.rows - 1)) != 0) c.fail("dram.rows", "must be 0 or a power of two");
     {
-        DramConfig probe;
-        probe.channels = p.channels;
-        probe.banks = p.banks;
-        probe.bankGroups = p.bankGroups;
-        probe.rowBytes = p.rowBytes;
-        probe.burstBytes = p.burstBytes;
-        probe.addressMapping = p.addressMapping;
-        probe.rows = p.rows;
         try {
-            validateAddressMapping(probe);
+            validateAddressMapping(p);
         } catch (const InputError& e) {
             // "dram.key: message (got VALUE)": fail() adds the origin and the value itself.
             const std::string what = e.what(), key = what.substr(0, what.find(':'));
@@ -173,7 +165,7 @@ DramParams DramParams::fromConfig(Config& c)
 {
     DramParams p;
     applyImport(c, p);
-    p.model = Model(c.getChoice("dram.model", "banked", {"banked", "fixed"},
+    p.model = DramModelKind(c.getChoice("dram.model", "banked", {"banked", "fixed"},
                                 "DRAM model: banked (channels, banks, row buffers, timing) or fixed (latency + bandwidth)."));
     p.preset = c.getEnum("dram.preset", "", {"", "gddr3", "gddr6", "ddr4"},
                          "Device preset: sets the defaults of clock_mhz, channels, banks, row_bytes, burst_bytes and "
@@ -183,27 +175,29 @@ DramParams DramParams::fromConfig(Config& c)
     p.banks = uint32_t(c.getPow2("dram.banks", 8, 1, 256, "Banks per channel, each with one row buffer."));
     p.rowBytes = uint32_t(c.getPow2("dram.row_bytes", 2048, 64, 1 << 20, "Row (page) size in bytes per channel."));
     p.burstBytes = uint32_t(c.getPow2("dram.burst_bytes", 32, 4, 4096, "Bytes moved by one burst: the access granularity."));
-    p.clockMhz = c.getDouble("dram.clock_mhz", 1000, 1, 100000, "DRAM command clock in MHz; every t_* key counts these cycles.");
+    p.clockMHz = c.getDouble("dram.clock_mhz", 1000, 1, 100000, "DRAM command clock in MHz; every t_* key counts these cycles.");
     readDramTimings(c, p);
     p.addressMapping = c.getString("dram.address_mapping", "rarocobgbach",
                                    "Address split, DRAMsim3-style: six fields of ch ra bg ba ro co, most significant "
                                    "first (the default is row:column:bank:channel).");
     p.rows = uint64_t(c.getInt("dram.rows", 0, 0, int64_t(1) << 40,
                                "Rows per bank, a power of two; 0 = unbounded (then no field with bits may lie above ro in address_mapping)."));
-    p.scheduler = Scheduler(c.getChoice("dram.scheduler", "frfcfs", {"frfcfs", "fcfs"},
+    p.scheduler = DramScheduler(c.getChoice("dram.scheduler", "frfcfs", {"frfcfs", "fcfs"},
                                         "Request scheduler: first-ready FCFS (row hits first) or plain FCFS."));
-    p.pagePolicy = PagePolicy(c.getChoice("dram.page_policy", "open", {"open", "closed"},
+    p.pagePolicy = DramPagePolicy(c.getChoice("dram.page_policy", "open", {"open", "closed"},
                                           "Row buffer policy: keep rows open, or precharge after every access."));
     p.refresh = c.getBool("dram.refresh", false, "Model refresh (all-bank REF every t_refi, blocking for t_rfc).");
     p.tRefi = clocks(c, "dram.t_refi", 7800, 1, "Refresh interval (tREFI), DRAM cycles.");
     p.tRfc = clocks(c, "dram.t_rfc", 160, 1, "Refresh cycle time (tRFC), DRAM cycles.");
-    p.queueDepth = int(c.getInt("dram.queue_depth", 32, 1, 65536, "Request queue entries per channel."));
-    p.backlog = Backlog(c.getChoice("dram.backlog", "per_channel", {"per_channel", "shared"},
+    p.queueDepth = uint32_t(c.getInt("dram.queue_depth", 32, 1, 65536, "Request queue entries per channel."));
+    p.backlog = DramBacklog(c.getChoice("dram.backlog", "per_channel", {"per_channel", "shared"},
                                     "AT: requests waiting for full channel queues: per_channel (each channel admits in "
                                     "arrival order; a request waits only behind earlier ones for its channels) or shared "
                                     "(one FIFO for all channels, head of line, as DRAMsim3's trace reader)."));
-    p.fixedLatencyNs = c.getDouble("dram.fixed_latency_ns", 100, 0, 1e6, "model = fixed: latency of every access in ns.");
-    p.fixedGbps = c.getDouble("dram.fixed_gbps", 64, 0.001, 1e6, "model = fixed: total bandwidth in GB/s (1e9 bytes/s).");
+    const double latencyNs = c.getDouble("dram.fixed_latency_ns", 100, 0, 1e6, "model = fixed: latency of every access in ns.");
+    const double gbps = c.getDouble("dram.fixed_gbps", 64, 0.001, 1e6, "model = fixed: total bandwidth in GB/s (1e9 bytes/s).");
+    p.fixedLatencyPs = uint64_t(latencyNs * 1000.0 + 0.5);
+    p.fixedBytesPerSecond = uint64_t(gbps * 1e9);
     readDramPower(c, p.power);
     checkDram(c, p);
     return p;
@@ -211,40 +205,7 @@ DramParams DramParams::fromConfig(Config& c)
 
 DramConfig DramParams::toConfig() const
 {
-    const DramParams& d = *this;
-    DramConfig c;
-    c.model = d.model == DramParams::Model::Fixed ? DramModelKind::Fixed : DramModelKind::Banked;
-    c.channels = d.channels;
-    c.banks = d.banks;
-    c.rowBytes = d.rowBytes;
-    c.burstBytes = d.burstBytes;
-    c.clockMHz = d.clockMhz;
-    c.tRcd = uint32_t(d.tRcd);
-    c.tCl = uint32_t(d.tCl);
-    c.tRp = uint32_t(d.tRp);
-    c.tRas = uint32_t(d.tRas);
-    c.tBurst = uint32_t(d.tBurst);
-    c.bankGroups = d.bankGroups;
-    c.tCcdS = uint32_t(d.tCcdS);
-    c.tCcdL = uint32_t(d.tCcdL);
-    c.tRrdS = uint32_t(d.tRrdS);
-    c.tRrdL = uint32_t(d.tRrdL);
-    c.tFaw = uint32_t(d.tFaw);
-    c.tRtp = uint32_t(d.tRtp);
-    c.addressMapping = d.addressMapping;
-    c.rows = d.rows;
-    c.scheduler = d.scheduler == DramParams::Scheduler::Fcfs ? DramScheduler::Fcfs : DramScheduler::FrFcfs;
-    c.pagePolicy = d.pagePolicy == DramParams::PagePolicy::Closed ? DramPagePolicy::Closed : DramPagePolicy::Open;
-    c.refresh = d.refresh;
-    c.tRefi = uint32_t(d.tRefi);
-    c.tRfc = uint32_t(d.tRfc);
-    c.queueDepth = uint32_t(d.queueDepth);
-    c.backlog = d.backlog == DramParams::Backlog::Shared ? DramBacklog::Shared : DramBacklog::PerChannel;
-    c.fixedLatencyPs = uint64_t(d.fixedLatencyNs * 1000.0 + 0.5);
-    c.fixedBytesPerSecond = uint64_t(d.fixedGbps * 1e9);
-    c.power = d.power;
-    c.validate();
-    return c;
+    return static_cast<const DramConfig&>(*this).validated();
 }
 
 } // namespace grug

@@ -192,7 +192,7 @@ nlohmann::json functionalDram(const Params& p, const SchemeStats& st)
         bytes += st.bytes[size_t(i)];
     }
     nlohmann::json j;
-    if (p.dram.model == DramParams::Model::Fixed) {
+    if (p.dram.model == DramModelKind::Fixed) {
         j["read_bytes"] = bytes;
         j["read_pj"] = double(bytes) * p.dram.power.pjPerByte;
         j["method"] = "functional, fixed model: bytes read x dram.power.pj_per_byte";
