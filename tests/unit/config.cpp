@@ -489,7 +489,7 @@ TEST(Config, ShippedConfigsLoadAndValidate)
     EXPECT_EQ(pp.core.count, 30);
     EXPECT_EQ(pp.core.clockMhz, 1296.0);
     EXPECT_EQ(pp.dram.clockMHz, 1100.0); // gddr3 preset over base.toml's explicit 1000
-    EXPECT_EQ(pp.table.organisation, TableMemoryParams::Organisation::Dram);
+    EXPECT_TRUE(pp.table.inDram);
     EXPECT_EQ(pp.table.cacheKib, 0);
 
     Config modern = Config::fromFile((configs / "modern.toml").string());

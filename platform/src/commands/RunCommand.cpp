@@ -87,17 +87,8 @@ TimedSpec timedSpecFrom(const Params& p)
     c.doneBufferCapacity = uint32_t(p.grugUnit.doneBufferCapacity);
     c.doneCycles = uint32_t(p.grugUnit.doneCycles);
     c.rehashCycles = uint32_t(p.grugUnit.rehashCycles);
-    t.noc.periodPs = period;
-    t.noc.bytesPerCycle = uint32_t(p.noc.bytesPerCycle);
-    t.noc.latencyCycles = uint32_t(p.noc.latencyCycles);
-    t.noc.roundRobin = p.noc.arbitration == InterconnectParams::Arbitration::RoundRobin;
-    t.noc.windowPs = t.windowPs;
-    t.table.inDram = p.table.organisation == TableMemoryParams::Organisation::Dram;
-    t.table.periodPs = period;
-    t.table.banks = p.table.banks;
-    t.table.ports = uint32_t(p.table.ports);
-    t.table.latencyCycles = uint32_t(p.table.latencyCycles);
-    t.table.windowPs = t.windowPs;
+    t.noc = p.noc;     // the interconnect's and the table memory's own configs,
+    t.table = p.table; // clock and window included (Params::fromConfig)
     const auto cache = [period](const CacheParams& cp) {
         CacheSpec s;
         s.enabled = cp.enabled;

@@ -244,11 +244,11 @@ GrugUnitParams GrugUnitParams::fromConfig(Config& c)
 TableMemoryParams TableMemoryParams::fromConfig(Config& c)
 {
     TableMemoryParams p;
-    p.organisation = choice<Organisation>(c, "table_memory.organisation", "sram", {"sram", "dram"},
-                                          "Where the GrUG hash table lives: on-chip banked SRAM, or in DRAM.");
+    p.inDram = 1 == c.getChoice("table_memory.organisation", "sram", {"sram", "dram"},
+                                "Where the GrUG hash table lives: on-chip banked SRAM, or in DRAM.");
     p.banks = uint32_t(c.getPow2("table_memory.banks", 8, 1, 256, "SRAM banks (table entries interleaved across banks)."));
-    p.ports = int(c.getInt("table_memory.ports", 2, 1, 64, "Read ports of the SRAM table, shared by its banks: an access takes its bank and any free port for one cycle."));
-    p.latencyCycles = cycles(c, "table_memory.latency_cycles", 2, "SRAM access latency in core cycles.");
+    p.ports = uint32_t(c.getInt("table_memory.ports", 2, 1, 64, "Read ports of the SRAM table, shared by its banks: an access takes its bank and any free port for one cycle."));
+    p.latencyCycles = uint32_t(cycles(c, "table_memory.latency_cycles", 2, "SRAM access latency in core cycles."));
     p.cacheKib = int(c.getInt("table_memory.cache_kib", 0, 0, 1 << 20,
                               "organisation = dram: KiB of table cache in front of DRAM; 0 = no table cache."));
     p.cacheLineBytes = uint32_t(c.getPow2("table_memory.cache_line_bytes", 64, 4, 4096, "Line size of the table cache in bytes."));
@@ -257,7 +257,7 @@ TableMemoryParams TableMemoryParams::fromConfig(Config& c)
     p.cacheMshrs = int(c.getInt("table_memory.cache_mshrs", 8, 1, 4096,
                                 "Outstanding line misses of the table cache (MSHRs); a miss to an outstanding line merges, "
                                 "one more waits for a free MSHR."));
-    if (p.cacheKib > 0 && p.organisation == Organisation::Sram)
+    if (p.cacheKib > 0 && !p.inDram)
         c.fail("table_memory.cache_kib", "a table cache needs table_memory.organisation = \"dram\"");
     if (p.cacheKib > 0 && uint64_t(p.cacheKib) * 1024 < p.cacheLineBytes)
         c.fail("table_memory.cache_kib", "smaller than one table_memory.cache_line_bytes line");
@@ -272,9 +272,9 @@ TableMemoryParams TableMemoryParams::fromConfig(Config& c)
 InterconnectParams InterconnectParams::fromConfig(Config& c)
 {
     InterconnectParams p;
-    p.bytesPerCycle = int(c.getInt("interconnect.bytes_per_cycle", 64, 1, 65536, "Interconnect bandwidth in bytes per core cycle."));
-    p.latencyCycles = cycles(c, "interconnect.latency_cycles", 4, "Interconnect traversal latency in core cycles.");
-    p.arbitration = choice<Arbitration>(c, "interconnect.arbitration", "round_robin", {"round_robin", "fixed_priority"},
+    p.bytesPerCycle = uint32_t(c.getInt("interconnect.bytes_per_cycle", 64, 1, 65536, "Interconnect bandwidth in bytes per core cycle."));
+    p.latencyCycles = uint32_t(cycles(c, "interconnect.latency_cycles", 4, "Interconnect traversal latency in core cycles."));
+    p.roundRobin = 0 == c.getChoice("interconnect.arbitration", "round_robin", {"round_robin", "fixed_priority"},
                                         "Arbitration between cores in AT: round robin, or fixed priority (lower core index first). LT has no arbiter: each request books the earliest free slot of the request and response calendars in call order, so LT refuses fixed_priority.");
     return p;
 }
@@ -385,7 +385,12 @@ Params Params::fromConfig(Config& c)
     p.stats = StatsParams::fromConfig(c);
     p.effects = EffectsParams::fromConfig(c);
     p.energy = EnergyParams::fromConfig(c);
-    if (p.run.mode == RunParams::Mode::Lt && p.noc.arbitration == InterconnectParams::Arbitration::FixedPriority)
+    // What the interconnect and the table memory take from other tables.
+    const uint64_t periodPs = uint64_t(1e6 / p.core.clockMhz + 0.5), windowPs = uint64_t(p.stats.windowNs * 1000.0 + 0.5);
+    p.noc.periodPs = p.table.periodPs = periodPs;
+    p.noc.windowPs = p.table.windowPs = windowPs;
+    p.noc.ltContention = p.lt.contention;
+    if (p.run.mode == RunParams::Mode::Lt && !p.noc.roundRobin)
         c.fail("interconnect.arbitration", "run.mode = \"lt\" cannot model it: LT books the request calendar in "
                                            "call order and has no arbiter; use run.mode = \"at\"");
     return p;

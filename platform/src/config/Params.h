@@ -10,6 +10,8 @@
 #include <string>
 
 #include "DramConfig.h"
+#include "InterconnectKernel.h"
+#include "TableKernel.h"
 #include "accel/GrugBuilder.h"
 #include "accel/KdBuilder.h"
 #include "effects/EffectAnalysis.h"
@@ -98,25 +100,21 @@ struct GrugUnitParams {
     static GrugUnitParams fromConfig(Config& c);
 };
 
-struct TableMemoryParams {
-    enum class Organisation { Sram, Dram };
-    Organisation organisation = Organisation::Sram;
-    uint32_t banks = 8;
-    int ports = 2;
-    int latencyCycles = 2;
-    int cacheKib = 0; // organisation = dram: 0 = no table cache
+// [table_memory]: the table memory's own TableMemoryConfig (modules/tablemem/kernel),
+// plus the table cache's geometry (a cache of its own in front of DRAM). Its clock
+// period and stats window come from [core] and [stats] (set by Params::fromConfig).
+struct TableMemoryParams : TableMemoryConfig {
+    int cacheKib = 0; // in DRAM: 0 = no table cache
     uint32_t cacheLineBytes = 64;
     int cacheWays = 4, cacheHitCycles = 2, cacheMshrs = 8;
 
     static TableMemoryParams fromConfig(Config& c);
 };
 
-struct InterconnectParams {
-    enum class Arbitration { RoundRobin, FixedPriority };
-    int bytesPerCycle = 64;
-    int latencyCycles = 4;
-    Arbitration arbitration = Arbitration::RoundRobin;
-
+// [interconnect]: the interconnect's own InterconnectConfig (modules/interconnect/kernel).
+// Its clock period, stats window and lt.contention come from [core], [stats] and [lt]
+// (set by Params::fromConfig).
+struct InterconnectParams : InterconnectConfig {
     static InterconnectParams fromConfig(Config& c);
 };
 

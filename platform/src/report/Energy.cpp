@@ -97,7 +97,7 @@ double OnChipEnergy::totalPj() const
 
 namespace {
 
-bool tableInSram(const Params& p) { return p.table.organisation == TableMemoryParams::Organisation::Sram; }
+bool tableInSram(const Params& p) { return !p.table.inDram; }
 
 uint64_t doneBufferBytes(const Params& p)
 {

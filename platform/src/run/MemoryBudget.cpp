@@ -110,7 +110,7 @@ uint64_t cacheTagBytes(const Params& p, int schemes)
     uint64_t lines = 0;
     if (p.l1.enabled) lines += uint64_t(p.l1.sizeKib) * 1024 / p.l1.lineBytes * uint64_t(p.core.count);
     if (p.l2.enabled) lines += uint64_t(p.l2.sizeKib) * 1024 / p.l2.lineBytes;
-    if (p.table.organisation == TableMemoryParams::Organisation::Dram && p.table.cacheKib > 0)
+    if (p.table.inDram && p.table.cacheKib > 0)
         lines += uint64_t(p.table.cacheKib) * 1024 / p.table.cacheLineBytes;
     return lines * kCacheTagBytesPerLine * uint64_t(schemes);
 }
