@@ -25,7 +25,7 @@ add_library(grug::platform ALIAS grug_platform)
 target_include_directories(grug_platform PUBLIC ${GRUG_PLATFORM_INCLUDES})
 target_link_libraries(grug_platform
   PUBLIC grug::workloads grug::core_kernel grug::core_engine grug::grug_kernel grug::dram_kernel
-         nlohmann_json::nlohmann_json
+         grug::cache_kernel grug::interconnect_kernel grug::tablemem_kernel nlohmann_json::nlohmann_json
   PRIVATE OpenEXR::OpenEXR PNG::PNG CLI11::CLI11 tomlplusplus::tomlplusplus grug_warnings)
 target_compile_definitions(grug_platform PRIVATE GRUGSIM_VERSION="${PROJECT_VERSION}"
   GRUG_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # the ladder's plot script

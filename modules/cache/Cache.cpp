@@ -178,33 +178,32 @@ void Cache::bTransport(tlm::tlm_generic_payload& p, sc_time& d)
     d = ps(ready - now);
 }
 
-nlohmann::json Cache::statsJson(const CacheStats& s, const CacheGeometry& g, uint64_t periodPs)
+CacheReport Cache::reportOf(const CacheStats& s, const CacheGeometry& g, uint64_t periodPs)
 {
-    const auto counts = [](const CacheCounts& c) {
-        return nlohmann::json{{"accesses", c.accesses},
-                              {"hits", c.hits},
-                              {"misses", c.misses},
-                              {"merges", c.merges},
-                              {"mshr_stalls", c.mshrStalls},
-                              {"hit_rate", c.accesses ? double(c.hits) / double(c.accesses) : 0.0}};
+    const auto counts = [](const CacheCounts& c, CacheCountsReport& r) {
+        r.accesses = c.accesses;
+        r.hits = c.hits;
+        r.misses = c.misses;
+        r.merges = c.merges;
+        r.mshrStalls = c.mshrStalls;
+        r.hitRate = c.accesses ? double(c.hits) / double(c.accesses) : 0.0;
     };
-    nlohmann::json j = counts(s.total);
-    j["fills"] = s.fills;
-    j["evictions"] = s.evictions;
-    j["sets"] = g.sets;
-    j["ways"] = g.ways;
-    j["line_bytes"] = g.lineBytes;
-    j["mshrs"] = g.mshrs;
-    j["hit_cycles"] = periodPs ? g.hitPs / periodPs : 0;
-    nlohmann::json regions = nlohmann::json::object();
-    for (int r = 0; r < kRegionCount; ++r) {
-        const CacheCounts& c = s.byRegion[size_t(r)];
-        if (c.accesses || c.mshrStalls) regions[regionName(Region(r))] = counts(c);
+    CacheReport r;
+    counts(s.total, r);
+    r.fills = s.fills;
+    r.evictions = s.evictions;
+    r.sets = g.sets;
+    r.ways = g.ways;
+    r.lineBytes = g.lineBytes;
+    r.mshrs = g.mshrs;
+    r.hitCycles = periodPs ? g.hitPs / periodPs : 0;
+    for (int i = 0; i < kRegionCount; ++i) {
+        const CacheCounts& c = s.byRegion[size_t(i)];
+        if (c.accesses || c.mshrStalls) counts(c, r.byRegion[regionName(Region(i))]);
     }
-    j["by_region"] = regions;
-    return j;
+    return r;
 }
 
-nlohmann::json Cache::stats() const { return statsJson(m_model.stats(), m_model.geometry(), m_periodPs); }
+CacheReport Cache::report() const { return reportOf(m_model.stats(), m_model.geometry(), m_periodPs); }
 
 } // namespace grug

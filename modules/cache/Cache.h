@@ -13,12 +13,12 @@
 #include <deque>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <tlm_utils/peq_with_cb_and_phase.h>
 #include <tlm_utils/simple_initiator_socket.h>
 #include <tlm_utils/simple_target_socket.h>
 
 #include "CacheModel.h"
+#include "CacheReport.h"
 #include "Txn.h"
 #include "image/MemoryImage.h"
 
@@ -33,8 +33,8 @@ public:
           uint64_t periodPs);
     const CacheModel& model() const { return m_model; }
     // hits, misses, merges, MSHR stalls, in all and by region.
-    nlohmann::json stats() const;
-    static nlohmann::json statsJson(const CacheStats& s, const CacheGeometry& g, uint64_t periodPs);
+    CacheReport report() const; // stats.json timed.caches.<level>
+    static CacheReport reportOf(const CacheStats& s, const CacheGeometry& g, uint64_t periodPs);
 
 private:
     struct Pending {

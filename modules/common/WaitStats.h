@@ -5,9 +5,26 @@
 #include <array>
 #include <cstdint>
 
-#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "StatsFields.h"
 
 namespace grug {
+
+// stats.json: a wait distribution (request_wait, latency, wait, ...).
+struct WaitReport {
+    uint64_t count = 0;
+    double meanNs = 0, maxNs = 0, totalNs = 0;
+    std::vector<uint64_t> histogramLog2Cycles; // trailing empty buckets dropped
+    template <class V> void fields(V& v)
+    {
+        v("count", count);
+        v("mean_ns", meanNs);
+        v("max_ns", maxNs);
+        v("total_ns", totalNs);
+        v("histogram_log2_cycles", histogramLog2Cycles);
+    }
+};
 
 class WaitStats {
 public:
@@ -29,15 +46,16 @@ public:
     uint64_t count() const { return m_count; }
     uint64_t sumPs() const { return m_sumPs; }
     double meanPs() const { return m_count ? double(m_sumPs) / double(m_count) : 0.0; }
-    nlohmann::json json() const
+    WaitReport report() const
     {
-        std::vector<uint64_t> h(m_hist.begin(), m_hist.end());
-        while (!h.empty() && h.back() == 0) h.pop_back();
-        return {{"count", m_count},
-                {"mean_ns", meanPs() * 1e-3},
-                {"max_ns", double(m_maxPs) * 1e-3},
-                {"total_ns", double(m_sumPs) * 1e-3},
-                {"histogram_log2_cycles", h}};
+        WaitReport r;
+        r.histogramLog2Cycles.assign(m_hist.begin(), m_hist.end());
+        while (!r.histogramLog2Cycles.empty() && r.histogramLog2Cycles.back() == 0) r.histogramLog2Cycles.pop_back();
+        r.count = m_count;
+        r.meanNs = meanPs() * 1e-3;
+        r.maxNs = double(m_maxPs) * 1e-3;
+        r.totalNs = double(m_sumPs) * 1e-3;
+        return r;
     }
 
 private:

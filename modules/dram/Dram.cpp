@@ -106,32 +106,40 @@ void Dram::bTransport(tlm::tlm_generic_payload& p, sc_time& d)
     d = ps(finish - now);
 }
 
+namespace {
+
+template <class R> R energyParts(const DramEnergyPj& e, uint64_t endPs)
+{
+    const double seconds = double(endPs) * 1e-12;
+    R r;
+    r.activatePj = e.activate;
+    r.readPj = e.read;
+    r.refreshPj = e.refresh;
+    r.activeStandbyPj = e.activeStandby;
+    r.prechargedStandbyPj = e.prechargedStandby;
+    r.totalPj = e.total();
+    r.averagePowerMw = seconds > 0 ? e.total() * 1e-12 / seconds * 1e3 : 0.0;
+    return r;
+}
+
+} // namespace
+
 // The IDD method per channel (DramEnergy.h): command counts from the controller (AT)
 // or the reservations (LT), residency from their bank-open intervals.
-nlohmann::json Dram::energyJson(uint64_t endPs, bool at) const
+DramEnergyReport Dram::energyReport(uint64_t endPs, bool at) const
 {
-    const auto out = [endPs](const DramEnergyPj& e) {
-        const double seconds = double(endPs) * 1e-12;
-        return nlohmann::json{{"activate_pj", e.activate},
-                              {"read_pj", e.read},
-                              {"refresh_pj", e.refresh},
-                              {"active_standby_pj", e.activeStandby},
-                              {"precharged_standby_pj", e.prechargedStandby},
-                              {"total_pj", e.total()},
-                              {"average_power_mw", seconds > 0 ? e.total() * 1e-12 / seconds * 1e3 : 0.0}};
-    };
     if (m_cfg.model == DramModelKind::Fixed) {
         uint64_t bytes = 0;
         for (uint64_t b : m_regionBytes) bytes += b;
         DramEnergyPj e;
         e.read = double(bytes) * m_cfg.power.pjPerByte;
-        nlohmann::json j = out(e);
-        j["method"] = "fixed model: bytes x dram.power.pj_per_byte";
-        return j;
+        DramEnergyReport r = energyParts<DramEnergyReport>(e, endPs);
+        r.method = "fixed model: bytes x dram.power.pj_per_byte";
+        return r;
     }
     const bool residency = at || m_reservation.contention();
     DramEnergyPj total;
-    nlohmann::json channels = nlohmann::json::array();
+    std::vector<DramChannelEnergyReport> channels;
     for (uint32_t c = 0; c < m_front.model().channelCount(); ++c) {
         const DramStats s = at ? m_front.model().channel(c).stats() : m_reservation.stats(c);
         DramActivity a;
@@ -144,22 +152,22 @@ nlohmann::json Dram::energyJson(uint64_t endPs, bool at) const
         }
         const DramEnergyPj e = dramEnergy(m_cfg.power, m_cfg, a);
         total += e;
-        nlohmann::json cj = out(e);
-        cj["activates"] = a.activates;
-        cj["active_ns"] = double(a.activePs) * 1e-3;
-        channels.push_back(cj);
+        DramChannelEnergyReport cr = energyParts<DramChannelEnergyReport>(e, endPs);
+        cr.activates = a.activates;
+        cr.activeNs = double(a.activePs) * 1e-3;
+        channels.push_back(cr);
     }
-    nlohmann::json j = out(total);
-    j["method"] = residency ? "IDD: activates, read bursts, refreshes, active and precharged standby (docs/ENERGY.md)"
-                            : "IDD without standby: lt.contention = false keeps no bank state over time";
-    j["channels"] = channels;
-    return j;
+    DramEnergyReport r = energyParts<DramEnergyReport>(total, endPs);
+    r.method = residency ? "IDD: activates, read bursts, refreshes, active and precharged standby (docs/ENERGY.md)"
+                         : "IDD without standby: lt.contention = false keeps no bank state over time";
+    r.channels = channels;
+    return r;
 }
 
 // The banks by bursts requested (counted at arrival, so the same in AT and LT for the
 // same requests): how evenly the load spreads, and the hottest banks with the regions
 // that make them hot.
-nlohmann::json Dram::bankJson() const
+DramBanksReport Dram::banksReport() const
 {
     const size_t n = m_bankRegionBursts.size();
     std::vector<uint64_t> load(n, 0);
@@ -170,119 +178,111 @@ nlohmann::json Dram::bankJson() const
     std::iota(order.begin(), order.end(), size_t(0));
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return load[a] > load[b]; });
     const double mean = n ? double(sum) / double(n) : 0.0;
-    size_t used = 0;
-    for (uint64_t l : load) used += l > 0;
-    nlohmann::json hottest = nlohmann::json::array();
+    DramBanksReport r;
+    for (uint64_t l : load) r.used += l > 0;
     for (size_t k = 0; k < std::min<size_t>(8, n); ++k) {
         const size_t i = order[k];
         if (!load[i]) break;
-        nlohmann::json regions = nlohmann::json::object();
-        for (int r = 0; r < kRegionCount; ++r)
-            if (m_bankRegionBursts[i][size_t(r)]) regions[regionName(Region(r))] = m_bankRegionBursts[i][size_t(r)];
-        hottest.push_back({{"channel", i / m_cfg.banks},
-                           {"bank", i % m_cfg.banks},
-                           {"bursts", load[i]},
-                           {"share", sum ? double(load[i]) / double(sum) : 0.0},
-                           {"by_region", regions}});
+        DramHotBankReport h;
+        h.channel = i / m_cfg.banks;
+        h.bank = i % m_cfg.banks;
+        h.bursts = load[i];
+        h.share = sum ? double(load[i]) / double(sum) : 0.0;
+        for (int g = 0; g < kRegionCount; ++g)
+            if (m_bankRegionBursts[i][size_t(g)]) h.byRegion[regionName(Region(g))] = m_bankRegionBursts[i][size_t(g)];
+        r.hottest.push_back(h);
     }
-    return {{"count", n},
-            {"used", used},
-            {"bursts_requested", sum},
-            {"max_over_mean", mean > 0 ? double(load[order[0]]) / mean : 0.0},
-            {"hottest", hottest}};
+    r.count = n;
+    r.burstsRequested = sum;
+    r.maxOverMean = mean > 0 ? double(load[order[0]]) / mean : 0.0;
+    return r;
 }
 
-nlohmann::json Dram::stats(uint64_t endPs) const
+DramChannelReport Dram::channelReport(uint32_t c, uint64_t endPs, bool at) const
 {
     const double seconds = double(endPs) * 1e-12;
-    uint64_t bytes = 0;
-    nlohmann::json regions = nlohmann::json::object();
+    const double chPeak = m_cfg.channelPeakBytesPerSecond();
+    const DramStats st = at ? m_front.model().channel(c).stats() : m_reservation.stats(c);
+    const double g = seconds > 0 ? double(st.bytes) / seconds * 1e-9 : 0.0;
+    const uint64_t outcomes = st.rowHits + st.rowMisses + st.rowEmpties;
+    DramChannelReport r;
+    r.bytes = st.bytes;
+    r.bandwidthGbps = g;
+    r.percentOfPeak = chPeak > 0 ? 100.0 * g * 1e9 / chPeak : 0.0;
+    r.requests = st.reads;
+    r.bursts = st.bursts;
+    r.dataBusUtilisation = endPs ? double(st.dataBusBusyPs) / double(endPs) : 0.0;
+    r.rowHitRate = outcomes ? double(st.rowHits) / double(outcomes) : 0.0;
+    r.bankConflicts = st.bankConflicts;
+    r.meanLatencyNs = st.reads ? double(st.totalLatencyPs) / double(st.reads) * 1e-3 : 0.0;
+    if (at) {
+        const DramBacklogStats& b = m_front.backlogStats().at(c);
+        // The channel's controller queue (entry -> last burst read), and the requests
+        // waiting in the backlog for this channel (arrival -> entry), as time averages.
+        r.queueMean = endPs ? double(st.queueOccupancyPs) / double(endPs) : 0.0;
+        r.backlog = DramChannelBacklogReport{b.admitted, b.waited,
+                                             b.admitted ? double(b.totalWaitPs) / double(b.admitted) * 1e-3 : 0.0,
+                                             double(b.maxWaitPs) * 1e-3,
+                                             endPs ? double(b.totalWaitPs) / double(endPs) : 0.0};
+    }
+    if (m_cfg.model == DramModelKind::Banked) {
+        r.banks.emplace();
+        for (const DramBankCounts& k : at ? m_front.model().channel(c).bankCounts() : m_reservation.bankCounts(c))
+            r.banks->push_back({k.bursts, k.rowHits, k.rowMisses, k.rowEmpties});
+    }
+    return r;
+}
+
+DramReport Dram::report(uint64_t endPs) const
+{
+    const double seconds = double(endPs) * 1e-12;
+    DramReport r;
     for (int i = 0; i < kRegionCount; ++i) {
-        bytes += m_regionBytes[size_t(i)];
-        if (m_regionBytes[size_t(i)])
-            regions[regionName(Region(i))] = {{"bytes", m_regionBytes[size_t(i)]},
-                                              {"gbps", seconds > 0 ? double(m_regionBytes[size_t(i)]) / seconds * 1e-9 : 0.0}};
+        const uint64_t b = m_regionBytes[size_t(i)];
+        r.bytes += b;
+        if (b) r.byRegion[regionName(Region(i))] = {b, seconds > 0 ? double(b) / seconds * 1e-9 : 0.0};
     }
     const double peak = m_front.model().peakBytesPerSecond();
-    const double gbps = seconds > 0 ? double(bytes) / seconds * 1e-9 : 0.0;
-    std::vector<double> series;
-    for (uint64_t b : m_windowBytes) series.push_back(double(b) / (double(m_windowPs) * 1e-12) * 1e-9);
-    nlohmann::json j = {{"bytes", bytes},
-                        {"bandwidth_gbps", gbps},
-                        {"peak_gbps", peak * 1e-9},
-                        {"percent_of_peak", peak > 0 ? 100.0 * gbps * 1e9 / peak : 0.0},
-                        {"by_region", regions},
-                        {"latency", m_latency.json()},
-                        {"queue_mean", m_occ.mean(endPs)},
-                        {"queue_max", m_occ.max()},
-                        {"bandwidth_series_gbps", series},
-                        {"queue_series", m_occ.windows()}};
+    r.bandwidthGbps = seconds > 0 ? double(r.bytes) / seconds * 1e-9 : 0.0;
+    r.peakGbps = peak * 1e-9;
+    r.percentOfPeak = peak > 0 ? 100.0 * r.bandwidthGbps * 1e9 / peak : 0.0;
+    r.latency = m_latency.report();
+    r.queueMean = m_occ.mean(endPs);
+    r.queueMax = m_occ.max();
+    for (uint64_t b : m_windowBytes) r.bandwidthSeriesGbps.push_back(double(b) / (double(m_windowPs) * 1e-12) * 1e-9);
+    r.queueSeries = m_occ.windows();
     // Controller figures: the queued model in AT, the reservation model in LT.
     const bool at = m_front.model().stats().reads > 0;
-    nlohmann::json channels = nlohmann::json::array();
-    const double chPeak = m_cfg.channelPeakBytesPerSecond();
     uint64_t backlogWaitPs = 0, backlogAdmitted = 0;
     for (uint32_t c = 0; c < m_front.model().channelCount(); ++c) {
-        const DramStats st = at ? m_front.model().channel(c).stats() : m_reservation.stats(c);
-        const double g = seconds > 0 ? double(st.bytes) / seconds * 1e-9 : 0.0;
-        const uint64_t outcomes = st.rowHits + st.rowMisses + st.rowEmpties;
-        nlohmann::json cj = {{"bytes", st.bytes},
-                             {"bandwidth_gbps", g},
-                             {"percent_of_peak", chPeak > 0 ? 100.0 * g * 1e9 / chPeak : 0.0},
-                             {"requests", st.reads},
-                             {"bursts", st.bursts},
-                             {"data_bus_utilisation", endPs ? double(st.dataBusBusyPs) / double(endPs) : 0.0},
-                             {"row_hit_rate", outcomes ? double(st.rowHits) / double(outcomes) : 0.0},
-                             {"bank_conflicts", st.bankConflicts},
-                             // AT: entry into the channel queue -> last beat; LT: arrival -> last beat
-                             {"mean_latency_ns", st.reads ? double(st.totalLatencyPs) / double(st.reads) * 1e-3 : 0.0}};
-        if (at) {
-            const DramBacklogStats& b = m_front.backlogStats().at(c);
-            backlogWaitPs += b.totalWaitPs;
-            backlogAdmitted += b.admitted;
-            // The channel's controller queue (entry -> last burst read), and the requests
-            // waiting in the backlog for this channel (arrival -> entry), as time averages.
-            cj["queue_mean"] = endPs ? double(st.queueOccupancyPs) / double(endPs) : 0.0;
-            cj["backlog"] = {{"requests", b.admitted},
-                             {"waited", b.waited},
-                             {"wait_mean_ns", b.admitted ? double(b.totalWaitPs) / double(b.admitted) * 1e-3 : 0.0},
-                             {"wait_max_ns", double(b.maxWaitPs) * 1e-3},
-                             {"mean", endPs ? double(b.totalWaitPs) / double(endPs) : 0.0}};
-        }
-        if (m_cfg.model == DramModelKind::Banked) {
-            const std::vector<DramBankCounts> banks =
-                at ? m_front.model().channel(c).bankCounts() : m_reservation.bankCounts(c);
-            nlohmann::json bj = nlohmann::json::array();
-            for (const DramBankCounts& k : banks)
-                bj.push_back({{"bursts", k.bursts}, {"row_hits", k.rowHits}, {"row_misses", k.rowMisses},
-                              {"row_empties", k.rowEmpties}});
-            cj["banks"] = bj;
-        }
-        channels.push_back(cj);
+        r.channels.push_back(channelReport(c, endPs, at));
+        if (!at) continue;
+        backlogWaitPs += m_front.backlogStats().at(c).totalWaitPs;
+        backlogAdmitted += m_front.backlogStats().at(c).admitted;
     }
-    const DramStats st = at ? m_front.model().stats() : m_reservation.stats();
-    j["energy"] = energyJson(endPs, at);
-    const uint64_t bursts = st.rowHits + st.rowMisses + st.rowEmpties;
-    j["channels"] = channels;
+    r.energy = energyReport(endPs, at);
     if (at)
-        j["backlog"] = {{"organisation", m_front.perChannel() ? "per_channel" : "shared"},
-                        {"wait_mean_ns", backlogAdmitted ? double(backlogWaitPs) / double(backlogAdmitted) * 1e-3 : 0.0},
-                        {"mean", endPs ? double(backlogWaitPs) / double(endPs) : 0.0}};
-    if (!m_bankRegionBursts.empty()) j["banks"] = bankJson();
-    j["controller"] = {{"model", at ? "queued" : "reservation"},
-                       {"bursts", st.bursts},
-                       {"row_hits", st.rowHits},
-                       {"row_misses", st.rowMisses},
-                       {"row_empties", st.rowEmpties},
-                       {"row_hit_rate", bursts ? double(st.rowHits) / double(bursts) : 0.0},
-                       {"bank_conflicts", st.bankConflicts},
-                       {"mean_queue_delay_ns", st.reads ? double(st.totalQueueDelayPs) / double(st.reads) * 1e-3 : 0.0},
-                       {"max_queue_delay_ns", double(st.maxQueueDelayPs) * 1e-3},
-                       {"mean_latency_ns", st.reads ? double(st.totalLatencyPs) / double(st.reads) * 1e-3 : 0.0},
-                       {"data_bus_utilisation",
-                        endPs && !channels.empty() ? double(st.dataBusBusyPs) / double(endPs) / double(channels.size()) : 0.0},
-                       {"refreshes", st.refreshes}};
-    return j;
+        r.backlog = DramBacklogReport{m_front.perChannel() ? "per_channel" : "shared",
+                                      backlogAdmitted ? double(backlogWaitPs) / double(backlogAdmitted) * 1e-3 : 0.0,
+                                      endPs ? double(backlogWaitPs) / double(endPs) : 0.0};
+    if (!m_bankRegionBursts.empty()) r.banks = banksReport();
+    const DramStats st = at ? m_front.model().stats() : m_reservation.stats();
+    const uint64_t bursts = st.rowHits + st.rowMisses + st.rowEmpties;
+    DramControllerReport& k = r.controller;
+    k.model = at ? "queued" : "reservation";
+    k.bursts = st.bursts;
+    k.rowHits = st.rowHits;
+    k.rowMisses = st.rowMisses;
+    k.rowEmpties = st.rowEmpties;
+    k.rowHitRate = bursts ? double(st.rowHits) / double(bursts) : 0.0;
+    k.bankConflicts = st.bankConflicts;
+    k.meanQueueDelayNs = st.reads ? double(st.totalQueueDelayPs) / double(st.reads) * 1e-3 : 0.0;
+    k.maxQueueDelayNs = double(st.maxQueueDelayPs) * 1e-3;
+    k.meanLatencyNs = st.reads ? double(st.totalLatencyPs) / double(st.reads) * 1e-3 : 0.0;
+    k.dataBusUtilisation =
+        endPs && !r.channels.empty() ? double(st.dataBusBusyPs) / double(endPs) / double(r.channels.size()) : 0.0;
+    k.refreshes = st.refreshes;
+    return r;
 }
 
 } // namespace grug

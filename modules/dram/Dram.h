@@ -11,6 +11,7 @@
 #include <tlm_utils/simple_target_socket.h>
 
 #include "DramFrontEnd.h"
+#include "DramReport.h"
 #include "DramTrace.h"
 #include "DramReservation.h"
 #include "Txn.h"
@@ -27,7 +28,7 @@ public:
     SC_HAS_PROCESS(Dram);
     Dram(const sc_core::sc_module_name& name, const DramConfig& cfg, bool ltContention, const MemoryImage& img,
          uint64_t windowPs);
-    nlohmann::json stats(uint64_t endPs) const;
+    DramReport report(uint64_t endPs) const; // stats.json timed.dram
     // trace.dram: every request that reaches the DRAM, per burst, at its arrival.
     void recordTo(DramTraceRecorder* t) { m_trace = t; }
 
@@ -36,10 +37,11 @@ private:
     void bTransport(tlm::tlm_generic_payload& p, sc_core::sc_time& d);
     void controllerMethod(); // an AT decision (Sequencer)
     void serve(tlm::tlm_generic_payload& p);
-    nlohmann::json energyJson(uint64_t endPs, bool at) const;
+    DramEnergyReport energyReport(uint64_t endPs, bool at) const;
+    DramChannelReport channelReport(uint32_t c, uint64_t endPs, bool at) const;
     void account(const tlm::tlm_generic_payload& p, uint64_t finishPs);
     void countBanks(uint64_t addr, uint32_t bytes, Region region); // bursts per bank and region
-    nlohmann::json bankJson() const;
+    DramBanksReport banksReport() const;
 
     DramConfig m_cfg;
     const MemoryImage& m_img;

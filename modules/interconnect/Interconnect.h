@@ -21,7 +21,7 @@ public:
     SC_HAS_PROCESS(Interconnect);
     Interconnect(const sc_core::sc_module_name& name, const InterconnectConfig& cfg, uint32_t requesters);
 
-    nlohmann::json stats(uint64_t endPs) const { return m_kernel.stats(endPs); }
+    InterconnectReport report(uint64_t endPs) const { return m_kernel.report(endPs); }
     int reqQueueDepth = 0; // traced by reference (sc_trace) for VCD
 
 private:

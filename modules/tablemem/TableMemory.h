@@ -25,7 +25,7 @@ public:
 
     TableMemory(const sc_core::sc_module_name& name, const TableMemoryConfig& cfg, const MemoryImage& img,
                 uint32_t units);
-    nlohmann::json stats(uint64_t /*endPs*/) const { return m_kernel.stats(); }
+    TableMemoryReport report() const { return m_kernel.report(); }
 
 private:
     tlm::tlm_sync_enum nbFw(int id, tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);

@@ -80,7 +80,7 @@ std::string runChild(const std::vector<Scheme>& schemes, uint64_t noisePs, bool 
         const auto timed = runTimed(img, schemes, rays, Query::Closest, busyMachine(caches));
         std::ofstream out(path);
         for (const auto& t : timed) {
-            out << t.report.dump() << "\n";
+            out << grug::stats::toJson(t.report).dump() << "\n";
             for (const Hit& h : t.hits) out << h.prim << ":" << h.t << " ";
             out << "\n";
         }

@@ -76,15 +76,15 @@ void checkCaches(TimedMode mode)
         EXPECT_EQ(c.functional.readsPerRay, f.readsPerRay) << name << ": reads per ray";
 
         // Without caches every read reaches DRAM; with them only line fills do, and fewer.
-        const auto& pd = plain[s].report["dram"];
-        const auto& cd = cached[s].report["dram"];
+        const auto pd = grug::stats::toJson(plain[s].report)["dram"];
+        const auto cd = grug::stats::toJson(cached[s].report)["dram"];
         EXPECT_EQ(u(pd["latency"]["count"]), reads) << name;
         EXPECT_EQ(u(pd["bytes"]), bytes) << name;
         EXPECT_LT(u(cd["latency"]["count"]), reads / 2) << name << ": requests reaching DRAM";
         EXPECT_LT(u(cd["bytes"]), bytes) << name << ": bytes reaching DRAM";
-        EXPECT_FALSE(plain[s].report.contains("caches"));
+        EXPECT_FALSE(grug::stats::toJson(plain[s].report).contains("caches"));
 
-        const auto& caches = c.report["caches"];
+        const auto caches = grug::stats::toJson(c.report)["caches"];
         for (const char* level : {"l1", "l2"}) {
             const auto& l = caches[level];
             EXPECT_EQ(u(l["accesses"]), u(l["hits"]) + u(l["misses"]) + u(l["merges"])) << name << " " << level;

@@ -45,5 +45,5 @@ TEST(PlatformMiss, RayThroughEmptySpaceCostsExactlyTheHashAndMissPath)
     const uint64_t dda = (t.ddaInitCycles + f.ops.ddaSteps) * cyc;
     const uint64_t retire = recordDone + dda + t.doneCycles * cyc;
     EXPECT_EQ(res[0].cyclesPerRay[0], retire / cyc);
-    EXPECT_EQ(res[0].report["total_cycles"].get<uint64_t>(), retire / cyc);
+    EXPECT_EQ(grug::stats::toJson(res[0].report)["total_cycles"].get<uint64_t>(), retire / cyc);
 }

@@ -50,10 +50,10 @@ void checkAgainstFunctional(TimedMode mode)
         }
         EXPECT_EQ(t.functional.traversalReadsPerRay, f.traversalReadsPerRay) << "read counts per ray";
         EXPECT_EQ(t.functional.ops.ddaSteps, f.ops.ddaSteps);
-        EXPECT_GT(t.report["total_cycles"].get<uint64_t>(), 0u);
-        EXPECT_GT(t.report["dram"]["bytes"].get<uint64_t>(), 0u);
+        EXPECT_GT(grug::stats::toJson(t.report)["total_cycles"].get<uint64_t>(), 0u);
+        EXPECT_GT(grug::stats::toJson(t.report)["dram"]["bytes"].get<uint64_t>(), 0u);
     }
-    const auto& ov = timed[1].report["overlap"];
+    const auto ov = grug::stats::toJson(timed[1].report)["overlap"];
     EXPECT_GT(ov["dda_busy_ns"].get<double>(), 0.0);
     EXPECT_LE(ov["hidden_fraction"].get<double>() + ov["exposed_fraction"].get<double>(), 1.0 + 1e-9);
 }

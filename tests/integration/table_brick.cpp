@@ -73,10 +73,10 @@ void check(TimedMode mode, GridFit fit, bool tableInDram, TableEncoding enc = Ta
     const uint64_t level2 = f.reads[size_t(Region::TableCells)];
     ASSERT_GT(level2, 0u) << "some lookups land in non-uniform bricks";
     EXPECT_EQ(f.reads[size_t(Region::TableBricks)], d.reads[size_t(Region::HashTable)]);
-    EXPECT_EQ(t.report["table_memory"]["accesses"].get<uint64_t>(), f.reads[size_t(Region::TableBricks)] + level2)
+    EXPECT_EQ(grug::stats::toJson(t.report)["table_memory"]["accesses"].get<uint64_t>(), f.reads[size_t(Region::TableBricks)] + level2)
         << "the table memory serves both levels";
     if (tableInDram) {
-        const auto& tc = t.report["caches"]["table_cache"]["by_region"];
+        const auto tc = grug::stats::toJson(t.report)["caches"]["table_cache"]["by_region"];
         ASSERT_TRUE(tc.contains("table_cells")) << tc.dump();
         EXPECT_EQ(tc["table_cells"]["accesses"].get<uint64_t>(), level2);
         EXPECT_EQ(tc["table_bricks"]["accesses"].get<uint64_t>(), f.reads[size_t(Region::TableBricks)]);

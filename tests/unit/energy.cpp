@@ -201,12 +201,18 @@ TEST(Energy, BadFiguresExitNamingTheKey)
 TEST(Energy, TimedCachesCostTheirAccessesAndFills)
 {
     const Params p = params(kFigures);
-    const nlohmann::json timed = {
-        {"simulated_ns", 1000.0},
-        {"dram", {{"energy", {{"total_pj", 0.0}}}}},
-        {"caches",
-         {{"l1", {{"sets", 64}, {"ways", 4}, {"line_bytes", 64}, {"accesses", 100}, {"fills", 10}}},
-          {"l2", {{"sets", 512}, {"ways", 16}, {"line_bytes", 64}, {"accesses", 10}, {"fills", 4}}}}}};
+    TimedReport timed;
+    timed.simulatedNs = 1000.0;
+    const auto cache = [](uint32_t sets, uint32_t ways, uint64_t accesses, uint64_t fills) {
+        CacheReport c;
+        c.sets = sets;
+        c.ways = ways;
+        c.lineBytes = 64;
+        c.accesses = accesses;
+        c.fills = fills;
+        return c;
+    };
+    timed.caches = CachesReport{cache(64, 4, 100, 10), cache(512, 16, 10, 4), std::nullopt};
     const nlohmann::json j = energyJson(p, tinyGrug(), 1 << 20, &timed);
     const double l1 = 110 * sramAccessPj(p.energy, 16 << 10, 1), l2 = 14 * sramAccessPj(p.energy, 512 << 10, 1);
     EXPECT_DOUBLE_EQ(l1, 110 * 10 * std::sqrt(2.0));

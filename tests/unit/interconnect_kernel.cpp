@@ -243,7 +243,7 @@ TEST(InterconnectKernel, Stats)
     atGrants(k, {{0, 0}, {1, 0}, {2, 0}, {0, 0}});
     k.response(0, 128, 4000);
     k.respond(4000);
-    const nlohmann::json s = k.stats(8000);
+    const nlohmann::json s = stats::toJson(k.report(8000));
     EXPECT_EQ(s["requests"], 4u);
     EXPECT_EQ(s["bytes"], 128u);
     EXPECT_EQ(s["requests_per_requester"], (std::vector<uint64_t>{2, 1, 1}));

@@ -144,7 +144,7 @@ TEST(TableKernel, LookupsInDramCountWaitsOnly)
     EXPECT_EQ(k.waitOfUnit(0).count(), 0u);
     EXPECT_EQ(k.waitOfUnit(1).count(), 2u);
     EXPECT_EQ(k.waitOfUnit(1).sumPs(), 3000u);
-    const nlohmann::json s = k.stats();
+    const nlohmann::json s = stats::toJson(k.report());
     EXPECT_EQ(s["organisation"], "dram");
     EXPECT_EQ(s["bank_conflicts"], 0u);
     EXPECT_EQ(s["accesses_per_bank"], (std::vector<uint64_t>{0, 0, 0, 0}));
@@ -156,7 +156,7 @@ TEST(TableKernel, Stats)
     k.reserve(0, 0, 0);   // bank 0 at 0
     k.reserve(0, 8, 2);   // bank 0 again: 1000, a conflict
     k.reserve(100, 4, 2); // bank 1, edge 1000, port free at 2000
-    const nlohmann::json s = k.stats();
+    const nlohmann::json s = stats::toJson(k.report());
     EXPECT_EQ(s["organisation"], "sram");
     EXPECT_EQ(s["accesses"], 3u);
     EXPECT_EQ(s["bank_conflicts"], 1u);

@@ -115,24 +115,25 @@ uint64_t InterconnectKernel::ltResponse(uint64_t bytes, uint64_t nowPs, uint64_t
     return tPs + busy + latencyPs();
 }
 
-nlohmann::json InterconnectKernel::stats(uint64_t endPs) const
+InterconnectReport InterconnectKernel::report(uint64_t endPs) const
 {
     const double seconds = double(endPs) * 1e-12;
     const double peak = double(m_cfg.bytesPerCycle) / (double(m_cfg.periodPs) * 1e-12);
-    const double gbps = seconds > 0 ? double(m_bytes) / seconds * 1e-9 : 0.0;
-    return {{"requests", m_requests},
-            {"bytes", m_bytes},
-            {"bandwidth_gbps", gbps},
-            {"peak_gbps", peak * 1e-9},
-            {"utilisation", endPs ? double(m_respBusyPs) / double(endPs) : 0.0},
-            {"request_wait", m_reqWait.json()},
-            {"response_wait", m_respWait.json()},
-            {"request_queue_mean", m_reqOcc.mean(endPs)},
-            {"request_queue_max", m_reqOcc.max()},
-            {"response_queue_mean", m_respOcc.mean(endPs)},
-            {"request_queue_series", m_reqOcc.windows()},
-            {"response_queue_series", m_respOcc.windows()},
-            {"requests_per_requester", m_perRequester}};
+    InterconnectReport r;
+    r.requests = m_requests;
+    r.bytes = m_bytes;
+    r.bandwidthGbps = seconds > 0 ? double(m_bytes) / seconds * 1e-9 : 0.0;
+    r.peakGbps = peak * 1e-9;
+    r.utilisation = endPs ? double(m_respBusyPs) / double(endPs) : 0.0;
+    r.requestWait = m_reqWait.report();
+    r.responseWait = m_respWait.report();
+    r.requestQueueMean = m_reqOcc.mean(endPs);
+    r.requestQueueMax = m_reqOcc.max();
+    r.responseQueueMean = m_respOcc.mean(endPs);
+    r.requestQueueSeries = m_reqOcc.windows();
+    r.responseQueueSeries = m_respOcc.windows();
+    r.requestsPerRequester = m_perRequester;
+    return r;
 }
 
 } // namespace grug

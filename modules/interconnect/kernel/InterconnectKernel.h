@@ -19,9 +19,8 @@
 #include <deque>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "Calendar.h"
+#include "InterconnectReport.h"
 #include "WaitStats.h"
 
 namespace grug {
@@ -87,7 +86,7 @@ public:
     const std::vector<uint64_t>& requestsPerRequester() const { return m_perRequester; }
     const WaitStats& requestWait() const { return m_reqWait; }
     const WaitStats& responseWait() const { return m_respWait; }
-    nlohmann::json stats(uint64_t endPs) const;
+    InterconnectReport report(uint64_t endPs) const; // stats.json timed.interconnect
 
 private:
     struct Queued {

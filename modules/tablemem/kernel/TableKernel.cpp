@@ -80,16 +80,16 @@ void TableKernel::dramLookup(uint32_t unit, uint64_t waitPs)
     m_waitPerUnit[unit].add(waitPs, m_cfg.periodPs);
 }
 
-nlohmann::json TableKernel::stats() const
+TableMemoryReport TableKernel::report() const
 {
-    nlohmann::json perUnit = nlohmann::json::array();
-    for (const auto& w : m_waitPerUnit) perUnit.push_back(w.json());
-    return {{"organisation", m_cfg.inDram ? "dram" : "sram"},
-            {"accesses", m_accesses},
-            {"bank_conflicts", m_bankConflicts},
-            {"accesses_per_bank", m_perBank},
-            {"wait", m_wait.json()},
-            {"wait_per_unit", perUnit}};
+    TableMemoryReport r;
+    r.organisation = m_cfg.inDram ? "dram" : "sram";
+    r.accesses = m_accesses;
+    r.bankConflicts = m_bankConflicts;
+    r.accessesPerBank = m_perBank;
+    r.wait = m_wait.report();
+    for (const auto& w : m_waitPerUnit) r.waitPerUnit.push_back(w.report());
+    return r;
 }
 
 } // namespace grug

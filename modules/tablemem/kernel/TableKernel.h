@@ -17,9 +17,8 @@
 #include <cstdint>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "Calendar.h"
+#include "TableMemoryReport.h"
 #include "WaitStats.h"
 
 namespace grug {
@@ -59,7 +58,7 @@ public:
     const std::vector<uint64_t>& accessesPerBank() const { return m_perBank; }
     const WaitStats& wait() const { return m_wait; }
     const WaitStats& waitOfUnit(uint32_t unit) const { return m_waitPerUnit.at(unit); }
-    nlohmann::json stats() const;
+    TableMemoryReport report() const; // stats.json timed.table_memory
 
 private:
     // The earliest start >= t (a clock edge) with the bank and a port free for one period.

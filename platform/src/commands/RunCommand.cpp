@@ -318,7 +318,7 @@ struct RunInputs {
 // What a run produced, whichever mode ran it.
 struct RunResults {
     std::vector<SchemeStats> stats;
-    std::vector<nlohmann::json> timedReports;
+    std::vector<TimedReport> timedReports;
     double timedWall = 0;
     uint64_t primaries = 0, mismatches = 0;
     bool sharedKernel = false; // timed: the schemes ran side by side in one kernel (a trace holds both)
@@ -458,7 +458,7 @@ nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResu
         const auto& st = r.stats[s];
         j["schemes"][schemeName(st.scheme)] = schemeStatsJson(st);
         j["schemes"][schemeName(st.scheme)]["by_ray_type"] = typeStatsJson(st);
-        if (timed) j["schemes"][schemeName(st.scheme)]["timed"] = r.timedReports[s];
+        if (timed) j["schemes"][schemeName(st.scheme)]["timed"] = stats::toJson(r.timedReports[s]);
         const uint64_t tableBytes = img.image.tableBytes();
         j["schemes"][schemeName(st.scheme)]["energy"] = energyJson(p, st, tableBytes, timed ? &r.timedReports[s] : nullptr);
         j["schemes"][schemeName(st.scheme)]["area"] = areaJson(p, st, tableBytes);

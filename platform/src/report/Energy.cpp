@@ -209,32 +209,34 @@ nlohmann::json functionalDram(const Params& p, const SchemeStats& st)
     return j;
 }
 
-nlohmann::json timedDram(const nlohmann::json& timed)
+nlohmann::json timedDram(const TimedReport& timed)
 {
-    const nlohmann::json& d = timed["dram"]["energy"];
-    nlohmann::json j;
-    for (const char* k : {"activate_pj", "read_pj", "refresh_pj", "active_standby_pj", "precharged_standby_pj",
-                          "total_pj", "method"})
-        if (d.contains(k)) j[k] = d[k];
-    return j;
+    const DramEnergyReport& d = timed.dram.energy;
+    return {{"activate_pj", d.activatePj},
+            {"read_pj", d.readPj},
+            {"refresh_pj", d.refreshPj},
+            {"active_standby_pj", d.activeStandbyPj},
+            {"precharged_standby_pj", d.prechargedStandbyPj},
+            {"total_pj", d.totalPj},
+            {"method", d.method}};
 }
 
 // The caches of a timed run, from their own counts (caches.* in the timed report):
 // every access reads the tag and data arrays and every fill writes a line, at the
 // energy.sram rule for the cache's capacity, one port. Functional runs model no caches.
-nlohmann::json cacheEnergy(const EnergyParams& e, const nlohmann::json* timed, double& pj)
+nlohmann::json cacheEnergy(const EnergyParams& e, const TimedReport* timed, double& pj)
 {
     pj = 0;
     nlohmann::json j = {{"count", 0}, {"pj_each", 0.0}, {"pj", 0.0}};
-    if (!timed || !timed->contains("caches")) {
+    if (!timed || !timed->caches) {
         j["note"] = "no cache in this run (caches are modelled in lt and at, when on)";
         return j;
     }
     uint64_t count = 0;
     nlohmann::json levels = nlohmann::json::object();
-    for (const auto& [name, c] : (*timed)["caches"].items()) {
-        const uint64_t bytes = c["sets"].get<uint64_t>() * c["ways"].get<uint64_t>() * c["line_bytes"].get<uint64_t>();
-        const uint64_t n = c["accesses"].get<uint64_t>() + c["fills"].get<uint64_t>();
+    for (const auto& [name, c] : timed->caches->levels()) {
+        const uint64_t bytes = c->capacityBytes();
+        const uint64_t n = c->accesses + c->fills;
         const double each = sramAccessPj(e, bytes, 1);
         levels[name] = {{"count", n}, {"pj_each", each}, {"pj", double(n) * each}, {"capacity_bytes", bytes}};
         count += n;
@@ -247,7 +249,7 @@ nlohmann::json cacheEnergy(const EnergyParams& e, const nlohmann::json* timed, d
 
 } // namespace
 
-nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t tableBytes, const nlohmann::json* timed)
+nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t tableBytes, const TimedReport* timed)
 {
     const OnChipEnergy e = onChipEnergy(p, st, tableBytes);
     nlohmann::json dram = timed ? timedDram(*timed) : functionalDram(p, st);
@@ -284,7 +286,7 @@ nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t table
         {"mrays_per_joule", total > 0 ? double(st.rays) / total * 1e6 : 0.0},
     };
     if (timed) {
-        const double ns = (*timed)["simulated_ns"].get<double>(); // pJ / ns = mW
+        const double ns = timed->simulatedNs; // pJ / ns = mW
         j["average_power_mw"] = {{"on_chip", ns > 0 ? onChip / ns : 0.0},
                                  {"dram", ns > 0 ? dramPj / ns : 0.0},
                                  {"total", ns > 0 ? total / ns : 0.0}};

@@ -14,6 +14,7 @@
 
 #include "FunctionalRun.h"
 #include "Params.h"
+#include "TimedReport.h"
 
 namespace grug {
 
@@ -55,7 +56,7 @@ GrugUnitArea grugUnitArea(const EnergyParams& e, int fixedBits, int stepsPerCycl
 // stats.json schemes.<s>.energy: components, totals, per ray, Mrays/J and (timed)
 // average power. `timed` is the scheme's timed report (null in functional mode): its
 // dram.energy is the DRAM component; functional runs count DRAM read bursts only.
-nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t tableBytes, const nlohmann::json* timed);
+nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t tableBytes, const TimedReport* timed);
 // stats.json schemes.<s>.area: the GrUG hardware a scheme uses (none for kd).
 nlohmann::json areaJson(const Params& p, const SchemeStats& st, uint64_t tableBytes);
 

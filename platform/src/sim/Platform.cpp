@@ -112,19 +112,17 @@ SchemeStats SchemeMachine::functionalStats() const
     return st;
 }
 
-nlohmann::json SchemeMachine::report() const
+TimedReport SchemeMachine::report() const
 {
     const uint64_t end = endPs();
     const double clockHz = 1e12 / double(m_spec.timing.corePeriodPs);
     const double seconds = double(end) * 1e-12;
-    nlohmann::json cores = nlohmann::json::array();
+    TimedReport r;
     uint64_t dda = 0, hidden = 0, exposed = 0, alu = 0, memWait = 0, reqs = 0, groups = 0;
     for (const auto& c : m_cores) {
         const EngineStats& e = c->engine().stats();
-        cores.push_back({{"rays", e.rays},
-                         {"alu_busy_fraction", end ? double(e.aluBusyPs) / double(end) : 0.0},
-                         {"requests", e.requests},
-                         {"mean_memory_latency_ns", e.requests ? double(e.memWaitPs) / double(e.requests) * 1e-3 : 0.0}});
+        r.cores.push_back({e.rays, end ? double(e.aluBusyPs) / double(end) : 0.0, e.requests,
+                           e.requests ? double(e.memWaitPs) / double(e.requests) * 1e-3 : 0.0});
         dda += e.ddaBusyPs;
         hidden += e.ddaHiddenPs;
         exposed += e.ddaExposedPs;
@@ -133,59 +131,47 @@ nlohmann::json SchemeMachine::report() const
         reqs += e.requests;
         groups += e.groups;
     }
-    std::vector<uint32_t> cyclesPerRay(results().size());
     double cycleSum = 0;
-    for (size_t i = 0; i < results().size(); ++i) {
-        const uint64_t c = (results()[i].endPs - results()[i].startPs) / m_spec.timing.corePeriodPs;
-        cyclesPerRay[i] = uint32_t(std::min<uint64_t>(c, UINT32_MAX));
-        cycleSum += double(c);
-    }
-    nlohmann::json j;
-    j["simulated_ns"] = double(end) * 1e-3;
-    j["total_cycles"] = end / m_spec.timing.corePeriodPs;
-    j["rays_per_second_modelled"] = seconds > 0 ? double(results().size()) / seconds : 0.0;
-    j["cycles_per_ray_mean"] = results().empty() ? 0.0 : cycleSum / double(results().size());
-    j["core_clock_mhz"] = clockHz * 1e-6;
-    j["mean_memory_latency_ns"] = reqs ? double(memWait) / double(reqs) * 1e-3 : 0.0;
-    j["alu_busy_fraction"] = end ? double(alu) / double(end) / double(m_cores.size()) : 0.0;
-    j["cores"] = cores;
+    for (const RayResult& res : results()) cycleSum += double((res.endPs - res.startPs) / m_spec.timing.corePeriodPs);
+    r.simulatedNs = double(end) * 1e-3;
+    r.totalCycles = end / m_spec.timing.corePeriodPs;
+    r.raysPerSecondModelled = seconds > 0 ? double(results().size()) / seconds : 0.0;
+    r.cyclesPerRayMean = results().empty() ? 0.0 : cycleSum / double(results().size());
+    r.coreClockMhz = clockHz * 1e-6;
+    r.meanMemoryLatencyNs = reqs ? double(memWait) / double(reqs) * 1e-3 : 0.0;
+    r.aluBusyFraction = end ? double(alu) / double(end) / double(m_cores.size()) : 0.0;
     if (m_scheme == Scheme::Grug) {
-        j["overlap"] = {{"dda_busy_ns", double(dda) * 1e-3},
-                        {"dda_hidden_ns", double(hidden) * 1e-3},
-                        {"dda_exposed_ns", double(exposed) * 1e-3},
-                        {"hidden_fraction", dda ? double(hidden) / double(dda) : 0.0},
-                        {"exposed_fraction", dda ? double(exposed) / double(dda) : 0.0},
-                        {"groups", groups}};
-        j["table_memory"] = m_table->stats(end);
+        r.overlap = OverlapReport{double(dda) * 1e-3,
+                                  double(hidden) * 1e-3,
+                                  double(exposed) * 1e-3,
+                                  dda ? double(hidden) / double(dda) : 0.0,
+                                  dda ? double(exposed) / double(dda) : 0.0,
+                                  groups};
+        r.tableMemory = m_table->report();
     }
-    j["interconnect"] = m_noc->stats(end);
-    j["dram"] = m_dram->stats(end);
-    if (!m_l1.empty() || m_l2 || m_tableCache) j["caches"] = cachesReport();
-    return j;
+    r.interconnect = m_noc->report(end);
+    r.dram = m_dram->report(end);
+    if (!m_l1.empty() || m_l2 || m_tableCache) r.caches = cachesReport();
+    return r;
 }
 
-nlohmann::json SchemeMachine::cachesReport() const
+CachesReport SchemeMachine::cachesReport() const
 {
-    const uint64_t period = m_spec.timing.corePeriodPs;
-    nlohmann::json j = nlohmann::json::object();
+    CachesReport r;
     if (!m_l1.empty()) {
         CacheStats sum;
-        nlohmann::json perCore = nlohmann::json::array();
+        std::vector<CacheCoreReport> perCore;
         for (const auto& c : m_l1) {
             const CacheCounts& t = c->model().stats().total;
             sum += c->model().stats();
-            perCore.push_back({{"accesses", t.accesses},
-                               {"hits", t.hits},
-                               {"misses", t.misses},
-                               {"merges", t.merges},
-                               {"mshr_stalls", t.mshrStalls}});
+            perCore.push_back({t.accesses, t.hits, t.misses, t.merges, t.mshrStalls});
         }
-        j["l1"] = Cache::statsJson(sum, m_l1.front()->model().geometry(), period);
-        j["l1"]["per_core"] = perCore;
+        r.l1 = Cache::reportOf(sum, m_l1.front()->model().geometry(), m_spec.timing.corePeriodPs);
+        r.l1->perCore = perCore;
     }
-    if (m_l2) j["l2"] = m_l2->stats();
-    if (m_tableCache) j["table_cache"] = m_tableCache->stats();
-    return j;
+    if (m_l2) r.l2 = m_l2->report();
+    if (m_tableCache) r.tableCache = m_tableCache->report();
+    return r;
 }
 
 } // namespace grug

@@ -20,6 +20,7 @@
 #include "Interconnect.h"
 #include "RunObserver.h"
 #include "TableMemory.h"
+#include "TimedReport.h"
 
 namespace grug {
 
@@ -64,7 +65,7 @@ public:
     bool allRaysFinished() const { return m_source.exhausted(); }
     // Functional figures (reads by region, ops, hits) summed over the cores.
     SchemeStats functionalStats() const;
-    nlohmann::json report() const;
+    TimedReport report() const; // stats.json schemes.<s>.timed
     uint64_t endPs() const;
     void observe(EngineSink* sink);
     void traceVcd(sc_core::sc_trace_file* tf) const;
@@ -80,7 +81,7 @@ private:
     std::unique_ptr<Dram> m_dram;
     std::vector<std::unique_ptr<Cache>> m_l1;
     std::unique_ptr<Cache> m_l2, m_tableCache;
-    nlohmann::json cachesReport() const;
+    CachesReport cachesReport() const;
 };
 
 } // namespace grug

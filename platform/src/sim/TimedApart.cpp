@@ -87,7 +87,7 @@ void putResult(Bytes& b, const TimedSchemeResult& r, double wall)
     b.putVec(r.jobs);
     b.putVec(r.hits);
     b.putVec(r.cyclesPerRay);
-    b.putStr(r.report.dump()); // numbers in shortest round-trip form: parsed back bit for bit
+    b.putStr(stats::toJson(r.report).dump()); // numbers in shortest round-trip form: parsed back bit for bit
     b.put(wall);
 }
 
@@ -110,7 +110,7 @@ TimedSchemeResult getResult(Bytes& b, double* wall)
     r.jobs = b.getVec<RayJob>();
     r.hits = b.getVec<Hit>();
     r.cyclesPerRay = b.getVec<uint32_t>();
-    r.report = nlohmann::json::parse(b.getStr());
+    r.report = stats::fromJson<TimedReport>(nlohmann::json::parse(b.getStr()), "timed");
     *wall = b.get<double>();
     s.wallSeconds = *wall;
     return r;

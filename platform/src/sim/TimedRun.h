@@ -20,7 +20,7 @@ struct TimedSchemeResult {
     std::vector<RayJob> jobs;            // every ray traced, primaries first, in completion order after
     std::vector<Hit> hits;               // per job
     std::vector<uint32_t> cyclesPerRay;  // for the EXR layer
-    nlohmann::json report;               // bandwidth, contention, overlap, ...
+    TimedReport report;                  // bandwidth, contention, overlap, ...
 };
 
 // `warnings` (optional) receives what the run had to say (a VCD stopped at its bound).
