@@ -49,7 +49,7 @@ void expectSameStats(const SchemeStats& a, const SchemeStats& b)
         EXPECT_EQ(a.byType[size_t(t)].reads, b.byType[size_t(t)].reads) << rayTypeName(RayType(t));
         EXPECT_EQ(a.byType[size_t(t)].hits, b.byType[size_t(t)].hits) << rayTypeName(RayType(t));
     }
-    EXPECT_EQ(schemeStatsJson(a).dump(), schemeStatsJson(b).dump());
+    EXPECT_EQ(stats::toJson(functionalReport(a)).dump(), stats::toJson(functionalReport(b)).dump());
 }
 
 struct Fixture {

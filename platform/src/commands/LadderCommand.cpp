@@ -15,6 +15,7 @@
 
 #include "AtomicFile.h"
 #include "Params.h"
+#include "SchemeReport.h"
 #include "geometry/Error.h"
 
 namespace fs = std::filesystem;
@@ -49,22 +50,40 @@ struct Figures {
     std::vector<double> channelGbps;
 };
 
-// t: the scheme's timed report; energy: its schemes.*.energy block.
-Figures figures(const nlohmann::json& t, const nlohmann::json& energy)
+// t: the scheme's timed report; energy: its energy block.
+Figures figures(const TimedReport& t, const EnergyReport& energy)
 {
     Figures f;
-    const auto& e = energy["per_ray_pj"];
-    f.dramPj = e["dram"].get<double>();
-    f.onChipPj = e["on_chip"].get<double>();
-    f.totalPj = e["total"].get<double>();
-    f.cycles = double(t["total_cycles"].get<uint64_t>());
-    f.raysPerSecond = t["rays_per_second_modelled"].get<double>();
-    f.nocWait = t["interconnect"]["request_wait"]["mean_ns"].get<double>();
-    f.dramLatency = t["dram"]["latency"]["mean_ns"].get<double>();
-    if (t.contains("table_memory")) f.tableWait = t["table_memory"]["wait"]["mean_ns"].get<double>();
-    if (t.contains("overlap")) f.overlap = t["overlap"]["hidden_fraction"].get<double>();
-    for (const auto& c : t["dram"]["channels"]) f.channelGbps.push_back(c["bandwidth_gbps"].get<double>());
+    f.dramPj = energy.perRayPj.dram;
+    f.onChipPj = energy.perRayPj.onChip;
+    f.totalPj = energy.perRayPj.total;
+    f.cycles = double(t.totalCycles);
+    f.raysPerSecond = t.raysPerSecondModelled;
+    f.nocWait = t.interconnect.requestWait.meanNs;
+    f.dramLatency = t.dram.latency.meanNs;
+    if (t.tableMemory) f.tableWait = t.tableMemory->wait.meanNs;
+    if (t.overlap) f.overlap = t.overlap->hiddenFraction;
+    for (const DramChannelReport& c : t.dram.channels) f.channelGbps.push_back(c.bandwidthGbps);
     return f;
+}
+
+// A rung's schemes, typed (a figure missing from its stats.json is an error naming both).
+using RungSchemes = std::map<std::string, SchemeReport>;
+RungSchemes rungSchemes(const nlohmann::json& stats, const fs::path& file)
+{
+    try {
+        return schemeReports(stats);
+    } catch (const stats::StatsError& e) {
+        throw InputError(file.string() + ": " + e.what());
+    }
+}
+
+// The timed report of a rung's scheme (the rung ran timed).
+const TimedReport& timedOf(const RungSchemes& r, const std::string& scheme)
+{
+    const SchemeReport& s = r.at(scheme);
+    if (!s.timed) throw InputError("ladder: scheme " + scheme + " of the reference rung has no timed report");
+    return *s.timed;
 }
 
 // The last `n` non-empty lines of a file, each indented, for a failure message.
@@ -165,14 +184,14 @@ std::vector<Rung> ladderRungs(const LadderOptions& opt)
 }
 
 // The calibrated rung's arguments, from the reference rung's stats.
-std::vector<std::string> calibratedArgs(const nlohmann::json& refStats)
+std::vector<std::string> calibratedArgs(const RungSchemes& ref)
 {
     double totalNs = 0, count = 0, peak = 0;
-    for (const auto& [_, sc] : refStats["schemes"].items()) {
-        const auto& d = sc["timed"]["dram"];
-        totalNs += d["latency"]["total_ns"].get<double>();
-        count += d["latency"]["count"].get<double>();
-        peak = std::max(peak, d["peak_gbps"].get<double>());
+    for (const auto& [name, _] : ref) {
+        const DramReport& d = timedOf(ref, name).dram;
+        totalNs += d.latency.totalNs;
+        count += double(d.latency.count);
+        peak = std::max(peak, d.peakGbps);
     }
     char lat[32], bw[32];
     std::snprintf(lat, sizeof lat, "%.3f", count > 0 ? totalNs / count : 0.0);
@@ -193,20 +212,26 @@ std::string commonCommand(const LadderOptions& opt)
 }
 
 // Whether every rung's functional figures equal the first rung's (each difference named).
-bool functionalIdentical(const std::vector<Rung>& rungs, const std::vector<nlohmann::json>& stats,
+bool functionalIdentical(const std::vector<Rung>& rungs, const std::vector<RungSchemes>& reports,
                          const std::vector<std::string>& schemes)
 {
+    using stats::toJson;
     bool identical = true;
     for (size_t i = 1; i < rungs.size(); ++i)
         for (const auto& s : schemes) {
-            const auto& a = stats[0]["schemes"][s];
-            const auto& b = stats[i]["schemes"][s];
-            bool same = a["reads"] == b["reads"] && a["hits"] == b["hits"] &&
-                        a["per_ray"]["traversal_reads"] == b["per_ray"]["traversal_reads"] &&
-                        a["by_ray_type"].size() == b["by_ray_type"].size();
-            for (const auto& [type, ta] : a["by_ray_type"].items())
-                for (const char* k : {"rays", "hits", "reads", "traversal_reads", "bytes"})
-                    same = same && b["by_ray_type"].contains(type) && ta[k] == b["by_ray_type"][type][k];
+            const auto found = reports[i].find(s);
+            const SchemeReport& a = reports[0].at(s);
+            static const SchemeReport kNone;
+            const SchemeReport& b = found != reports[i].end() ? found->second : kNone;
+            bool same = found != reports[i].end() && toJson(a.reads) == toJson(b.reads) && a.hits == b.hits &&
+                        toJson(a.perRay.traversalReads) == toJson(b.perRay.traversalReads) &&
+                        a.byRayType.size() == b.byRayType.size();
+            for (const auto& [type, ta] : a.byRayType) {
+                const auto tb = b.byRayType.find(type);
+                same = same && tb != b.byRayType.end() && ta.rays == tb->second.rays && ta.hits == tb->second.hits &&
+                       ta.reads == tb->second.reads && ta.traversalReads == tb->second.traversalReads &&
+                       ta.bytes == tb->second.bytes;
+            }
             if (!same) {
                 identical = false;
                 std::cerr << "ladder: rung '" << rungs[i].name << "' changed the functional figures of " << s << "\n";
@@ -253,15 +278,16 @@ struct LadderTable {
 };
 
 void addRow(LadderTable& tab, const std::string& rung, const std::string& s, double w, double refWall, double rays,
-            const nlohmann::json& stats, const nlohmann::json& refStats)
+            const RungSchemes& stats, const RungSchemes& refStats)
 {
     nlohmann::json row = {{"rung", rung}, {"scheme", s}, {"wall_seconds", w},
                           {"rays_per_wall_second", w > 0 ? rays / w : 0.0},
                           {"speedup_vs_reference", w > 0 ? refWall / w : 0.0}};
     std::string errs = "       -         -         -         -         -         -         -         -         -         -";
-    if (stats["schemes"][s].contains("timed")) {
-        const Figures f = figures(stats["schemes"][s]["timed"], stats["schemes"][s]["energy"]);
-        const Figures r = figures(refStats["schemes"][s]["timed"], refStats["schemes"][s]["energy"]);
+    const auto it = stats.find(s);
+    if (it != stats.end() && it->second.timed) {
+        const Figures f = figures(*it->second.timed, it->second.energy);
+        const Figures r = figures(timedOf(refStats, s), refStats.at(s).energy);
         row["error"] = figureErrors(f, r);
         row["energy_per_ray_pj"] = {{"dram", f.dramPj}, {"on_chip", f.onChipPj}, {"total", f.totalPj}};
         errs.clear();
@@ -307,19 +333,21 @@ int ladderCommand(const LadderOptions& opt)
     fs::create_directories(opt.outDir);
     const std::string common = commonCommand(opt);
     std::vector<nlohmann::json> stats, timing;
+    std::vector<RungSchemes> reports;
     for (size_t i = 0; i < rungs.size(); ++i) {
         const fs::path dir = fs::path(opt.outDir) / ("rung" + std::to_string(i));
-        if (i == calibrated) rungs[i].args = calibratedArgs(stats[ref]);
+        if (i == calibrated) rungs[i].args = calibratedArgs(reports[ref]);
         std::string cmd = common + " --out " + quote(dir.string());
         for (const auto& a : rungs[i].args) cmd += " " + quote(a);
         if (!opt.quiet) std::cerr << "ladder: " << rungs[i].name << " ...\n";
         if (const int rc = runRung(cmd, dir, rungs[i].name, i == 0); rc != 0) return rc;
         stats.push_back(readJson(dir / "stats.json"));
+        reports.push_back(rungSchemes(stats.back(), dir / "stats.json"));
         timing.push_back(readJson(dir / "timing.json"));
     }
     std::vector<std::string> schemes;
-    for (const auto& [name, _] : stats[0]["schemes"].items()) schemes.push_back(name);
-    const bool identical = functionalIdentical(rungs, stats, schemes);
+    for (const auto& [name, _] : reports[0]) schemes.push_back(name);
+    const bool identical = functionalIdentical(rungs, reports, schemes);
 
     const double rays = double(stats[0]["workload"]["rays"].get<uint64_t>());
     LadderTable tab;
@@ -332,7 +360,7 @@ int ladderCommand(const LadderOptions& opt)
                 "E chip", "E ray");
     for (size_t i = 0; i < rungs.size(); ++i)
         for (const auto& s : schemes)
-            addRow(tab, rungs[i].name, s, wallSeconds(timing[i]), wallSeconds(timing[ref]), rays, stats[i], stats[ref]);
+            addRow(tab, rungs[i].name, s, wallSeconds(timing[i]), wallSeconds(timing[ref]), rays, reports[i], reports[ref]);
     std::printf("functional figures identical on every rung: %s\n", identical ? "yes" : "NO");
     writeFileAtomic((fs::path(opt.outDir) / "ladder.csv").string(), tab.csv.str());
     writeFileAtomic((fs::path(opt.outDir) / "ladder.json").string(), tab.out.dump(2) + "\n");

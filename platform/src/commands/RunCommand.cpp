@@ -125,25 +125,6 @@ TimedSpec timedSpecFrom(const Params& p)
     return t;
 }
 
-nlohmann::json typeStatsJson(const SchemeStats& st)
-{
-    nlohmann::json j = nlohmann::json::object();
-    for (int t = 0; t < kRayTypeCount; ++t) {
-        const TypeStats& ts = st.byType[size_t(t)];
-        if (ts.rays == 0) continue; // absent ray types are not reported (and cost nothing)
-        const double n = double(ts.rays);
-        j[rayTypeName(RayType(t))] = {{"rays", ts.rays},
-                                      {"hits", ts.hits},
-                                      {"reads", ts.reads},
-                                      {"traversal_reads", ts.traversalReads},
-                                      {"bytes", ts.bytes},
-                                      {"reads_per_ray", double(ts.reads) / n},
-                                      {"traversal_reads_per_ray", double(ts.traversalReads) / n},
-                                      {"cycles_per_ray", double(ts.cycles) / n}};
-    }
-    return j;
-}
-
 // The files `grugsim run --out DIR` owns there (and only those are ever removed).
 const std::vector<std::string>& outputNames()
 {
@@ -446,7 +427,7 @@ nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResu
                   {"warnings", in.scene.warnings}};
     j["image"] = img.image.describe();
     j["image"]["cache_key"] = img.key;
-    j["memory_mb"] = figure5Json(img.image);
+    j["memory_mb"] = stats::toJson(figure5Report(img.image));
     timing["image"] = {{"from_cache", img.fromCache}, {"seconds", img.buildSeconds}};
     j["workload"] = {{"kind", in.cameraRays ? "camera" : "file"},
                      {"camera", in.cameraRays ? in.cam.name : ""},
@@ -456,12 +437,13 @@ nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResu
                      {"mode", modeName(p.run.mode)}};
     for (size_t s = 0; s < r.stats.size(); ++s) {
         const auto& st = r.stats[s];
-        j["schemes"][schemeName(st.scheme)] = schemeStatsJson(st);
-        j["schemes"][schemeName(st.scheme)]["by_ray_type"] = typeStatsJson(st);
-        if (timed) j["schemes"][schemeName(st.scheme)]["timed"] = stats::toJson(r.timedReports[s]);
+        SchemeReport sr;
+        static_cast<FunctionalReport&>(sr) = functionalReport(st);
+        if (timed) sr.timed = r.timedReports[s];
         const uint64_t tableBytes = img.image.tableBytes();
-        j["schemes"][schemeName(st.scheme)]["energy"] = energyJson(p, st, tableBytes, timed ? &r.timedReports[s] : nullptr);
-        j["schemes"][schemeName(st.scheme)]["area"] = areaJson(p, st, tableBytes);
+        sr.energy = energyReport(p, st, tableBytes, timed ? &r.timedReports[s] : nullptr);
+        sr.area = areaReport(p, st, tableBytes);
+        j["schemes"][schemeName(st.scheme)] = stats::toJson(sr);
         timing["schemes"][schemeName(st.scheme)] = schemeTimingJson(st);
     }
     if (timed) {
@@ -600,8 +582,9 @@ int runCommand(const RunOptions& opt)
 
     if (!opt.quiet) {
         std::cout << summaryTable(j, r.stats, r.sharedKernel);
-        std::cout << rayTypeTable(j);
-        if (timed) std::cout << timedSummary(j);
+        const std::map<std::string, SchemeReport> reports = schemeReports(j);
+        std::cout << rayTypeTable(reports);
+        if (timed) std::cout << timedSummary(j["workload"]["mode"].get<std::string>(), reports);
         std::cout << "  image " << (img.fromCache ? "loaded from cache" : "built") << " in " << img.buildSeconds
                   << " s" << (opt.outDir.empty() ? "" : "; results in " + opt.outDir) << "\n";
     }

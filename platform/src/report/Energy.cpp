@@ -249,7 +249,7 @@ nlohmann::json cacheEnergy(const EnergyParams& e, const TimedReport* timed, doub
 
 } // namespace
 
-nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t tableBytes, const TimedReport* timed)
+EnergyReport energyReport(const Params& p, const SchemeStats& st, uint64_t tableBytes, const TimedReport* timed)
 {
     const OnChipEnergy e = onChipEnergy(p, st, tableBytes);
     nlohmann::json dram = timed ? timedDram(*timed) : functionalDram(p, st);
@@ -260,44 +260,38 @@ nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t table
     nlohmann::json tm = accessJson(e.tableMemory);
     tm["organisation"] = tableInSram(p) ? "sram" : "dram";
     if (!tableInSram(p)) tm["note"] = "the table lives in DRAM: its reads are DRAM energy";
-    const nlohmann::json components = {{"core", rowsJson(e.core, e.corePj())},
-                                       {"grug_unit", rowsJson(e.grugUnit, e.grugUnitPj())},
-                                       {"table_memory", tm},
-                                       {"done_buffer", accessJson(e.doneBuffer)},
-                                       {"cache", cache},
-                                       {"dram", dram}};
+    EnergyReport r;
+    r.components = {{"core", rowsJson(e.core, e.corePj())},
+                    {"grug_unit", rowsJson(e.grugUnit, e.grugUnitPj())},
+                    {"table_memory", tm},
+                    {"done_buffer", accessJson(e.doneBuffer)},
+                    {"cache", cache},
+                    {"dram", dram}};
     const double perRay = st.rays ? 1.0 / double(st.rays) : 0.0;
-    nlohmann::json j = {
-        {"technology", p.energy.technology},
-        {"note", "on-chip figures are CACTI-class estimates from the energy.* keys (docs/ENERGY.md); static "
-                 "(leakage) power is not modelled"},
-        {"components", components},
-        {"on_chip_pj", onChip},
-        {"total_pj", total},
-        {"per_ray_pj",
-         {{"core", e.corePj() * perRay},
-          {"grug_unit", e.grugUnitPj() * perRay},
-          {"table_memory", e.tableMemory.pj() * perRay},
-          {"done_buffer", e.doneBuffer.pj() * perRay},
-          {"cache", cachePj * perRay},
-          {"dram", dramPj * perRay},
-          {"on_chip", onChip * perRay},
-          {"total", total * perRay}}},
-        {"mrays_per_joule", total > 0 ? double(st.rays) / total * 1e6 : 0.0},
-    };
+    r.technology = p.energy.technology;
+    r.note = "on-chip figures are CACTI-class estimates from the energy.* keys (docs/ENERGY.md); static "
+             "(leakage) power is not modelled";
+    r.onChipPj = onChip;
+    r.totalPj = total;
+    r.perRayPj = {e.corePj() * perRay,        e.grugUnitPj() * perRay, e.tableMemory.pj() * perRay,
+                  e.doneBuffer.pj() * perRay, cachePj * perRay,        dramPj * perRay,
+                  onChip * perRay,            total * perRay};
+    r.mraysPerJoule = total > 0 ? double(st.rays) / total * 1e6 : 0.0;
     if (timed) {
         const double ns = timed->simulatedNs; // pJ / ns = mW
-        j["average_power_mw"] = {{"on_chip", ns > 0 ? onChip / ns : 0.0},
-                                 {"dram", ns > 0 ? dramPj / ns : 0.0},
-                                 {"total", ns > 0 ? total / ns : 0.0}};
+        r.averagePowerMw = PowerReport{ns > 0 ? onChip / ns : 0.0, ns > 0 ? dramPj / ns : 0.0, ns > 0 ? total / ns : 0.0};
     } else {
-        j["average_power_mw"] = nullptr;
-        j["power_note"] = "functional mode has no simulated time: no average power";
+        r.powerNote = "functional mode has no simulated time: no average power";
     }
-    return j;
+    return r;
 }
 
-nlohmann::json areaJson(const Params& p, const SchemeStats& st, uint64_t tableBytes)
+nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t tableBytes, const TimedReport* timed)
+{
+    return stats::toJson(energyReport(p, st, tableBytes, timed));
+}
+
+AreaReport areaReport(const Params& p, const SchemeStats& st, uint64_t tableBytes)
 {
     const EnergyParams& e = p.energy;
     const bool grug = st.scheme == Scheme::Grug;
@@ -331,25 +325,28 @@ nlohmann::json areaJson(const Params& p, const SchemeStats& st, uint64_t tableBy
     cache["note"] = levels.empty() ? "no cache in this configuration"
                                    : "data arrays by the area.sram rule at each capacity, one port, one bank (tags and "
                                      "MSHRs not counted); an L1 per core";
-    const double total = unitMm2 * units + doneMm2 * units + tableMm2 + cacheMm2;
-    return {
-        {"technology", e.technology},
-        {"note", "the GrUG hardware a scheme uses, CACTI-class (docs/ENERGY.md); the cores' own area is not "
-                 "modelled (the same in both schemes)"},
-        {"grug_units",
-         {{"count", grug ? units : 0},
+    AreaReport r;
+    r.technology = e.technology;
+    r.note = "the GrUG hardware a scheme uses, CACTI-class (docs/ENERGY.md); the cores' own area is not "
+             "modelled (the same in both schemes)";
+    r.grugUnits = {{"count", grug ? units : 0},
           {"mm2_each", unitMm2},
           {"mm2", unitMm2 * units},
           {"flip_flops_each", grug ? u.flipFlops : 0},
           {"adder_cells_each", grug ? u.adderCells : 0},
           {"closed_form_exit_mm2_each", grug ? u.closedFormUm2 * mm2 : 0.0},
           {"closed_form_note", groupDda ? "in mm2: grug_unit.dda = group computes each exit in closed form"
-                                        : "not in mm2: what grug_unit.dda = group would add to each unit"}}},
-        {"done_buffers", {{"count", grug ? units : 0}, {"mm2_each", doneMm2}, {"mm2", doneMm2 * units}}},
-        {"table_memory", {{"mm2", tableMm2}}},
-        {"cache", cache},
-        {"total_mm2", total},
-    };
+                                        : "not in mm2: what grug_unit.dda = group would add to each unit"}};
+    r.doneBuffers = {{"count", grug ? units : 0}, {"mm2_each", doneMm2}, {"mm2", doneMm2 * units}};
+    r.tableMemory = {{"mm2", tableMm2}};
+    r.cache = cache;
+    r.totalMm2 = unitMm2 * units + doneMm2 * units + tableMm2 + cacheMm2;
+    return r;
+}
+
+nlohmann::json areaJson(const Params& p, const SchemeStats& st, uint64_t tableBytes)
+{
+    return stats::toJson(areaReport(p, st, tableBytes));
 }
 
 } // namespace grug

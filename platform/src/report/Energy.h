@@ -14,6 +14,7 @@
 
 #include "FunctionalRun.h"
 #include "Params.h"
+#include "SchemeReport.h"
 #include "TimedReport.h"
 
 namespace grug {
@@ -56,8 +57,10 @@ GrugUnitArea grugUnitArea(const EnergyParams& e, int fixedBits, int stepsPerCycl
 // stats.json schemes.<s>.energy: components, totals, per ray, Mrays/J and (timed)
 // average power. `timed` is the scheme's timed report (null in functional mode): its
 // dram.energy is the DRAM component; functional runs count DRAM read bursts only.
+EnergyReport energyReport(const Params& p, const SchemeStats& st, uint64_t tableBytes, const TimedReport* timed);
 nlohmann::json energyJson(const Params& p, const SchemeStats& st, uint64_t tableBytes, const TimedReport* timed);
 // stats.json schemes.<s>.area: the GrUG hardware a scheme uses (none for kd).
-nlohmann::json areaJson(const Params& p, const SchemeStats& st, uint64_t tableBytes);
+AreaReport areaReport(const Params& p, const SchemeStats& st, uint64_t tableBytes);
+nlohmann::json areaJson(const Params& p, const SchemeStats& st, uint64_t tableBytes); // its JSON
 
 } // namespace grug

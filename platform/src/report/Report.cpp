@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "Intersect.h"
+#include "rays/RayJobs.h"
 
 namespace grug {
 
@@ -40,44 +41,52 @@ Distribution distribution(const CountHistogram& h)
     return d;
 }
 
-static nlohmann::json distJson(const Distribution& d)
+static DistributionReport distReport(const Distribution& d) { return {d.mean, d.p50, d.p90, d.p99, d.max}; }
+
+static std::map<std::string, RayTypeReport> rayTypeReports(const SchemeStats& st)
 {
-    return {{"mean", d.mean}, {"p50", d.p50}, {"p90", d.p90}, {"p99", d.p99}, {"max", d.max}};
+    std::map<std::string, RayTypeReport> m;
+    for (int t = 0; t < kRayTypeCount; ++t) {
+        const TypeStats& ts = st.byType[size_t(t)];
+        if (ts.rays == 0) continue; // absent ray types are not reported (and cost nothing)
+        const double n = double(ts.rays);
+        m[rayTypeName(RayType(t))] = {ts.rays,
+                                      ts.hits,
+                                      ts.reads,
+                                      ts.traversalReads,
+                                      ts.bytes,
+                                      double(ts.reads) / n,
+                                      double(ts.traversalReads) / n,
+                                      double(ts.cycles) / n};
+    }
+    return m;
 }
 
-nlohmann::json schemeStatsJson(const SchemeStats& st)
+FunctionalReport functionalReport(const SchemeStats& st)
 {
-    nlohmann::json reads = nlohmann::json::object(), bytes = nlohmann::json::object();
+    FunctionalReport r;
     for (int i = 0; i < kRegionCount; ++i) {
         if (st.reads[i] == 0) continue;
-        reads[regionName(Region(i))] = st.reads[i];
-        bytes[regionName(Region(i))] = st.bytes[i];
+        r.reads.byRegion[regionName(Region(i))] = st.reads[i];
+        r.bytes.byRegion[regionName(Region(i))] = st.bytes[i];
     }
     const double perRay = st.rays ? 1.0 / double(st.rays) : 0.0;
-    return {
-        {"rays", st.rays},
-        {"valid_rays", st.validRays},
-        {"hits", st.hits},
-        {"reads", {{"total", st.totalReads()}, {"traversal", st.traversalReads()}, {"by_region", reads}}},
-        {"bytes", {{"by_region", bytes}}},
-        {"per_ray",
-         {{"traversal_reads", distJson(distribution(st.traversalReadsHist))},
-          {"reads", distJson(distribution(st.readsHist))},
-          {"node_visits_mean", double(st.ops.nodeVisits) * perRay},
-          {"tri_tests_mean", double(st.ops.triTests) * perRay},
-          {"hash_lookups_mean", double(st.ops.hashLookups) * perRay},
-          {"groups_visited_mean", double(st.ops.groupsVisited) * perRay},
-          {"dda_steps_mean", double(st.ops.ddaSteps) * perRay}}},
-        {"ops",
-         {{"node_visits", st.ops.nodeVisits},
-          {"leaf_visits", st.ops.leafVisits},
-          {"tri_tests", st.ops.triTests},
-          {"pushes", st.ops.pushes},
-          {"pops", st.ops.pops},
-          {"hash_lookups", st.ops.hashLookups},
-          {"groups_visited", st.ops.groupsVisited},
-          {"dda_steps", st.ops.ddaSteps}}},
-    };
+    r.rays = st.rays;
+    r.validRays = st.validRays;
+    r.hits = st.hits;
+    r.reads.total = st.totalReads();
+    r.reads.traversal = st.traversalReads();
+    r.perRay.traversalReads = distReport(distribution(st.traversalReadsHist));
+    r.perRay.reads = distReport(distribution(st.readsHist));
+    r.perRay.nodeVisitsMean = double(st.ops.nodeVisits) * perRay;
+    r.perRay.triTestsMean = double(st.ops.triTests) * perRay;
+    r.perRay.hashLookupsMean = double(st.ops.hashLookups) * perRay;
+    r.perRay.groupsVisitedMean = double(st.ops.groupsVisited) * perRay;
+    r.perRay.ddaStepsMean = double(st.ops.ddaSteps) * perRay;
+    const OpCounts& o = st.ops;
+    r.ops = {o.nodeVisits, o.leafVisits, o.triTests, o.pushes, o.pops, o.hashLookups, o.groupsVisited, o.ddaSteps};
+    r.byRayType = rayTypeReports(st);
+    return r;
 }
 
 nlohmann::json schemeTimingJson(const SchemeStats& st)
@@ -86,19 +95,17 @@ nlohmann::json schemeTimingJson(const SchemeStats& st)
             {"rays_per_wall_second", st.wallSeconds > 0 ? double(st.rays) / st.wallSeconds : 0.0}};
 }
 
-nlohmann::json figure5Json(const MemoryImage& img)
+MemoryReport figure5Report(const MemoryImage& img)
 {
     const double mb = 1.0 / double(1 << 20);
     const double kd = double(img.size(Region::KdNodes) + img.size(Region::KdLeafLists)) * mb;
     const double tree = double(img.size(Region::GrugNodes) + img.size(Region::GrugLeafLists)) * mb;
     const double boundary = double(img.size(Region::GrugRecords)) * mb;
     const double table = double(img.tableBytes()) * mb; // every region of the table's encoding
-    return {{"kd_tree_mb", kd},     {"grug_tree_mb", tree},          {"boundary_mb", boundary},
-            {"hash_table_mb", table}, {"grug_total_mb", tree + boundary + table},
-            {"triangles_mb", double(img.size(Region::Triangles)) * mb}};
+    return {kd, tree, boundary, table, tree + boundary + table, double(img.size(Region::Triangles)) * mb};
 }
 
-std::string figure5Table(const std::string& scene, uint64_t triangles, const nlohmann::json& f5)
+std::string figure5Table(const std::string& scene, uint64_t triangles, const MemoryReport& f5)
 {
     char buf[512];
     std::ostringstream os;
@@ -106,34 +113,33 @@ std::string figure5Table(const std::string& scene, uint64_t triangles, const nlo
                   "kd-tree", "GrUG tree", "boundary", "hash table", "total");
     os << buf;
     std::snprintf(buf, sizeof buf, "  %-28s %10llu %10.2f %10.2f %10.2f %12.2f %10.2f\n", scene.substr(0, 28).c_str(),
-                  (unsigned long long)triangles, f5["kd_tree_mb"].get<double>(), f5["grug_tree_mb"].get<double>(),
-                  f5["boundary_mb"].get<double>(), f5["hash_table_mb"].get<double>(), f5["grug_total_mb"].get<double>());
+                  (unsigned long long)triangles, f5.kdTreeMb, f5.grugTreeMb, f5.boundaryMb, f5.hashTableMb,
+                  f5.grugTotalMb);
     os << buf;
     return os.str();
 }
 
-std::string rayTypeTable(const nlohmann::json& j)
+std::string rayTypeTable(const std::map<std::string, SchemeReport>& schemes)
 {
     // Types appear in JSON key order; the table lists them by scheme.
     std::ostringstream os;
     char buf[256];
     bool header = false;
-    for (const auto& [name, sch] : j["schemes"].items()) {
-        if (!sch.contains("by_ray_type") || sch["by_ray_type"].size() < 2) continue;
+    for (const auto& [name, sch] : schemes) {
+        if (sch.byRayType.size() < 2) continue;
         if (!header) {
             std::snprintf(buf, sizeof buf, "  %-6s %-11s %10s %10s %12s %12s\n", "scheme", "ray type", "rays", "hits",
                           "trav.reads/ray", "cycles/ray");
             os << buf;
             header = true;
         }
-        for (const auto& [type, t] : sch["by_ray_type"].items()) {
-            const double cyc = t["cycles_per_ray"].get<double>();
+        for (const auto& [type, t] : sch.byRayType) {
+            const double cyc = t.cyclesPerRay;
             char cycles[32];
-            if (sch.contains("timed")) std::snprintf(cycles, sizeof cycles, "%.0f", cyc);
+            if (sch.timed) std::snprintf(cycles, sizeof cycles, "%.0f", cyc);
             else std::snprintf(cycles, sizeof cycles, "-");
             std::snprintf(buf, sizeof buf, "  %-6s %-11s %10llu %10llu %14.2f %12s\n", name.c_str(), type.c_str(),
-                          (unsigned long long)t["rays"].get<uint64_t>(), (unsigned long long)t["hits"].get<uint64_t>(),
-                          t["traversal_reads_per_ray"].get<double>(), cycles);
+                          (unsigned long long)t.rays, (unsigned long long)t.hits, t.traversalReadsPerRay, cycles);
             os << buf;
         }
     }
@@ -155,42 +161,37 @@ std::string rateText(double raysPerSecond)
     return buf;
 }
 
-std::string timedSummary(const nlohmann::json& j)
+std::string timedSummary(const std::string& mode, const std::map<std::string, SchemeReport>& schemes)
 {
     std::ostringstream os;
     char buf[512];
-    os << "  timed (" << j["workload"]["mode"].get<std::string>() << "):\n";
+    os << "  timed (" << mode << "):\n";
     std::snprintf(buf, sizeof buf, "  %-6s %12s %9s %14s %14s %8s %9s %9s %9s %8s %8s\n", "scheme", "cycles",
                   "cyc/ray", "modelled", "DRAM GB/s", "row hit", "noc wait", "dram lat", "table", "DDA hid", "DDA exp");
     os << buf;
-    for (const auto& [name, sch] : j["schemes"].items()) {
-        if (!sch.contains("timed")) continue;
-        const auto& t = sch["timed"];
-        const auto& d = t["dram"];
-        const double tableWait = t.contains("table_memory") ? t["table_memory"]["wait"]["mean_ns"].get<double>() : 0.0;
-        const double hid = t.contains("overlap") ? t["overlap"]["hidden_fraction"].get<double>() : 0.0;
-        const double exp = t.contains("overlap") ? t["overlap"]["exposed_fraction"].get<double>() : 0.0;
+    for (const auto& [name, sch] : schemes) {
+        if (!sch.timed) continue;
+        const TimedReport& t = *sch.timed;
+        const DramReport& d = t.dram;
+        const double tableWait = t.tableMemory ? t.tableMemory->wait.meanNs : 0.0;
+        const double hid = t.overlap ? t.overlap->hiddenFraction : 0.0;
+        const double exp = t.overlap ? t.overlap->exposedFraction : 0.0;
         char bw[64];
-        std::snprintf(bw, sizeof bw, "%.1f (%.0f%%)", d["bandwidth_gbps"].get<double>(),
-                      d["percent_of_peak"].get<double>());
+        std::snprintf(bw, sizeof bw, "%.1f (%.0f%%)", d.bandwidthGbps, d.percentOfPeak);
         std::snprintf(buf, sizeof buf, "  %-6s %12llu %9.0f %14s %14s %8.2f %7.1fns %7.1fns %7.1fns %8.2f %8.2f\n",
-                      name.c_str(), (unsigned long long)t["total_cycles"].get<uint64_t>(),
-                      t["cycles_per_ray_mean"].get<double>(),
-                      rateText(t["rays_per_second_modelled"].get<double>()).c_str(), bw,
-                      d["controller"]["row_hit_rate"].get<double>(),
-                      t["interconnect"]["request_wait"]["mean_ns"].get<double>(),
-                      d["latency"]["mean_ns"].get<double>(), tableWait, hid, exp);
+                      name.c_str(), (unsigned long long)t.totalCycles, t.cyclesPerRayMean,
+                      rateText(t.raysPerSecondModelled).c_str(), bw, d.controller.rowHitRate,
+                      t.interconnect.requestWait.meanNs, d.latency.meanNs, tableWait, hid, exp);
         os << buf;
     }
     // Caches (only when one is on): hit rate, misses, merges and MSHR stalls per level.
-    for (const auto& [name, sch] : j["schemes"].items()) {
-        if (!sch.contains("timed") || !sch["timed"].contains("caches")) continue;
+    for (const auto& [name, sch] : schemes) {
+        if (!sch.timed || !sch.timed->caches) continue;
         os << "  " << name << " caches:";
-        for (const auto& [level, c] : sch["timed"]["caches"].items()) {
-            std::snprintf(buf, sizeof buf, "  %s hit %.1f%% (%llu misses, %llu merges, %llu MSHR stalls)", level.c_str(),
-                          100.0 * c["hit_rate"].get<double>(), (unsigned long long)c["misses"].get<uint64_t>(),
-                          (unsigned long long)c["merges"].get<uint64_t>(),
-                          (unsigned long long)c["mshr_stalls"].get<uint64_t>());
+        for (const auto& [level, c] : sch.timed->caches->levels()) {
+            std::snprintf(buf, sizeof buf, "  %s hit %.1f%% (%llu misses, %llu merges, %llu MSHR stalls)", level,
+                          100.0 * c->hitRate, (unsigned long long)c->misses, (unsigned long long)c->merges,
+                          (unsigned long long)c->mshrStalls);
             os << buf;
         }
         os << "\n";
@@ -237,7 +238,7 @@ std::string summaryTable(const nlohmann::json& j, const std::vector<SchemeStats>
         if (!bad.empty()) os << "  invalid input rays (traced as misses): " << bad << "\n";
     }
     os << figure5Table(j["scene"]["name"].get<std::string>(), j["scene"]["triangles"].get<uint64_t>(),
-                       j["memory_mb"]);
+                       stats::fromJson<MemoryReport>(j["memory_mb"], "memory_mb"));
     return os.str();
 }
 

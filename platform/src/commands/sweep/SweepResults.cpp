@@ -2,6 +2,9 @@
 #include "SweepResults.h"
 
 #include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -11,6 +14,10 @@
 #include <nlohmann/json.hpp>
 
 #include "AtomicFile.h"
+#include "Report.h"
+#include "SchemeReport.h"
+#include "StatsFields.h"
+#include "geometry/Error.h"
 
 namespace grug::sweep {
 
@@ -26,77 +33,108 @@ std::string csvField(const std::string& s)
     return q + "\"";
 }
 
+// A column's cell of one scheme: a number, or null for an empty cell (a block the
+// point's run has not: timed in functional mode, table_memory and overlap for kd).
+using Cell = nlohmann::json;
+
 struct Column {
     const char* name;
-    std::vector<const char*> path; // under schemes.<scheme>
+    std::function<Cell(const SchemeReport&)> value;
     bool timed;
 };
 
+// A timed figure: empty when the point ran functional.
+template <class F> Column timedColumn(const char* name, F f)
+{
+    return {name, [f](const SchemeReport& s) { return s.timed ? Cell(f(*s.timed)) : Cell(); }, true};
+}
+
 const std::vector<Column>& schemeColumns()
 {
+    using S = const SchemeReport&;
+    using T = const TimedReport&;
     static const std::vector<Column> c = {
-        {"rays", {"rays"}, false},
-        {"hits", {"hits"}, false},
-        {"traversal_reads_per_ray", {"per_ray", "traversal_reads", "mean"}, false},
-        {"reads_total", {"reads", "total"}, false},
-        {"total_cycles", {"timed", "total_cycles"}, true},
-        {"rays_per_second_modelled", {"timed", "rays_per_second_modelled"}, true},
-        {"dram_bandwidth_gbps", {"timed", "dram", "bandwidth_gbps"}, true},
-        {"noc_request_wait_mean_ns", {"timed", "interconnect", "request_wait", "mean_ns"}, true},
-        {"table_memory_wait_mean_ns", {"timed", "table_memory", "wait", "mean_ns"}, true},
-        {"overlap_hidden_fraction", {"timed", "overlap", "hidden_fraction"}, true},
-        {"dram_latency_mean_ns", {"timed", "dram", "latency", "mean_ns"}, true},
-        {"dram_data_bus_utilisation", {"timed", "dram", "controller", "data_bus_utilisation"}, true},
-        {"dram_row_hit_rate", {"timed", "dram", "controller", "row_hit_rate"}, true},
+        {"rays", [](S s) { return Cell(s.rays); }, false},
+        {"hits", [](S s) { return Cell(s.hits); }, false},
+        {"traversal_reads_per_ray", [](S s) { return Cell(s.perRay.traversalReads.mean); }, false},
+        {"reads_total", [](S s) { return Cell(s.reads.total); }, false},
+        timedColumn("total_cycles", [](T t) { return Cell(t.totalCycles); }),
+        timedColumn("rays_per_second_modelled", [](T t) { return Cell(t.raysPerSecondModelled); }),
+        timedColumn("dram_bandwidth_gbps", [](T t) { return Cell(t.dram.bandwidthGbps); }),
+        timedColumn("noc_request_wait_mean_ns", [](T t) { return Cell(t.interconnect.requestWait.meanNs); }),
+        timedColumn("table_memory_wait_mean_ns",
+                    [](T t) { return t.tableMemory ? Cell(t.tableMemory->wait.meanNs) : Cell(); }),
+        timedColumn("overlap_hidden_fraction", [](T t) { return t.overlap ? Cell(t.overlap->hiddenFraction) : Cell(); }),
+        timedColumn("dram_latency_mean_ns", [](T t) { return Cell(t.dram.latency.meanNs); }),
+        timedColumn("dram_data_bus_utilisation", [](T t) { return Cell(t.dram.controller.dataBusUtilisation); }),
+        timedColumn("dram_row_hit_rate", [](T t) { return Cell(t.dram.controller.rowHitRate); }),
         // Energy (docs/ENERGY.md): per ray by component (plot_sweep.py --energy stacks them).
-        {"energy_per_ray_pj", {"energy", "per_ray_pj", "total"}, false},
-        {"energy_on_chip_per_ray_pj", {"energy", "per_ray_pj", "on_chip"}, false},
-        {"energy_core_per_ray_pj", {"energy", "per_ray_pj", "core"}, false},
-        {"energy_grug_unit_per_ray_pj", {"energy", "per_ray_pj", "grug_unit"}, false},
-        {"energy_table_memory_per_ray_pj", {"energy", "per_ray_pj", "table_memory"}, false},
-        {"energy_done_buffer_per_ray_pj", {"energy", "per_ray_pj", "done_buffer"}, false},
-        {"energy_cache_per_ray_pj", {"energy", "per_ray_pj", "cache"}, false},
-        {"energy_dram_per_ray_pj", {"energy", "per_ray_pj", "dram"}, false},
-        {"mrays_per_joule", {"energy", "mrays_per_joule"}, false},
-        {"average_power_mw", {"energy", "average_power_mw", "total"}, true},
-        {"area_mm2", {"area", "total_mm2"}, false},
+        {"energy_per_ray_pj", [](S s) { return Cell(s.energy.perRayPj.total); }, false},
+        {"energy_on_chip_per_ray_pj", [](S s) { return Cell(s.energy.perRayPj.onChip); }, false},
+        {"energy_core_per_ray_pj", [](S s) { return Cell(s.energy.perRayPj.core); }, false},
+        {"energy_grug_unit_per_ray_pj", [](S s) { return Cell(s.energy.perRayPj.grugUnit); }, false},
+        {"energy_table_memory_per_ray_pj", [](S s) { return Cell(s.energy.perRayPj.tableMemory); }, false},
+        {"energy_done_buffer_per_ray_pj", [](S s) { return Cell(s.energy.perRayPj.doneBuffer); }, false},
+        {"energy_cache_per_ray_pj", [](S s) { return Cell(s.energy.perRayPj.cache); }, false},
+        {"energy_dram_per_ray_pj", [](S s) { return Cell(s.energy.perRayPj.dram); }, false},
+        {"mrays_per_joule", [](S s) { return Cell(s.energy.mraysPerJoule); }, false},
+        {"average_power_mw",
+         [](S s) { return s.energy.averagePowerMw ? Cell(s.energy.averagePowerMw->total) : Cell(); }, true},
+        {"area_mm2", [](S s) { return Cell(s.area.totalMm2); }, false},
     };
     return c;
 }
 
-// A stats.json leaf as CSV text; "" when absent. nlohmann prints numbers in
-// shortest round-trip form, so the text depends only on the value.
-std::string at(const nlohmann::json& j, const std::vector<const char*>& path)
+// A cell as CSV text; "" when empty. nlohmann prints numbers in shortest round-trip
+// form, so the text depends only on the value (and an integer stays an integer).
+std::string cellText(const Cell& c)
 {
-    const nlohmann::json* p = &j;
-    for (const char* k : path) {
-        if (!p->is_object() || !p->contains(k)) return "";
-        p = &(*p)[k];
+    if (c.is_null()) return "";
+    return c.is_string() ? c.get<std::string>() : c.dump();
+}
+
+// A point's stats.json: its schemes typed (a missing figure is an error naming the
+// file and the figure) and its memory_mb.
+struct PointStats {
+    std::map<std::string, SchemeReport> schemes;
+    MemoryReport memory;
+};
+
+std::optional<PointStats> readPoint(const fs::path& f)
+{
+    std::ifstream in(f);
+    if (!in) return std::nullopt;
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(in);
+    } catch (const std::exception&) {
+        return std::nullopt;
     }
-    return p->is_string() ? p->get<std::string>() : p->dump();
+    try {
+        PointStats p;
+        p.schemes = schemeReports(j);
+        if (!j.contains("memory_mb")) throw stats::StatsError("memory_mb: missing");
+        stats::fromJson(j["memory_mb"], p.memory, "memory_mb");
+        return p;
+    } catch (const stats::StatsError& e) {
+        throw InputError(f.string() + ": " + e.what());
+    }
 }
 
 } // namespace
 
 void writeResults(const SweepSpec& spec, const std::vector<SweepPoint>& points, const fs::path& dir)
 {
-    std::vector<nlohmann::json> stats(points.size());
+    std::vector<std::optional<PointStats>> stats(points.size());
     std::set<std::string> schemes;
     bool timed = false;
     for (size_t i = 0; i < points.size(); ++i) {
-        const fs::path f = dir / "points" / points[i].id / "stats.json";
-        std::ifstream in(f);
-        if (!in) continue;
-        try {
-            stats[i] = nlohmann::json::parse(in);
-        } catch (const std::exception&) {
-            continue;
+        stats[i] = readPoint(dir / "points" / points[i].id / "stats.json");
+        if (!stats[i]) continue;
+        for (const auto& [name, s] : stats[i]->schemes) {
+            schemes.insert(name);
+            timed = timed || s.timed.has_value();
         }
-        if (stats[i].contains("schemes"))
-            for (const auto& [name, s] : stats[i]["schemes"].items()) {
-                schemes.insert(name);
-                timed = timed || s.contains("timed");
-            }
     }
     std::ostringstream csv;
     csv << "id,status";
@@ -106,7 +144,7 @@ void writeResults(const SweepSpec& spec, const std::vector<SweepPoint>& points, 
             if (!c.timed || timed) csv << "," << s << "." << c.name;
     csv << ",grug_total_mb,hash_table_mb\n";
     for (size_t i = 0; i < points.size(); ++i) {
-        const bool ok = !stats[i].is_null();
+        const bool ok = stats[i].has_value();
         const bool failed = fs::exists(dir / "points" / (points[i].id + ".failed"));
         csv << points[i].id << "," << (ok ? "ok" : failed ? "failed" : "missing");
         for (const auto& v : points[i].axisDisplay) csv << "," << csvField(v);
@@ -114,10 +152,12 @@ void writeResults(const SweepSpec& spec, const std::vector<SweepPoint>& points, 
             for (const Column& c : schemeColumns()) {
                 if (c.timed && !timed) continue;
                 csv << ",";
-                if (ok && stats[i]["schemes"].contains(s)) csv << csvField(at(stats[i]["schemes"][s], c.path));
+                if (!ok) continue;
+                const auto it = stats[i]->schemes.find(s);
+                if (it != stats[i]->schemes.end()) csv << csvField(cellText(c.value(it->second)));
             }
-        csv << "," << (ok ? at(stats[i], {"memory_mb", "grug_total_mb"}) : "") << ","
-            << (ok ? at(stats[i], {"memory_mb", "hash_table_mb"}) : "") << "\n";
+        csv << "," << (ok ? cellText(stats[i]->memory.grugTotalMb) : "") << ","
+            << (ok ? cellText(stats[i]->memory.hashTableMb) : "") << "\n";
     }
     writeFileAtomic((dir / "results.csv").string(), csv.str());
 }
