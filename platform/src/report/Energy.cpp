@@ -167,23 +167,19 @@ GrugUnitArea grugUnitArea(const EnergyParams& e, int fixedBits, int stepsPerCycl
 
 namespace {
 
-nlohmann::json rowJson(const EnergyRow& r) { return {{"count", r.count}, {"pj_each", r.pjEach}, {"pj", r.pj()}}; }
-
-nlohmann::json rowsJson(const std::vector<EnergyRow>& rows, double total)
+EnergyOpsReport opsReport(const std::vector<EnergyRow>& rows, double total)
 {
-    nlohmann::json ops = nlohmann::json::object();
-    for (const EnergyRow& r : rows) ops[r.name] = rowJson(r);
-    return {{"total_pj", total}, {"ops", ops}};
+    EnergyOpsReport r;
+    r.totalPj = total;
+    for (const EnergyRow& row : rows) r.ops[row.name] = {row.count, row.pjEach, row.pj()};
+    return r;
 }
 
-nlohmann::json accessJson(const EnergyRow& r)
-{
-    return {{"accesses", r.count}, {"pj_each", r.pjEach}, {"total_pj", r.pj()}};
-}
+EnergyAccessReport accessReport(const EnergyRow& r) { return {r.count, r.pjEach, r.pj(), std::nullopt, std::nullopt}; }
 
 // What a functional run's counts support: read bursts (banked) or bytes (fixed), of
 // the regions that live in DRAM.
-nlohmann::json functionalDram(const Params& p, const SchemeStats& st)
+EnergyDramReport functionalDram(const Params& p, const SchemeStats& st)
 {
     uint64_t bursts = 0, bytes = 0;
     for (int i = 0; i < kRegionCount; ++i) {
@@ -191,60 +187,60 @@ nlohmann::json functionalDram(const Params& p, const SchemeStats& st)
         bursts += st.bursts[size_t(i)];
         bytes += st.bytes[size_t(i)];
     }
-    nlohmann::json j;
+    EnergyDramReport r;
     if (p.dram.model == DramParams::Model::Fixed) {
-        j["read_bytes"] = bytes;
-        j["read_pj"] = double(bytes) * p.dram.power.pjPerByte;
-        j["method"] = "functional, fixed model: bytes read x dram.power.pj_per_byte";
+        r.readBytes = bytes;
+        r.readPj = double(bytes) * p.dram.power.pjPerByte;
+        r.method = "functional, fixed model: bytes read x dram.power.pj_per_byte";
     } else {
         const double each = dramReadBurstPj(p.dram.power, p.dram.toConfig());
-        j["read_bursts"] = bursts;
-        j["pj_per_burst"] = each;
-        j["read_pj"] = double(bursts) * each;
-        j["method"] = "functional: read bursts x read-burst energy only";
+        r.readBursts = bursts;
+        r.pjPerBurst = each;
+        r.readPj = double(bursts) * each;
+        r.method = "functional: read bursts x read-burst energy only";
     }
-    j["total_pj"] = j["read_pj"];
-    j["note"] = "functional mode has no timing and no bank state: no DRAM activate, refresh or standby energy "
-                "(run lt or at for them)";
-    return j;
+    r.totalPj = r.readPj;
+    r.note = "functional mode has no timing and no bank state: no DRAM activate, refresh or standby energy "
+             "(run lt or at for them)";
+    return r;
 }
 
-nlohmann::json timedDram(const TimedReport& timed)
+EnergyDramReport timedDram(const TimedReport& timed)
 {
     const DramEnergyReport& d = timed.dram.energy;
-    return {{"activate_pj", d.activatePj},
-            {"read_pj", d.readPj},
-            {"refresh_pj", d.refreshPj},
-            {"active_standby_pj", d.activeStandbyPj},
-            {"precharged_standby_pj", d.prechargedStandbyPj},
-            {"total_pj", d.totalPj},
-            {"method", d.method}};
+    EnergyDramReport r;
+    r.activatePj = d.activatePj;
+    r.readPj = d.readPj;
+    r.refreshPj = d.refreshPj;
+    r.activeStandbyPj = d.activeStandbyPj;
+    r.prechargedStandbyPj = d.prechargedStandbyPj;
+    r.totalPj = d.totalPj;
+    r.method = d.method;
+    return r;
 }
 
 // The caches of a timed run, from their own counts (caches.* in the timed report):
 // every access reads the tag and data arrays and every fill writes a line, at the
 // energy.sram rule for the cache's capacity, one port. Functional runs model no caches.
-nlohmann::json cacheEnergy(const EnergyParams& e, const TimedReport* timed, double& pj)
+EnergyCacheReport cacheEnergy(const EnergyParams& e, const TimedReport* timed)
 {
-    pj = 0;
-    nlohmann::json j = {{"count", 0}, {"pj_each", 0.0}, {"pj", 0.0}};
+    EnergyCacheReport r;
     if (!timed || !timed->caches) {
-        j["note"] = "no cache in this run (caches are modelled in lt and at, when on)";
-        return j;
+        r.pjEach = 0.0;
+        r.note = "no cache in this run (caches are modelled in lt and at, when on)";
+        return r;
     }
-    uint64_t count = 0;
-    nlohmann::json levels = nlohmann::json::object();
+    r.levels.emplace();
     for (const auto& [name, c] : timed->caches->levels()) {
         const uint64_t bytes = c->capacityBytes();
         const uint64_t n = c->accesses + c->fills;
         const double each = sramAccessPj(e, bytes, 1);
-        levels[name] = {{"count", n}, {"pj_each", each}, {"pj", double(n) * each}, {"capacity_bytes", bytes}};
-        count += n;
-        pj += double(n) * each;
+        (*r.levels)[name] = {n, each, double(n) * each, bytes};
+        r.count += n;
+        r.pj += double(n) * each;
     }
-    j = {{"count", count}, {"pj", pj}, {"levels", levels},
-         {"note", "accesses + fills of each cache (one port each; an L1's capacity is one core's), the energy.sram rule"}};
-    return j;
+    r.note = "accesses + fills of each cache (one port each; an L1's capacity is one core's), the energy.sram rule";
+    return r;
 }
 
 } // namespace
@@ -252,21 +248,19 @@ nlohmann::json cacheEnergy(const EnergyParams& e, const TimedReport* timed, doub
 EnergyReport energyReport(const Params& p, const SchemeStats& st, uint64_t tableBytes, const TimedReport* timed)
 {
     const OnChipEnergy e = onChipEnergy(p, st, tableBytes);
-    nlohmann::json dram = timed ? timedDram(*timed) : functionalDram(p, st);
-    const double dramPj = dram["total_pj"].get<double>();
-    double cachePj = 0;
-    const nlohmann::json cache = cacheEnergy(p.energy, timed, cachePj);
-    const double onChip = e.totalPj() + cachePj, total = onChip + dramPj;
-    nlohmann::json tm = accessJson(e.tableMemory);
-    tm["organisation"] = tableInSram(p) ? "sram" : "dram";
-    if (!tableInSram(p)) tm["note"] = "the table lives in DRAM: its reads are DRAM energy";
     EnergyReport r;
-    r.components = {{"core", rowsJson(e.core, e.corePj())},
-                    {"grug_unit", rowsJson(e.grugUnit, e.grugUnitPj())},
-                    {"table_memory", tm},
-                    {"done_buffer", accessJson(e.doneBuffer)},
-                    {"cache", cache},
-                    {"dram", dram}};
+    EnergyComponentsReport& c = r.components;
+    c.dram = timed ? timedDram(*timed) : functionalDram(p, st);
+    const double dramPj = c.dram.totalPj;
+    c.cache = cacheEnergy(p.energy, timed);
+    const double cachePj = c.cache.pj;
+    const double onChip = e.totalPj() + cachePj, total = onChip + dramPj;
+    c.tableMemory = accessReport(e.tableMemory);
+    c.tableMemory.organisation = tableInSram(p) ? "sram" : "dram";
+    if (!tableInSram(p)) c.tableMemory.note = "the table lives in DRAM: its reads are DRAM energy";
+    c.core = opsReport(e.core, e.corePj());
+    c.grugUnit = opsReport(e.grugUnit, e.grugUnitPj());
+    c.doneBuffer = accessReport(e.doneBuffer);
     const double perRay = st.rays ? 1.0 / double(st.rays) : 0.0;
     r.technology = p.energy.technology;
     r.note = "on-chip figures are CACTI-class estimates from the energy.* keys (docs/ENERGY.md); static "
@@ -310,37 +304,34 @@ AreaReport areaReport(const Params& p, const SchemeStats& st, uint64_t tableByte
     // Caches (when on): each data array by the SRAM area rule at its capacity, one port and
     // one bank, as the energy rule sees it (tags and MSHRs are not counted). L1 and L2 serve
     // either scheme; the table cache only GrUG's table in DRAM.
-    nlohmann::json levels = nlohmann::json::object();
-    double cacheMm2 = 0;
+    AreaReport r;
+    AreaCacheReport& cache = r.cache;
     const auto level = [&](const char* name, bool on, int count, uint64_t bytes) {
         if (!on || bytes == 0) return;
         const double each = sramAreaUm2(e, bytes, 1, 1) * mm2;
-        levels[name] = {{"count", count}, {"kib_each", double(bytes) / 1024.0}, {"mm2_each", each}, {"mm2", each * count}};
-        cacheMm2 += each * count;
+        cache.levels[name] = {count, double(bytes) / 1024.0, each, each * count};
+        cache.mm2 += each * count;
     };
     level("l1", p.l1.enabled, units, uint64_t(p.l1.sizeKib) * 1024);
     level("l2", p.l2.enabled, 1, uint64_t(p.l2.sizeKib) * 1024);
     level("table_cache", grug && !tableInSram(p), 1, uint64_t(p.table.cacheKib) * 1024);
-    nlohmann::json cache = {{"mm2", cacheMm2}, {"levels", levels}};
-    cache["note"] = levels.empty() ? "no cache in this configuration"
-                                   : "data arrays by the area.sram rule at each capacity, one port, one bank (tags and "
-                                     "MSHRs not counted); an L1 per core";
-    AreaReport r;
+    cache.note = cache.levels.empty() ? "no cache in this configuration"
+                                      : "data arrays by the area.sram rule at each capacity, one port, one bank (tags "
+                                        "and MSHRs not counted); an L1 per core";
     r.technology = e.technology;
     r.note = "the GrUG hardware a scheme uses, CACTI-class (docs/ENERGY.md); the cores' own area is not "
              "modelled (the same in both schemes)";
-    r.grugUnits = {{"count", grug ? units : 0},
-          {"mm2_each", unitMm2},
-          {"mm2", unitMm2 * units},
-          {"flip_flops_each", grug ? u.flipFlops : 0},
-          {"adder_cells_each", grug ? u.adderCells : 0},
-          {"closed_form_exit_mm2_each", grug ? u.closedFormUm2 * mm2 : 0.0},
-          {"closed_form_note", groupDda ? "in mm2: grug_unit.dda = group computes each exit in closed form"
-                                        : "not in mm2: what grug_unit.dda = group would add to each unit"}};
-    r.doneBuffers = {{"count", grug ? units : 0}, {"mm2_each", doneMm2}, {"mm2", doneMm2 * units}};
-    r.tableMemory = {{"mm2", tableMm2}};
-    r.cache = cache;
-    r.totalMm2 = unitMm2 * units + doneMm2 * units + tableMm2 + cacheMm2;
+    r.grugUnits = {grug ? units : 0,
+                   unitMm2,
+                   unitMm2 * units,
+                   grug ? u.flipFlops : 0,
+                   grug ? u.adderCells : 0,
+                   grug ? u.closedFormUm2 * mm2 : 0.0,
+                   groupDda ? "in mm2: grug_unit.dda = group computes each exit in closed form"
+                            : "not in mm2: what grug_unit.dda = group would add to each unit"};
+    r.doneBuffers = {grug ? units : 0, doneMm2, doneMm2 * units};
+    r.tableMemory = {tableMm2};
+    r.totalMm2 = unitMm2 * units + doneMm2 * units + tableMm2 + cache.mm2;
     return r;
 }
 

@@ -139,10 +139,117 @@ struct PowerReport {
     }
 };
 
-// schemes.<s>.energy (docs/ENERGY.md); the breakdown by component stays a JSON block.
+// One counted operation (energy.components.<c>.ops.<op>): count x pJ each.
+struct EnergyOpReport {
+    uint64_t count = 0;
+    double pjEach = 0, pj = 0;
+    template <class V> void fields(V& v)
+    {
+        v("count", count);
+        v("pj_each", pjEach);
+        v("pj", pj);
+    }
+};
+
+// The core's or the GrUG unit's operations.
+struct EnergyOpsReport {
+    double totalPj = 0;
+    std::map<std::string, EnergyOpReport> ops;
+    template <class V> void fields(V& v)
+    {
+        v("total_pj", totalPj);
+        v("ops", ops);
+    }
+};
+
+// The table memory's or the done buffer's accesses.
+struct EnergyAccessReport {
+    uint64_t accesses = 0;
+    double pjEach = 0, totalPj = 0;
+    std::optional<std::string> organisation, note; // the table memory
+    template <class V> void fields(V& v)
+    {
+        v("accesses", accesses);
+        v("pj_each", pjEach);
+        v("total_pj", totalPj);
+        v("organisation", organisation);
+        v("note", note);
+    }
+};
+
+struct EnergyCacheLevelReport {
+    uint64_t count = 0;
+    double pjEach = 0, pj = 0;
+    uint64_t capacityBytes = 0;
+    template <class V> void fields(V& v)
+    {
+        v("count", count);
+        v("pj_each", pjEach);
+        v("pj", pj);
+        v("capacity_bytes", capacityBytes);
+    }
+};
+
+struct EnergyCacheReport {
+    uint64_t count = 0;
+    std::optional<double> pjEach; // no cache: 0
+    double pj = 0;
+    std::optional<std::map<std::string, EnergyCacheLevelReport>> levels; // timed runs with caches
+    std::string note;
+    template <class V> void fields(V& v)
+    {
+        v("count", count);
+        v("pj_each", pjEach);
+        v("pj", pj);
+        v("levels", levels);
+        v("note", note);
+    }
+};
+
+// DRAM energy: the timed report's (IDD parts) or a functional run's (reads only).
+struct EnergyDramReport {
+    std::optional<double> activatePj, refreshPj, activeStandbyPj, prechargedStandbyPj; // timed
+    std::optional<uint64_t> readBytes, readBursts;                                     // functional: fixed, banked
+    std::optional<double> pjPerBurst;                                                  // functional, banked
+    double readPj = 0, totalPj = 0;
+    std::string method;
+    std::optional<std::string> note; // functional
+    template <class V> void fields(V& v)
+    {
+        v("activate_pj", activatePj);
+        v("refresh_pj", refreshPj);
+        v("active_standby_pj", activeStandbyPj);
+        v("precharged_standby_pj", prechargedStandbyPj);
+        v("read_bytes", readBytes);
+        v("read_bursts", readBursts);
+        v("pj_per_burst", pjPerBurst);
+        v("read_pj", readPj);
+        v("total_pj", totalPj);
+        v("method", method);
+        v("note", note);
+    }
+};
+
+struct EnergyComponentsReport {
+    EnergyOpsReport core, grugUnit;
+    EnergyAccessReport tableMemory, doneBuffer;
+    EnergyCacheReport cache;
+    EnergyDramReport dram;
+    template <class V> void fields(V& v)
+    {
+        v("core", core);
+        v("grug_unit", grugUnit);
+        v("table_memory", tableMemory);
+        v("done_buffer", doneBuffer);
+        v("cache", cache);
+        v("dram", dram);
+    }
+};
+
+// schemes.<s>.energy (docs/ENERGY.md).
 struct EnergyReport {
     std::string technology, note;
-    nlohmann::json components;
+    EnergyComponentsReport components;
     double onChipPj = 0, totalPj = 0;
     EnergyPerRayReport perRayPj;
     double mraysPerJoule = 0;
@@ -162,10 +269,71 @@ struct EnergyReport {
     }
 };
 
-// schemes.<s>.area: the GrUG hardware a scheme uses; its parts stay JSON blocks.
+struct AreaUnitsReport {
+    int count = 0;
+    double mm2Each = 0, mm2 = 0;
+    uint64_t flipFlopsEach = 0, adderCellsEach = 0;
+    double closedFormExitMm2Each = 0;
+    std::string closedFormNote;
+    template <class V> void fields(V& v)
+    {
+        v("count", count);
+        v("mm2_each", mm2Each);
+        v("mm2", mm2);
+        v("flip_flops_each", flipFlopsEach);
+        v("adder_cells_each", adderCellsEach);
+        v("closed_form_exit_mm2_each", closedFormExitMm2Each);
+        v("closed_form_note", closedFormNote);
+    }
+};
+
+struct AreaPartReport {
+    int count = 0;
+    double mm2Each = 0, mm2 = 0;
+    template <class V> void fields(V& v)
+    {
+        v("count", count);
+        v("mm2_each", mm2Each);
+        v("mm2", mm2);
+    }
+};
+
+struct AreaMm2Report {
+    double mm2 = 0;
+    template <class V> void fields(V& v) { v("mm2", mm2); }
+};
+
+struct AreaCacheLevelReport {
+    int count = 0;
+    double kibEach = 0, mm2Each = 0, mm2 = 0;
+    template <class V> void fields(V& v)
+    {
+        v("count", count);
+        v("kib_each", kibEach);
+        v("mm2_each", mm2Each);
+        v("mm2", mm2);
+    }
+};
+
+struct AreaCacheReport {
+    double mm2 = 0;
+    std::map<std::string, AreaCacheLevelReport> levels; // the caches that are on
+    std::string note;
+    template <class V> void fields(V& v)
+    {
+        v("mm2", mm2);
+        v("levels", levels);
+        v("note", note);
+    }
+};
+
+// schemes.<s>.area: the GrUG hardware a scheme uses.
 struct AreaReport {
     std::string technology, note;
-    nlohmann::json grugUnits, doneBuffers, tableMemory, cache;
+    AreaUnitsReport grugUnits;
+    AreaPartReport doneBuffers;
+    AreaMm2Report tableMemory;
+    AreaCacheReport cache;
     double totalMm2 = 0;
     template <class V> void fields(V& v)
     {
