@@ -229,14 +229,15 @@ int main(int argc, char** argv)
     const std::string dir = scenesDir();
     for (const char* stem : {"stanford_bunny", "conference"}) {
         const std::string path = dir + "/" + stem + ".glb";
-        if (fs::is_regular_file(path)) entries.push_back({stem, path, true});
-        else std::cerr << "bench_functional: " << path << " not found; skipping " << stem << "\n";
+        if (fs::is_regular_file(path))
+            entries.push_back({stem, path, true});
+        else
+            std::cerr << "bench_functional: " << path << " not found; skipping " << stem << "\n";
     }
 
     for (const auto& e : entries) {
         const std::string spec = e.spec;
-        benchmark::RegisterBenchmark(("BM_Build/" + e.label).c_str(),
-                                     [spec](benchmark::State& s) { bmBuild(s, spec); })
+        benchmark::RegisterBenchmark(("BM_Build/" + e.label).c_str(), [spec](benchmark::State& s) { bmBuild(s, spec); })
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
     }

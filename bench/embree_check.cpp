@@ -72,16 +72,21 @@ Options parseArgs(int argc, char** argv)
         }
         if (i + 1 >= argc) throw InputError(a + ": missing value (or unknown flag)");
         const std::string v = argv[++i];
-        if (a == "--scene") o.scene = v;
-        else if (a == "--rays") o.rays = v;
-        else if (a == "--hits") o.hits = v;
-        else if (a == "--report") o.report = v;
+        if (a == "--scene")
+            o.scene = v;
+        else if (a == "--rays")
+            o.rays = v;
+        else if (a == "--hits")
+            o.hits = v;
+        else if (a == "--report")
+            o.report = v;
         else if (a == "--show") {
             char* end = nullptr;
             const long n = std::strtol(v.c_str(), &end, 10);
             if (v.empty() || *end != '\0' || n < 0 || n > 1000000) throw InputError("--show: bad count '" + v + "'");
             o.show = int(n);
-        } else throw InputError("unknown flag '" + a + "'");
+        } else
+            throw InputError("unknown flag '" + a + "'");
     }
     if (o.scene.empty() || o.rays.empty() || o.hits.empty())
         throw InputError("--scene, --rays and --hits are required");
@@ -267,16 +272,15 @@ int run(const Options& o)
                          " rays in " + o.rays);
     for (size_t i = 0; i < ours.size(); ++i)
         if (ours[i].prim >= 0 && size_t(ours[i].prim) >= scene.triangles.size())
-            throw InputError(o.hits + ": ray " + std::to_string(i) + " names triangle " +
-                             std::to_string(ours[i].prim) + ", but the scene has " +
-                             std::to_string(scene.triangles.size()));
+            throw InputError(o.hits + ": ray " + std::to_string(i) + " names triangle " + std::to_string(ours[i].prim) +
+                             ", but the scene has " + std::to_string(scene.triangles.size()));
 
     const auto t0 = std::chrono::steady_clock::now();
     const EmbreeScene es(scene);
     const auto t1 = std::chrono::steady_clock::now();
 
-    uint64_t valid = 0, agree = 0, oursOnly = 0, embreeOnly = 0, primDiff = 0, ties = 0, tiesConfirmed = 0,
-             grazes = 0, oursNotOracle = 0, oursHits = 0, embreeHits = 0;
+    uint64_t valid = 0, agree = 0, oursOnly = 0, embreeOnly = 0, primDiff = 0, ties = 0, tiesConfirmed = 0, grazes = 0,
+             oursNotOracle = 0, oursHits = 0, embreeHits = 0;
     std::vector<Case> unexplained;
     uint64_t unexplainedCount = 0;
     for (size_t i = 0; i < rays.size(); ++i) {
@@ -346,8 +350,8 @@ int run(const Options& o)
     for (const auto& c : unexplained) {
         const grug::Ray& r = rays[c.ray];
         std::printf("  UNEXPLAINED ray %zu: o=(%s,%s,%s) d=(%s,%s,%s) [%s,%s]\n", c.ray, fmt(r.o.x).c_str(),
-                    fmt(r.o.y).c_str(), fmt(r.o.z).c_str(), fmt(r.d.x).c_str(), fmt(r.d.y).c_str(),
-                    fmt(r.d.z).c_str(), fmt(r.tmin).c_str(), fmt(r.tmax).c_str());
+                    fmt(r.o.y).c_str(), fmt(r.o.z).c_str(), fmt(r.d.x).c_str(), fmt(r.d.y).c_str(), fmt(r.d.z).c_str(),
+                    fmt(r.tmin).c_str(), fmt(r.tmax).c_str());
         std::printf("      ours prim %d t %s | embree prim %d t %s (our test on it: t %s) | brute prim %d t %s\n",
                     c.ours.prim, fmt(c.ours.t).c_str(), c.embree.prim, fmt(c.embree.t).c_str(),
                     fmt(c.oursTestOnEmbreePrim).c_str(), c.brute.prim, fmt(c.brute.t).c_str());

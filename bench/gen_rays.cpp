@@ -85,17 +85,28 @@ Options parseArgs(int argc, char** argv)
         }
         if (i + 1 >= argc) throw InputError(a + ": missing value (or unknown flag)");
         const std::string v = argv[++i];
-        if (a == "--scene") o.scene = v;
-        else if (a == "--out") o.out = v;
-        else if (a == "--rays") o.rays = v;
-        else if (a == "--brute-hits") o.bruteHits = v;
-        else if (a == "--camera") o.camera = v;
-        else if (a == "--kind") o.kind = v;
-        else if (a == "--n") o.n = parseUnsigned(a, v);
-        else if (a == "--seed") o.seed = parseUnsigned(a, v);
-        else if (a == "--width") o.width = int(parseUnsigned(a, v));
-        else if (a == "--height") o.height = int(parseUnsigned(a, v));
-        else throw InputError("unknown flag '" + a + "'");
+        if (a == "--scene")
+            o.scene = v;
+        else if (a == "--out")
+            o.out = v;
+        else if (a == "--rays")
+            o.rays = v;
+        else if (a == "--brute-hits")
+            o.bruteHits = v;
+        else if (a == "--camera")
+            o.camera = v;
+        else if (a == "--kind")
+            o.kind = v;
+        else if (a == "--n")
+            o.n = parseUnsigned(a, v);
+        else if (a == "--seed")
+            o.seed = parseUnsigned(a, v);
+        else if (a == "--width")
+            o.width = int(parseUnsigned(a, v));
+        else if (a == "--height")
+            o.height = int(parseUnsigned(a, v));
+        else
+            throw InputError("unknown flag '" + a + "'");
     }
     if (o.scene.empty()) throw InputError("--scene is required");
     if (o.bruteHits.empty()) {

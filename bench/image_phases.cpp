@@ -57,8 +57,8 @@ int main(int argc, char** argv)
     t = std::chrono::steady_clock::now();
     const uint64_t ch = img.contentHash();
     std::printf("image content hash  %8.3f s  (%016llx)\n", since(t), (unsigned long long)ch);
-    const std::string path = std::filesystem::temp_directory_path().string() + "/image_phases." +
-                             std::to_string(::getpid()) + ".grugimg";
+    const std::string path =
+        std::filesystem::temp_directory_path().string() + "/image_phases." + std::to_string(::getpid()) + ".grugimg";
     t = std::chrono::steady_clock::now();
     img.save(path);
     std::printf("save                %8.3f s  (%llu bytes)\n", since(t),

@@ -128,18 +128,30 @@ Options parseArgs(int argc, char** argv)
         }
         if (i + 1 >= argc) throw InputError(a + ": missing value (or unknown flag)");
         const std::string v = argv[++i];
-        if (a == "--scene") o.scene = v;
-        else if (a == "--label") o.label = v;
-        else if (a == "--csv") o.csv = v;
-        else if (a == "--bits") o.bits = parseList(a, v);
-        else if (a == "--grids") o.grids = parseList(a, v);
-        else if (a == "--margins") o.margins = parseList(a, v);
-        else if (a == "--margin") o.margins = {int(parseUnsigned(a, v))};
-        else if (a == "--rays") o.rays = parseUnsigned(a, v);
-        else if (a == "--seed") o.seed = parseUnsigned(a, v);
-        else if (a == "--examples") o.examples = parseUnsigned(a, v);
-        else if (a == "--threads") o.threads = int(parseUnsigned(a, v));
-        else throw InputError("unknown flag '" + a + "'");
+        if (a == "--scene")
+            o.scene = v;
+        else if (a == "--label")
+            o.label = v;
+        else if (a == "--csv")
+            o.csv = v;
+        else if (a == "--bits")
+            o.bits = parseList(a, v);
+        else if (a == "--grids")
+            o.grids = parseList(a, v);
+        else if (a == "--margins")
+            o.margins = parseList(a, v);
+        else if (a == "--margin")
+            o.margins = {int(parseUnsigned(a, v))};
+        else if (a == "--rays")
+            o.rays = parseUnsigned(a, v);
+        else if (a == "--seed")
+            o.seed = parseUnsigned(a, v);
+        else if (a == "--examples")
+            o.examples = parseUnsigned(a, v);
+        else if (a == "--threads")
+            o.threads = int(parseUnsigned(a, v));
+        else
+            throw InputError("unknown flag '" + a + "'");
     }
     if (o.scene.empty()) throw InputError("--scene is required");
     if (o.csv.empty()) throw InputError("--csv is required");
@@ -219,9 +231,15 @@ std::vector<grug::Ray> adversarialRays(const grug::Scene& s, size_t n, SplitMix6
         const glm::vec3 v0 = s.positions[tri[0]], v1 = s.positions[tri[1]], v2 = s.positions[tri[2]];
         glm::vec3 target;
         switch (r.below(3)) {
-        case 0: target = r.below(3) == 0 ? v0 : (r.below(2) ? v1 : v2); break;
-        case 1: target = 0.5f * (v0 + v1); break;
-        default: target = v1 + r.uniform() * (v2 - v1); break;
+        case 0:
+            target = r.below(3) == 0 ? v0 : (r.below(2) ? v1 : v2);
+            break;
+        case 1:
+            target = 0.5f * (v0 + v1);
+            break;
+        default:
+            target = v1 + r.uniform() * (v2 - v1);
+            break;
         }
         grug::Ray ray;
         if (r.below(4) == 0) { // axis-aligned: direction components exactly zero
@@ -452,7 +470,10 @@ double quantisedExitT(const grug::GridSpace& g, const uint32_t q[3], const float
     return tau * (std::ldexp(1.0, g.bits) - 1.0) / (std::ldexp(1.0, g.bits) * maxAbs);
 }
 
-uint32_t packCell(const Cell& c) { return uint32_t(c.c[0] << 20 | c.c[1] << 10 | c.c[2]); } // cells < 1024
+uint32_t packCell(const Cell& c)
+{
+    return uint32_t(c.c[0] << 20 | c.c[1] << 10 | c.c[2]);
+} // cells < 1024
 
 // The margin this ray needs inside the grid: the largest L-infinity distance, in grid
 // units, from a point of the real ray inside a cell the integer walk skips to the
@@ -591,11 +612,13 @@ DdaResult compareDda(const grug::MemoryImage& img, const std::vector<grug::Ray>&
         r.maxAbsExtra = std::max<uint64_t>(r.maxAbsExtra, uint64_t(extra < 0 ? -extra : extra));
     }
     if (examples > 0 && r.maxStray > 0.0)
-        std::cerr << "dda-stray: " << tag << " worst " << fmt(r.maxStray) << " units, class="
-                  << kClassNames[cls[r.worstStrayRay]] << " ray " << rayText(rays[r.worstStrayRay]) << "\n";
+        std::cerr << "dda-stray: " << tag << " worst " << fmt(r.maxStray)
+                  << " units, class=" << kClassNames[cls[r.worstStrayRay]] << " ray " << rayText(rays[r.worstStrayRay])
+                  << "\n";
     if (examples > 0 && r.maxTail > 0.0)
-        std::cerr << "dda-tail: " << tag << " worst " << fmt(r.maxTail) << " units, class="
-                  << kClassNames[cls[r.worstTailRay]] << " ray " << rayText(rays[r.worstTailRay]) << "\n";
+        std::cerr << "dda-tail: " << tag << " worst " << fmt(r.maxTail)
+                  << " units, class=" << kClassNames[cls[r.worstTailRay]] << " ray " << rayText(rays[r.worstTailRay])
+                  << "\n";
     return r;
 }
 
@@ -643,7 +666,10 @@ const char* const kCsvHeader =
     "pos_bits,dir_bits,acc_bits,cmp_count,cmp_bits,add_count,add_bits,index_bits,datapath_bits,"
     "build_s,run_s\n";
 
-constexpr size_t countColumns(const char* h) { return *h == '\0' ? 0 : (*h == ',' ? 1 : 0) + countColumns(h + 1); }
+constexpr size_t countColumns(const char* h)
+{
+    return *h == '\0' ? 0 : (*h == ',' ? 1 : 0) + countColumns(h + 1);
+}
 const size_t kCsvColumns = countColumns(kCsvHeader) + 1;
 
 int run(const Options& o)
@@ -695,7 +721,8 @@ int run(const Options& o)
                 brute.push_back(grug::bruteForce(scene, r, grug::Query::Closest));
             }
             std::vector<grug::Hit> kdHits;
-            const grug::SchemeStats kd = grug::runFunctional(kdImage, grug::Scheme::Kd, rays, grug::Query::Closest, &kdHits);
+            const grug::SchemeStats kd =
+                grug::runFunctional(kdImage, grug::Scheme::Kd, rays, grug::Query::Closest, &kdHits);
             uint64_t kdMismatch = 0;
             for (size_t i = 0; i < rays.size(); ++i) kdMismatch += grug::sameHit(kdHits[i], brute[i]) ? 0 : 1;
 
@@ -728,8 +755,8 @@ int run(const Options& o)
                     if (shown++ < o.examples)
                         std::cerr << "mismatch: " << o.label << " bits=" << bits << " grid=" << grid
                                   << " margin=" << margin << " class=" << kClassNames[cls[i]] << " ray "
-                                  << rayText(rays[i]) << " grug " << hitText(hits[i]) << " brute "
-                                  << hitText(brute[i]) << "\n";
+                                  << rayText(rays[i]) << " grug " << hitText(hits[i]) << " brute " << hitText(brute[i])
+                                  << "\n";
                 }
                 // The DDA does not depend on the margin: walk it once per (bits, grid).
                 if (!ddaOnce)
@@ -741,8 +768,8 @@ int run(const Options& o)
 
                 const double nr = double(rays.size());
                 uint64_t grugBytes = 0;
-                for (grug::Region rg : {grug::Region::GrugNodes, grug::Region::GrugLeafLists,
-                                        grug::Region::GrugRecords, grug::Region::HashTable})
+                for (grug::Region rg : {grug::Region::GrugNodes, grug::Region::GrugLeafLists, grug::Region::GrugRecords,
+                                        grug::Region::HashTable})
                     grugBytes += img.size(rg);
                 const uint64_t tableBytes = img.size(grug::Region::HashTable);
                 const auto& gb = img.manifest["grug_build"];
@@ -757,33 +784,71 @@ int run(const Options& o)
                 const uint64_t mismatches = mism[0] + mism[1] + mism[2] + mism[3] + mism[4];
                 // One field per header column, in order (checked below).
                 auto u = [](uint64_t v) { return std::to_string(v); };
-                const std::vector<std::string> f = {
-                    o.label, u(tris), u(uint64_t(bits)), u(uint64_t(grid)), u(uint64_t(k)), u(uint64_t(margin)),
-                    fmt(double(margin) / double(ig.unitsPerCell())), u(rays.size()), u(inGrid),
-                    u(mismatches), u(mism[kRandom]), u(mism[kAdversarial]), u(mism[kPlane]), u(mism[kCorner]),
-                    u(mism[kGrazing]), u(anyMism), u(kdMismatch),
-                    u(dda.rays), u(dda.mismatchRays), u(dda.mismatchByClass[kRandom]),
-                    u(dda.mismatchByClass[kAdversarial]), u(dda.mismatchByClass[kPlane]),
-                    u(dda.mismatchByClass[kCorner]), u(dda.mismatchByClass[kGrazing]), u(dda.startMismatch),
-                    u(dda.startOutside), u(dda.intSteps), u(dda.floatSteps), std::to_string(dda.extraSteps),
-                    fmt(dda.rays ? double(dda.extraSteps) / double(dda.rays) : 0.0), u(dda.maxAbsExtra),
-                    fmt(dda.maxStray), u(dda.strayOver1), fmt(dda.maxTail), u(dda.tailOver8),
-                    fmt(double(st.ops.groupsVisited) / nr), fmt(double(st.ops.hashLookups) / nr),
-                    fmt(double(st.ops.ddaSteps) / nr), fmt(double(st.traversalReads()) / nr),
-                    fmt(double(st.totalReads()) / nr), fmt(double(st.ops.triTests) / nr),
-                    fmt(double(kd.traversalReads()) / nr), fmt(double(kd.totalReads()) / nr),
-                    u(gb.value("groups", uint64_t(0))), fmt(gb.value("mean_triangles_per_group", 0.0)), u(tableBytes),
-                    u(grugBytes), u(uint64_t(pos)), u(uint64_t(dir)), u(uint64_t(acc)), u(uint64_t(cmpN)),
-                    u(uint64_t(cmpN * acc)), u(uint64_t(addN)), u(uint64_t(addN * acc)), u(uint64_t(idx)),
-                    u(uint64_t(datapath)), fmt(buildS), fmt(runS)};
-                GRUG_CHECK(f.size() == kCsvColumns, "CSV row has " << f.size() << " fields for " << kCsvColumns
-                                                                   << " columns");
+                const std::vector<std::string> f = {o.label,
+                                                    u(tris),
+                                                    u(uint64_t(bits)),
+                                                    u(uint64_t(grid)),
+                                                    u(uint64_t(k)),
+                                                    u(uint64_t(margin)),
+                                                    fmt(double(margin) / double(ig.unitsPerCell())),
+                                                    u(rays.size()),
+                                                    u(inGrid),
+                                                    u(mismatches),
+                                                    u(mism[kRandom]),
+                                                    u(mism[kAdversarial]),
+                                                    u(mism[kPlane]),
+                                                    u(mism[kCorner]),
+                                                    u(mism[kGrazing]),
+                                                    u(anyMism),
+                                                    u(kdMismatch),
+                                                    u(dda.rays),
+                                                    u(dda.mismatchRays),
+                                                    u(dda.mismatchByClass[kRandom]),
+                                                    u(dda.mismatchByClass[kAdversarial]),
+                                                    u(dda.mismatchByClass[kPlane]),
+                                                    u(dda.mismatchByClass[kCorner]),
+                                                    u(dda.mismatchByClass[kGrazing]),
+                                                    u(dda.startMismatch),
+                                                    u(dda.startOutside),
+                                                    u(dda.intSteps),
+                                                    u(dda.floatSteps),
+                                                    std::to_string(dda.extraSteps),
+                                                    fmt(dda.rays ? double(dda.extraSteps) / double(dda.rays) : 0.0),
+                                                    u(dda.maxAbsExtra),
+                                                    fmt(dda.maxStray),
+                                                    u(dda.strayOver1),
+                                                    fmt(dda.maxTail),
+                                                    u(dda.tailOver8),
+                                                    fmt(double(st.ops.groupsVisited) / nr),
+                                                    fmt(double(st.ops.hashLookups) / nr),
+                                                    fmt(double(st.ops.ddaSteps) / nr),
+                                                    fmt(double(st.traversalReads()) / nr),
+                                                    fmt(double(st.totalReads()) / nr),
+                                                    fmt(double(st.ops.triTests) / nr),
+                                                    fmt(double(kd.traversalReads()) / nr),
+                                                    fmt(double(kd.totalReads()) / nr),
+                                                    u(gb.value("groups", uint64_t(0))),
+                                                    fmt(gb.value("mean_triangles_per_group", 0.0)),
+                                                    u(tableBytes),
+                                                    u(grugBytes),
+                                                    u(uint64_t(pos)),
+                                                    u(uint64_t(dir)),
+                                                    u(uint64_t(acc)),
+                                                    u(uint64_t(cmpN)),
+                                                    u(uint64_t(cmpN * acc)),
+                                                    u(uint64_t(addN)),
+                                                    u(uint64_t(addN * acc)),
+                                                    u(uint64_t(idx)),
+                                                    u(uint64_t(datapath)),
+                                                    fmt(buildS),
+                                                    fmt(runS)};
+                GRUG_CHECK(f.size() == kCsvColumns,
+                           "CSV row has " << f.size() << " fields for " << kCsvColumns << " columns");
                 for (size_t i = 0; i < f.size(); ++i) csv += f[i] + (i + 1 < f.size() ? "," : "\n");
                 std::cerr << "width_study: " << o.label << " bits=" << bits << " grid=" << grid << " margin=" << margin
-                          << ": mismatches " << mismatches << " (any-hit " << anyMism << "), dda "
-                          << dda.mismatchRays << "/" << dda.rays << " (max stray " << fmt(dda.maxStray) << " units, tail "
-                          << fmt(dda.maxTail) << "), build " << fmt(buildS) << " s, run "
-                          << fmt(runS) << " s\n";
+                          << ": mismatches " << mismatches << " (any-hit " << anyMism << "), dda " << dda.mismatchRays
+                          << "/" << dda.rays << " (max stray " << fmt(dda.maxStray) << " units, tail "
+                          << fmt(dda.maxTail) << "), build " << fmt(buildS) << " s, run " << fmt(runS) << " s\n";
             }
         }
     }

@@ -73,9 +73,9 @@ public:
         const uint8_t sel = byte();
         if (sel < 160) return float(int8_t(byte())) / 8.0f;
         if (sel < 176) {
-            static const float special[] = {0.0f,      -0.0f,     1e-45f,  -1e-45f, 1.17549435e-38f, 1e-30f,
-                                            1e30f,     -1e30f,    3e38f,   -3e38f,  16777216.0f,     16777217.0f,
-                                            0.1f,      1.0f / 3,  1e-7f,   65536.0f};
+            static const float special[] = {0.0f,  -0.0f,    1e-45f, -1e-45f, 1.17549435e-38f, 1e-30f,
+                                            1e30f, -1e30f,   3e38f,  -3e38f,  16777216.0f,     16777217.0f,
+                                            0.1f,  1.0f / 3, 1e-7f,  65536.0f};
             return special[byte() % 16];
         }
         float f = rawFloat();
@@ -248,11 +248,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
             grug::runFunctional(img, scheme, rays, q, &hits);
             for (size_t i = 0; i < rays.size(); ++i) {
                 const grug::Hit brute = grug::bruteForce(s, rays[i], grug::Query::Closest);
-                const bool ok = q == grug::Query::Closest ? grug::sameHit(hits[i], brute)
-                                                          : hits[i].valid() == brute.valid();
+                const bool ok =
+                    q == grug::Query::Closest ? grug::sameHit(hits[i], brute) : hits[i].valid() == brute.valid();
                 if (ok) continue;
-                if (skipKnown("inf") && ((hits[i].valid() && !std::isfinite(hits[i].t)) ||
-                                         (brute.valid() && !std::isfinite(brute.t))))
+                if (skipKnown("inf") &&
+                    ((hits[i].valid() && !std::isfinite(hits[i].t)) || (brute.valid() && !std::isfinite(brute.t))))
                     continue;
                 if (skipKnown("subnormal") && hasSubnormal(rays[i].d)) continue;
                 if (skipKnown("far") && farOrigin(s, rays[i])) continue;

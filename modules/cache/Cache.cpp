@@ -78,9 +78,14 @@ void Cache::lineAccess(uint64_t token, uint64_t lineAddr, bool retried, uint64_t
 {
     const Region r = info(*m_pending[size_t(token)].p).region;
     switch (m_model.access(lineAddr, r, token, retried)) {
-    case CacheOutcome::Hit: lineReady(token, now + m_model.geometry().hitPs, now); break;
-    case CacheOutcome::Merge: break; // answered with the line's fill
-    case CacheOutcome::Stall: m_stalled.push_back({token, lineAddr}); break;
+    case CacheOutcome::Hit:
+        lineReady(token, now + m_model.geometry().hitPs, now);
+        break;
+    case CacheOutcome::Merge:
+        break; // answered with the line's fill
+    case CacheOutcome::Stall:
+        m_stalled.push_back({token, lineAddr});
+        break;
     case CacheOutcome::Miss: {
         uint32_t bytes = 0;
         tlm::tlm_generic_payload* f = fillPayload(lineAddr, r, bytes);
@@ -204,6 +209,9 @@ CacheReport Cache::reportOf(const CacheStats& s, const CacheGeometry& g, uint64_
     return r;
 }
 
-CacheReport Cache::report() const { return reportOf(m_model.stats(), m_model.geometry(), m_periodPs); }
+CacheReport Cache::report() const
+{
+    return reportOf(m_model.stats(), m_model.geometry(), m_periodPs);
+}
 
 } // namespace grug

@@ -61,7 +61,7 @@ private:
     const MemoryImage& m_img;
     bool m_ltContention;
     uint64_t m_periodPs;
-    TxnPool m_pool;       // line fills
+    TxnPool m_pool; // line fills
     std::vector<Pending> m_pending;
     std::vector<uint64_t> m_freeTokens;
     std::vector<std::pair<uint64_t, tlm::tlm_generic_payload*>> m_inbox; // AT requests (arrival, payload)

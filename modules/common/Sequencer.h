@@ -93,8 +93,10 @@ private:
         if (m_queue.empty()) return;
         const uint64_t t = std::get<0>(*m_queue.begin());
         // sc_event keeps the earliest of its pending notifications.
-        if (t <= now) m_event.notify(sc_core::SC_ZERO_TIME);
-        else m_event.notify(ps(t - now));
+        if (t <= now)
+            m_event.notify(sc_core::SC_ZERO_TIME);
+        else
+            m_event.notify(ps(t - now));
     }
 
     void run()

@@ -26,10 +26,10 @@ struct TxnInfo : tlm::tlm_extension<TxnInfo> {
     uint32_t unit = 0;      // GrUG unit index at the table memory (kept across the interconnect)
     uint32_t slot = 0;      // ray slot of the core
     Region region = Region::KdNodes;
-    uint64_t issuePs = 0;   // when the initiator sent it
-    uint64_t arrivePs = 0;  // when the current target accepted it (each target overwrites it)
+    uint64_t issuePs = 0;       // when the initiator sent it
+    uint64_t arrivePs = 0;      // when the current target accepted it (each target overwrites it)
     uint64_t tableArrivePs = 0; // when the table memory accepted it (kept across the interconnect)
-    uint32_t poolIndex = 0; // owner's pool entry
+    uint32_t poolIndex = 0;     // owner's pool entry
 
     tlm::tlm_extension_base* clone() const override { return new TxnInfo(*this); }
     void copy_from(const tlm::tlm_extension_base& e) override { *this = static_cast<const TxnInfo&>(e); }
@@ -42,10 +42,16 @@ inline TxnInfo& info(tlm::tlm_generic_payload& p)
     return *i;
 }
 
-inline uint64_t nowPs() { return uint64_t(sc_core::sc_time_stamp().value()); }
+inline uint64_t nowPs()
+{
+    return uint64_t(sc_core::sc_time_stamp().value());
+}
 // Time values are picoseconds: the kernel's resolution is 1 ps (SystemC's default,
 // checked at elaboration), so a value converts without floating point.
-inline sc_core::sc_time ps(uint64_t v) { return sc_core::sc_time::from_value(v); }
+inline sc_core::sc_time ps(uint64_t v)
+{
+    return sc_core::sc_time::from_value(v);
+}
 
 // The time window traced variables change in (VCD): outside it they hold still,
 // so the trace stays small.

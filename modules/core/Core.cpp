@@ -18,11 +18,14 @@ Core::Core(const sc_module_name& name, TimedMode mode, uint64_t quantumPs, const
     // Secondary rays spawned anywhere in the machine wake this core's idle slots.
     rays.onMore([this](uint64_t t) {
         m_engine.wake(std::max(t, nowPs()));
-        if (m_mode == TimedMode::At) Sequencer::get().now(m_decision);
-        else m_wakeEvent.notify(sc_core::SC_ZERO_TIME);
+        if (m_mode == TimedMode::At)
+            Sequencer::get().now(m_decision);
+        else
+            m_wakeEvent.notify(sc_core::SC_ZERO_TIME);
     });
     iSocket.register_nb_transport_bw(this, &Core::nbBw);
-    if (timing.grug) m_unit = std::make_unique<GrugUnit>("grug", [this](tlm::tlm_generic_payload& p) { onResponse(p); });
+    if (timing.grug)
+        m_unit = std::make_unique<GrugUnit>("grug", [this](tlm::tlm_generic_payload& p) { onResponse(p); });
     m_engine.begin(); // slots take their first rays in core order: deterministic
     if (mode == TimedMode::At) {
         m_decision = Sequencer::get().add(Sequencer::kCore, [this] { issueMethod(); });
@@ -105,8 +108,10 @@ void Core::ltThread()
         t.issuePs = issue;
         m_engine.issued(is.slot);
         sc_time d = ps(issue - now);
-        if (is.table) m_unit->lookupLt(*p, d);
-        else iSocket->b_transport(*p, d);
+        if (is.table)
+            m_unit->lookupLt(*p, d);
+        else
+            iSocket->b_transport(*p, d);
         m_engine.respond(is.slot, now + uint64_t(d.value()), p->get_data_ptr());
         m_pool.put(p);
         qk.set(ps(issue - now));

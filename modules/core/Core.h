@@ -21,7 +21,7 @@ enum class TimedMode : uint8_t { Lt, At };
 class Core : public sc_core::sc_module {
 public:
     tlm_utils::simple_initiator_socket<Core> iSocket; // to the interconnect
-    int slotsWaiting = 0; // traced by reference (sc_trace) for VCD
+    int slotsWaiting = 0;                             // traced by reference (sc_trace) for VCD
 
     SC_HAS_PROCESS(Core);
     Core(const sc_core::sc_module_name& name, TimedMode mode, uint64_t quantumPs, const CoreTiming& timing,

@@ -147,7 +147,8 @@ DramEnergyReport Dram::energyReport(uint64_t endPs, bool at) const
         a.readBursts = s.bursts;
         a.refreshes = s.refreshes;
         if (residency) {
-            a.activePs = at ? m_front.model().channel(c).activeResidencyPs(endPs) : m_reservation.activeResidencyPs(c, endPs);
+            a.activePs =
+                at ? m_front.model().channel(c).activeResidencyPs(endPs) : m_reservation.activeResidencyPs(c, endPs);
             a.prechargedPs = endPs - std::min(endPs, a.activePs);
         }
         const DramEnergyPj e = dramEnergy(m_cfg.power, m_cfg, a);
@@ -220,10 +221,9 @@ DramChannelReport Dram::channelReport(uint32_t c, uint64_t endPs, bool at) const
         // The channel's controller queue (entry -> last burst read), and the requests
         // waiting in the backlog for this channel (arrival -> entry), as time averages.
         r.queueMean = endPs ? double(st.queueOccupancyPs) / double(endPs) : 0.0;
-        r.backlog = DramChannelBacklogReport{b.admitted, b.waited,
-                                             b.admitted ? double(b.totalWaitPs) / double(b.admitted) * 1e-3 : 0.0,
-                                             double(b.maxWaitPs) * 1e-3,
-                                             endPs ? double(b.totalWaitPs) / double(endPs) : 0.0};
+        r.backlog = DramChannelBacklogReport{
+            b.admitted, b.waited, b.admitted ? double(b.totalWaitPs) / double(b.admitted) * 1e-3 : 0.0,
+            double(b.maxWaitPs) * 1e-3, endPs ? double(b.totalWaitPs) / double(endPs) : 0.0};
     }
     if (m_cfg.model == DramModelKind::Banked) {
         r.banks.emplace();

@@ -45,9 +45,9 @@ private:
 
     DramConfig m_cfg;
     const MemoryImage& m_img;
-    DramFrontEnd m_front;            // AT: backlog and controller model
-    DramReservation m_reservation;   // LT
-    DramTraceRecorder* m_trace = nullptr; // trace.dram, owned by the platform
+    DramFrontEnd m_front;                                               // AT: backlog and controller model
+    DramReservation m_reservation;                                      // LT
+    DramTraceRecorder* m_trace = nullptr;                               // trace.dram, owned by the platform
     std::unordered_map<uint64_t, tlm::tlm_generic_payload*> m_inFlight; // AT: backlog and controller
     uint64_t m_nextId = 1;
     std::vector<DramCompletion> m_done; // scratch for completions

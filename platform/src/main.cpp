@@ -25,7 +25,10 @@ void keyFlag(CLI::App* app, std::vector<grug::FlagOverride>& to, const std::stri
              const std::string& help)
 {
     app->add_option_function<std::string>(
-        flag, [&to, flag, key](const std::string& v) { to.push_back({flag, key, v}); },
+        flag,
+        [&to, flag, key](const std::string& v) {
+            to.push_back({flag, key, v});
+        },
         help + " (config key " + key + ")");
 }
 
@@ -37,8 +40,7 @@ std::string duplicateFlag(const CLI::App* app)
         if (o->count() < 2 || o->get_items_expected_max() != 1 || o->get_expected_max() != 1) continue;
         std::string values;
         for (const std::string& v : o->results()) values += (values.empty() ? "" : ", ") + v;
-        return o->get_name() + " is given " + std::to_string(o->count()) + " times (" + values +
-               "); give it once";
+        return o->get_name() + " is given " + std::to_string(o->count()) + " times (" + values + "); give it once";
     }
     for (const CLI::App* sub : app->get_subcommands())
         if (const std::string m = duplicateFlag(sub); !m.empty()) return m;
@@ -71,14 +73,16 @@ void addRunCommand(CLI::App& app, Commands& c)
     keyFlag(runCmd, run.flagOverrides, "--camera", "workload.camera", "Camera name in the scene");
     keyFlag(runCmd, run.flagOverrides, "--width", "workload.width", "Image width in pixels");
     keyFlag(runCmd, run.flagOverrides, "--height", "workload.height", "Image height in pixels");
-    keyFlag(runCmd, run.flagOverrides, "--rays", "workload.rays_file", "Read rays from RAYS.csv (ox,oy,oz,dx,dy,dz,tmin,tmax)");
+    keyFlag(runCmd, run.flagOverrides, "--rays", "workload.rays_file",
+            "Read rays from RAYS.csv (ox,oy,oz,dx,dy,dz,tmin,tmax)");
     keyFlag(runCmd, run.flagOverrides, "--scheme", "run.scheme", "Traversal scheme: kd, grug or both");
     keyFlag(runCmd, run.flagOverrides, "--mode", "run.mode", "Fidelity: functional, lt or at");
     keyFlag(runCmd, run.flagOverrides, "--query", "run.query", "closest or any");
     keyFlag(runCmd, run.flagOverrides, "--grid", "build.grug.grid_cells", "GrUG grid cells per axis, a power of two");
     keyFlag(runCmd, run.flagOverrides, "--fixed-bits", "build.grug.fixed_bits", "GrUG fixed-point bits per axis (N)");
     keyFlag(runCmd, run.flagOverrides, "--threshold", "build.grug.threshold", "GrUG threshold criterion");
-    keyFlag(runCmd, run.flagOverrides, "--threshold-value", "build.grug.threshold_value", "Parameter of the threshold criterion");
+    keyFlag(runCmd, run.flagOverrides, "--threshold-value", "build.grug.threshold_value",
+            "Parameter of the threshold criterion");
     keyFlag(runCmd, run.flagOverrides, "--cores", "core.count", "Number of cores");
     runCmd->add_option("--hits", run.hitsFile, "Write hits to HITS.csv (header ray,prim,t; miss: -1,inf)");
     runCmd->add_option("--out", run.outDir,
@@ -94,7 +98,8 @@ void addDramCommand(CLI::App& app, Commands& c)
     CLI::App* dramCmd = app.add_subcommand("dram", "The DRAM model alone: replay a request trace (docs/DRAM.md)");
     dramCmd->require_subcommand(1);
     CLI::App* replayCmd = dramCmd->add_subcommand(
-        "replay", "Replay a DRAMsim3-format request trace open loop; latency, bandwidth, row hits per channel and bank");
+        "replay",
+        "Replay a DRAMsim3-format request trace open loop; latency, bandwidth, row hits per channel and bank");
     replayCmd->add_option("trace", replay.trace, "Request trace: 0x<address> READ <cycle> per line")->required();
     replayCmd->add_option("--out,-o", replay.outDir, "Output folder: stats.json")->required();
     replayCmd->add_option("--config,-c", replay.configFile, "Experiment config (TOML) whose [dram] is used");
@@ -133,24 +138,27 @@ void addSweepCommand(CLI::App& app, Commands& c, const char* self)
                  "Slurm job array (docs/sweeps/README.md), resumable, aggregated into DIR/results.csv");
     sweepCmd->add_option("spec", sweep.specFile, "Sweep spec (TOML)")->required();
     sweepCmd->add_option("--out,-o", sweep.outDir, "Output folder: points/<id>/, cache/, results.csv");
-    CLI::Option* sweepJobs = sweepCmd->add_option("-j,--jobs", sweep.jobs,
-                                                   "Points run at once (slurm: at most N array tasks at once, %N)")
-                                 ->check(CLI::Range(1, 1024));
+    CLI::Option* sweepJobs =
+        sweepCmd->add_option("-j,--jobs", sweep.jobs, "Points run at once (slurm: at most N array tasks at once, %N)")
+            ->check(CLI::Range(1, 1024));
     sweepCmd->add_flag("--dry-run", sweep.dryRun, "List the points (id and overrides) and exit");
     sweepCmd->add_option("--backend", sweep.backend,
                          "Where points run: local (default; this machine) or slurm (one sbatch job array, then "
                          "wait and aggregate; re-running resubmits only unfinished points)");
     sweepCmd->add_option("--slurm-partition", sweep.slurmPartition, "slurm: sbatch --partition");
     sweepCmd->add_option("--slurm-time", sweep.slurmTime, "slurm: sbatch --time per point (e.g. 00:30:00)");
-    sweepCmd->add_option("--sbatch-arg", sweep.sbatchArgs,
-                         "slurm: extra sbatch argument, repeatable (e.g. --sbatch-arg=--mem=4G)")
+    sweepCmd
+        ->add_option("--sbatch-arg", sweep.sbatchArgs,
+                     "slurm: extra sbatch argument, repeatable (e.g. --sbatch-arg=--mem=4G)")
         ->allow_extra_args(false);
     sweepCmd->add_flag("--no-wait", sweep.noWait,
                        "slurm: submit, print the job id and exit 0; re-run the same command to wait and aggregate");
-    CLI::Option* sweepMaxArray = sweepCmd->add_option("--slurm-max-array", sweep.slurmMaxArray,
+    CLI::Option* sweepMaxArray =
+        sweepCmd
+            ->add_option("--slurm-max-array", sweep.slurmMaxArray,
                          "slurm: tasks per job array (default 1000, under Slurm's default MaxArraySize); more "
                          "points go in successive arrays")
-        ->check(CLI::Range(size_t(1), size_t(1000000)));
+            ->check(CLI::Range(size_t(1), size_t(1000000)));
     sweepCmd->add_option("--slurm-poll", sweep.slurmPollSeconds, "slurm: seconds between squeue polls (default 5)")
         ->check(CLI::Range(0.1, 3600.0));
     // What a Slurm array task runs: one point, written like a local one.
@@ -187,7 +195,8 @@ void addCacheCommand(CLI::App& app, Commands& c)
     CLI::App* cacheCmd = app.add_subcommand(
         "cache", "Show or trim the memory-image cache (size cap: $GRUG_CACHE_MAX_BYTES, default 4G)");
     cacheCmd->require_subcommand(1);
-    CLI::App* cacheListCmd = cacheCmd->add_subcommand("list", "Each image (scene, build, size, last use) and the total");
+    CLI::App* cacheListCmd =
+        cacheCmd->add_subcommand("list", "Each image (scene, build, size, last use) and the total");
     CLI::App* cachePruneCmd = cacheCmd->add_subcommand("prune", "Evict least recently used images down to the cap");
     for (CLI::App* sub : {cacheListCmd, cachePruneCmd})
         sub->add_option("--cache-dir", cache.cacheDir, "Cache folder (default $GRUG_CACHE_DIR or ~/.cache/grugsim)");

@@ -153,8 +153,8 @@ inline std::vector<Ray> signedZeroVariants(const Ray& r)
 inline std::vector<Ray> denormalRays(size_t n, uint64_t seed)
 {
     const float dn = 1e-40f;
-    const glm::vec3 dirs[] = {{1, dn, 0},   {dn, -dn, 1},    {-1, dn, -dn}, {dn, dn, dn},
-                              {-dn, dn, -dn}, {0.6f, -0.8f, dn}, {dn, 1, 0},  {-dn, -1, dn}};
+    const glm::vec3 dirs[] = {{1, dn, 0},     {dn, -dn, 1},      {-1, dn, -dn}, {dn, dn, dn},
+                              {-dn, dn, -dn}, {0.6f, -0.8f, dn}, {dn, 1, 0},    {-dn, -1, dn}};
     test::Rng r(seed);
     std::vector<Ray> out;
     const float planes[] = {0.0f, 0.25f, 0.5f, 0.75f, 1.0f};
@@ -185,8 +185,8 @@ inline std::vector<Ray> nonFiniteRays()
             r.d[a] = bad;
             out.push_back(r);
         }
-    const std::pair<float, float> intervals[] = {{kNaN, kInf}, {0.0f, kNaN}, {kNaN, kNaN}, {2.0f, 1.0f},
-                                                 {0.0f, -kInf}, {kInf, -kInf}, {-kInf, kInf}, {kInf, kInf},
+    const std::pair<float, float> intervals[] = {{kNaN, kInf},   {0.0f, kNaN},  {kNaN, kNaN},  {2.0f, 1.0f},
+                                                 {0.0f, -kInf},  {kInf, -kInf}, {-kInf, kInf}, {kInf, kInf},
                                                  {-kInf, -kInf}, {-kInf, 0.5f}, {0.7f, kInf}};
     for (const auto& [t0, t1] : intervals) {
         Ray r = base;
@@ -215,22 +215,22 @@ inline std::vector<Ray> boxEdgeRays()
         r.d = d;
         out.push_back(r);
     };
-    add({2, 2, 2}, {1, 0.1f, 0.2f});                      // pointing away
-    add({-1, 0.5f, 0.5f}, {0, 1, 0});                     // parallel, beside the box
-    add({up(1.0f), 0.5f, -1}, {0, 0, 1});                 // parallel to the x = 1 face, 1 ulp outside
-    add({down(0.0f), 0.5f, -1}, {0, 0.2f, 1});            // parallel to the x = 0 face, 1 ulp outside
-    add({0.5f, up(1.0f), up(1.0f)}, {1, 0, 0});           // beside the max edge
-    add({2, 2, 0.5f}, {1, -1, 0});                        // passes by, beyond the corner
-    add({-1, -1, 3}, {-0.1f, -0.1f, 1});                  // away again
-    add({2, 2, 2}, {-1, -1, -1});                         // enters exactly at the corner (1,1,1)
-    add({-1, -1, -1}, {1, 1, 1});                         // enters exactly at the corner (0,0,0)
-    add({2, 0, 2}, {-1, 0, -1});                          // along the diagonal of the y = 0 face, from its corner
-    add({3, 2, 1}, {-1, -1, 0});                          // touches the box only at the edge x = y = 1
-    add({2, 1, 0}, {-1, 0, 1});                           // tangent: in the y = 1 face plane, crosses it
-    add({1, -1, 0.75f}, {0, 1, 0});                       // in the x = 1 face plane, along the face
-    add({-1, 1, 1}, {1, 0, 0});                           // along the max edge y = z = 1
-    add({1.5f, 0.5f, 0.5f}, {-1, 0, 0});                  // enters at the max face x = 1
-    add({1.5f, 1.5f, 0.25f}, {-1, -1, 0});                // enters at the max edge x = y = 1
+    add({2, 2, 2}, {1, 0.1f, 0.2f});            // pointing away
+    add({-1, 0.5f, 0.5f}, {0, 1, 0});           // parallel, beside the box
+    add({up(1.0f), 0.5f, -1}, {0, 0, 1});       // parallel to the x = 1 face, 1 ulp outside
+    add({down(0.0f), 0.5f, -1}, {0, 0.2f, 1});  // parallel to the x = 0 face, 1 ulp outside
+    add({0.5f, up(1.0f), up(1.0f)}, {1, 0, 0}); // beside the max edge
+    add({2, 2, 0.5f}, {1, -1, 0});              // passes by, beyond the corner
+    add({-1, -1, 3}, {-0.1f, -0.1f, 1});        // away again
+    add({2, 2, 2}, {-1, -1, -1});               // enters exactly at the corner (1,1,1)
+    add({-1, -1, -1}, {1, 1, 1});               // enters exactly at the corner (0,0,0)
+    add({2, 0, 2}, {-1, 0, -1});                // along the diagonal of the y = 0 face, from its corner
+    add({3, 2, 1}, {-1, -1, 0});                // touches the box only at the edge x = y = 1
+    add({2, 1, 0}, {-1, 0, 1});                 // tangent: in the y = 1 face plane, crosses it
+    add({1, -1, 0.75f}, {0, 1, 0});             // in the x = 1 face plane, along the face
+    add({-1, 1, 1}, {1, 0, 0});                 // along the max edge y = z = 1
+    add({1.5f, 0.5f, 0.5f}, {-1, 0, 0});        // enters at the max face x = 1
+    add({1.5f, 1.5f, 0.25f}, {-1, -1, 0});      // enters at the max edge x = y = 1
     return out;
 }
 

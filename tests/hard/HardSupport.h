@@ -36,8 +36,14 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 // the kernel loops (ping-pong between groups, a stuck DDA, a stack that never empties).
 constexpr uint32_t kMaxReads = 1u << 20;
 
-inline float up(float x) { return std::nextafter(x, kInf); }
-inline float down(float x) { return std::nextafter(x, -kInf); }
+inline float up(float x)
+{
+    return std::nextafter(x, kInf);
+}
+inline float down(float x)
+{
+    return std::nextafter(x, -kInf);
+}
 
 inline Ray makeRay(glm::vec3 o, glm::vec3 d, float tmin = 0.0f, float tmax = kInf)
 {
@@ -58,15 +64,15 @@ struct GridCase {
     int bits = 24;
     Threshold threshold = Threshold::Cells;
     uint32_t thresholdValue = 1;
-    uint32_t marginUnits = 0; // 0: the default margin
-    GridFit fit = GridFit::Pow2; // bounds: n_a <= 2^log2Cells cells fitted to the scene (GridSpace.h)
+    uint32_t marginUnits = 0;                    // 0: the default margin
+    GridFit fit = GridFit::Pow2;                 // bounds: n_a <= 2^log2Cells cells fitted to the scene (GridSpace.h)
     TableEncoding table = TableEncoding::Direct; // brick: the two-level table (TableEncoding.h)
     int brickLog2 = 1;                           // brick: 2^b cells per brick edge
 
     std::string name() const
     {
-        return "grid 2^" + std::to_string(log2Cells) + " N=" + std::to_string(bits) + " " +
-               thresholdName(threshold) + ":" + std::to_string(thresholdValue) +
+        return "grid 2^" + std::to_string(log2Cells) + " N=" + std::to_string(bits) + " " + thresholdName(threshold) +
+               ":" + std::to_string(thresholdValue) +
                (marginUnits ? " margin=" + std::to_string(marginUnits) : std::string()) +
                (fit == GridFit::Bounds ? " fit=bounds" : "") + tableName();
     }
@@ -122,11 +128,19 @@ inline std::vector<GridCase> standardGrids()
 {
     const GridFit b = GridFit::Bounds, p2 = GridFit::Pow2;
     const TableEncoding brick = TableEncoding::Brick;
-    return {{0, 16, Threshold::Cells, 1},       {3, 16, Threshold::Cells, 1},       {3, 24, Threshold::Prims, 1},
-            {3, 32, Threshold::Sah, 8},         {6, 16, Threshold::Prims, 1},       {6, 24, Threshold::Cells, 1},
-            {6, 32, Threshold::Sah, 1},         {0, 24, Threshold::Cells, 1, 0, b}, {3, 16, Threshold::Cells, 1, 0, b},
-            {6, 24, Threshold::Prims, 1, 0, b}, {6, 32, Threshold::Sah, 1, 0, b},
-            {3, 24, Threshold::Cells, 1, 0, p2, brick, 1}, {6, 24, Threshold::Prims, 1, 0, b, brick, 2},
+    return {{0, 16, Threshold::Cells, 1},
+            {3, 16, Threshold::Cells, 1},
+            {3, 24, Threshold::Prims, 1},
+            {3, 32, Threshold::Sah, 8},
+            {6, 16, Threshold::Prims, 1},
+            {6, 24, Threshold::Cells, 1},
+            {6, 32, Threshold::Sah, 1},
+            {0, 24, Threshold::Cells, 1, 0, b},
+            {3, 16, Threshold::Cells, 1, 0, b},
+            {6, 24, Threshold::Prims, 1, 0, b},
+            {6, 32, Threshold::Sah, 1, 0, b},
+            {3, 24, Threshold::Cells, 1, 0, p2, brick, 1},
+            {6, 24, Threshold::Prims, 1, 0, b, brick, 2},
             {6, 24, Threshold::Cells, 1, 0, b, TableEncoding::BrickKd, 2}};
 }
 // The standard sweep plus 2^9 (512^3, a 512 MiB table): only for scenes whose aligned
@@ -231,8 +245,7 @@ private:
 // reads; nodes; leaf-list chunks and the triangles they name; single-triangle leaves).
 inline uint32_t structureReadBound(const MemoryImage& img, Scheme s)
 {
-    if (s == Scheme::Kd)
-        return uint32_t(2 * img.elements(Region::KdNodes) + 2 * img.elements(Region::KdLeafLists) + 1);
+    if (s == Scheme::Kd) return uint32_t(2 * img.elements(Region::KdNodes) + 2 * img.elements(Region::KdLeafLists) + 1);
     // A brick table's lookup may take a second table read.
     const uint32_t perGroup = img.constants.tableEncoding ? 3 : 2;
     return uint32_t(perGroup * img.elements(Region::GrugRecords) + 2 * img.elements(Region::GrugNodes) +
@@ -367,7 +380,8 @@ inline std::vector<GroupRecord> groupRecords(const MemoryImage& img)
 {
     const uint64_t n = img.elements(Region::GrugRecords);
     std::vector<GroupRecord> out(n);
-    if (n) std::memcpy(out.data(), img.at(Region::GrugRecords, img.base(Region::GrugRecords), uint32_t(n * 16)), n * 16);
+    if (n)
+        std::memcpy(out.data(), img.at(Region::GrugRecords, img.base(Region::GrugRecords), uint32_t(n * 16)), n * 16);
     return out;
 }
 

@@ -40,7 +40,6 @@ bool checkStart(Driver& drv, const MemoryImage& img, const Ray& r, const std::st
     return true;
 }
 
-
 // Case 1 rays: origins on the max face, edge or corner (inward, along, outward and
 // axis-aligned), and entries from outside onto the same points.
 struct MaxFaceRays {
@@ -178,8 +177,10 @@ std::vector<Ray> checkOnGroupBoundary(const Scene& s, const Built& b)
                 glm::vec3 o(rng.range(0.02f, 0.98f), rng.range(0.02f, 0.98f), rng.range(0.02f, 0.98f));
                 o[a] = gp[i];
                 glm::vec3 d(0);
-                if (v == 0) d[a] = -1.0f;
-                else d = randomUnit(rng);
+                if (v == 0)
+                    d[a] = -1.0f;
+                else
+                    d = randomUnit(rng);
                 d[a] = -std::max(std::abs(d[a]), 0.3f);
                 if (v == 2) { // aimed below the plane at a vertex, when one is there
                     const glm::vec3 t = s.positions[rng.below(uint32_t(s.positions.size()))];
@@ -326,8 +327,8 @@ TEST(Boundaries, MaxFaceUlpAndGroupBoundariesAt512)
 TEST(Boundaries, TriangleWithinOneUlpOfACellBoundaryIsInEveryGroupItTouches)
 {
     Scene s = test::emptyScene("slivers");
-    test::addTriangle(s, {0, 0, 0}, {0.05f, 0, 0}, {0, 0.05f, 0});     // bounds: min corner
-    test::addTriangle(s, {1, 1, 1}, {0.95f, 1, 1}, {1, 0.95f, 1});     // bounds: max corner
+    test::addTriangle(s, {0, 0, 0}, {0.05f, 0, 0}, {0, 0.05f, 0}); // bounds: min corner
+    test::addTriangle(s, {1, 1, 1}, {0.95f, 1, 1}, {1, 0.95f, 1}); // bounds: max corner
     std::vector<glm::vec3> tips;
     const std::pair<int, float> planes[] = {{0, 0.5f}, {1, 0.25f}, {2, 0.375f}};
     for (const auto& [a, p] : planes) {

@@ -9,7 +9,6 @@ using namespace grug::hard;
 
 namespace {
 
-
 bool hasPlane(const std::vector<float>& planes, float p)
 {
     for (float x : planes)
@@ -92,15 +91,25 @@ TEST(Corners, SharedEdgeOnAGroupBoundaryIsNeverPassedBetween)
         const bool flat = k % 2 == 0;
         const float f = rng.range(0.02f, 0.98f);
         // A point on the shared edge: x = 0.5 exactly, y and z on the segment.
-        const glm::vec3 target = flat ? glm::vec3(0.5f, 0.2f + 0.6f * f, 0.3f)
-                                      : glm::vec3(0.5f, 0.2f + 0.6f * f, 0.6f + 0.2f * f);
+        const glm::vec3 target =
+            flat ? glm::vec3(0.5f, 0.2f + 0.6f * f, 0.3f) : glm::vec3(0.5f, 0.2f + 0.6f * f, 0.6f + 0.2f * f);
         glm::vec3 o;
         switch (k % 5) {
-        case 0: o = {0.5f, target.y, 1.0f}; break;                                       // vertical
-        case 1: o = {rng.range(-0.2f, 0.45f), rng.range(0, 1), rng.range(0, 1)}; break;  // from the low side
-        case 2: o = {rng.range(0.55f, 1.2f), rng.range(0, 1), rng.range(0, 1)}; break;   // from the high side
-        case 3: o = {0.5f, rng.range(-0.2f, 1.2f), rng.range(-0.2f, 1.2f)}; break;       // in the plane x = 0.5
-        default: o = {rng.range(-1, 2), rng.range(-1, 2), 2.0f}; break;                  // from outside
+        case 0:
+            o = {0.5f, target.y, 1.0f};
+            break; // vertical
+        case 1:
+            o = {rng.range(-0.2f, 0.45f), rng.range(0, 1), rng.range(0, 1)};
+            break; // from the low side
+        case 2:
+            o = {rng.range(0.55f, 1.2f), rng.range(0, 1), rng.range(0, 1)};
+            break; // from the high side
+        case 3:
+            o = {0.5f, rng.range(-0.2f, 1.2f), rng.range(-0.2f, 1.2f)};
+            break; // in the plane x = 0.5
+        default:
+            o = {rng.range(-1, 2), rng.range(-1, 2), 2.0f};
+            break; // from outside
         }
         if (std::abs(o.z - target.z) < 0.05f) o.z += 0.3f; // not grazing the pair's own plane
         const Ray r = makeRay(o, target - o);
@@ -145,9 +154,15 @@ TEST(Corners, AxisAlignedFloorOnAGroupBoundary)
         glm::vec3 o(rng.range(-0.5f, 1.5f), rng.range(-0.5f, 1.5f), 0);
         Ray r;
         switch (k % 6) {
-        case 0: o.z = rng.range(0.6f, 2.0f); r = makeRay(o, target - o); break;  // from above
-        case 1: o.z = rng.range(-1.0f, 0.4f); r = makeRay(o, target - o); break; // from below
-        case 2: { // starts on the floor, mostly vertical: t = 0 exactly (closed at tmin)
+        case 0:
+            o.z = rng.range(0.6f, 2.0f);
+            r = makeRay(o, target - o);
+            break; // from above
+        case 1:
+            o.z = rng.range(-1.0f, 0.4f);
+            r = makeRay(o, target - o);
+            break; // from below
+        case 2: {  // starts on the floor, mostly vertical: t = 0 exactly (closed at tmin)
             glm::vec3 d = randomUnit(rng);
             d.z = d.z < 0.0f ? d.z - 1.5f : d.z + 1.5f; // the largest component, so the
             r = makeRay(target, d);                     // test's depth axis is z: T = 0

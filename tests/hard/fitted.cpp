@@ -84,8 +84,10 @@ TEST(FittedGrid, TheTableHasNxNyNzEntries)
         const auto b = buildGrugImage(s, gc);
         const GridSpace g = b->img.constants.grid();
         ASSERT_EQ(g.fitMode, GridFit::Bounds) << gc.name();
-        if (!b->img.constants.tableEncoding) EXPECT_EQ(b->img.elements(Region::HashTable), g.cellCount()) << gc.name();
-        else EXPECT_EQ(b->img.elements(Region::TableBricks), b->img.constants.tableLayout().brickCount()) << gc.name();
+        if (!b->img.constants.tableEncoding)
+            EXPECT_EQ(b->img.elements(Region::HashTable), g.cellCount()) << gc.name();
+        else
+            EXPECT_EQ(b->img.elements(Region::TableBricks), b->img.constants.tableLayout().brickCount()) << gc.name();
         for (const GroupRecord& r : groupRecords(b->img))
             for (int a = 0; a < 3; ++a) ASSERT_LT(uint32_t(r.hi[a]), g.cells[a]) << gc.name();
         const uint32_t last[3] = {g.cells[0] - 1, g.cells[1] - 1, g.cells[2] - 1};

@@ -21,8 +21,8 @@ Scene uvSphere(glm::vec3 centre, float radius, int rings, int segments)
         const float th = 3.14159265f * float(r) / float(rings);
         for (int k = 0; k < segments; ++k) {
             const float ph = 6.2831853f * float(k) / float(segments);
-            s.positions.push_back(centre +
-                                  radius * glm::vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
+            s.positions.push_back(
+                centre + radius * glm::vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
         }
     }
     s.positions.push_back(centre - glm::vec3(0, 0, radius));
@@ -100,13 +100,13 @@ TEST(HardScenes, SubUlpCollinearAndZeroAreaTrianglesMissAndDoNotCrash)
 {
     Scene s = test::emptyScene("degenerate at 1e6");
     const float b = 1e6f;
-    test::addTriangle(s, {b, b, b}, {b + 10, b, b + 1}, {b, b + 10, b + 5}); // ordinary: index 0
-    test::addTriangle(s, {b + 0.01f, b, b}, {b, b + 0.02f, b}, {b, b, b + 0.03f});                  // sub-ulp
+    test::addTriangle(s, {b, b, b}, {b + 10, b, b + 1}, {b, b + 10, b + 5});       // ordinary: index 0
+    test::addTriangle(s, {b + 0.01f, b, b}, {b, b + 0.02f, b}, {b, b, b + 0.03f}); // sub-ulp
     test::addTriangle(s, {b + 3.01f, b + 4, b + 4}, {b + 3, b + 4.02f, b + 4}, {b + 3, b + 4, b + 4.03f});
-    test::addTriangle(s, {b + 1, b + 2, b + 3}, {b + 2, b + 4, b + 6}, {b + 3, b + 6, b + 9});       // collinear
-    test::addTriangle(s, {b + 1, b + 5, b + 5}, {b + 3, b + 5, b + 5}, {b + 8, b + 5, b + 5});       // on an axis line
-    test::addTriangle(s, {b + 2, b + 2, b + 8}, {b + 2, b + 2, b + 8}, {b + 6, b + 3, b + 2});       // repeated vertex
-    test::addTriangle(s, {b + 4, b + 4, b + 4}, {b + 4, b + 4, b + 4}, {b + 4, b + 4, b + 4});       // a point
+    test::addTriangle(s, {b + 1, b + 2, b + 3}, {b + 2, b + 4, b + 6}, {b + 3, b + 6, b + 9}); // collinear
+    test::addTriangle(s, {b + 1, b + 5, b + 5}, {b + 3, b + 5, b + 5}, {b + 8, b + 5, b + 5}); // on an axis line
+    test::addTriangle(s, {b + 2, b + 2, b + 8}, {b + 2, b + 2, b + 8}, {b + 6, b + 3, b + 2}); // repeated vertex
+    test::addTriangle(s, {b + 4, b + 4, b + 4}, {b + 4, b + 4, b + 4}, {b + 4, b + 4, b + 4}); // a point
     for (size_t t = 1; t < s.triangles.size(); ++t) {
         const glm::vec3 p0 = s.positions[s.triangles[t][0]], p1 = s.positions[s.triangles[t][1]],
                         p2 = s.positions[s.triangles[t][2]];
@@ -120,10 +120,10 @@ TEST(HardScenes, SubUlpCollinearAndZeroAreaTrianglesMissAndDoNotCrash)
             const glm::vec3 o = glm::vec3(b + 4) + 20.0f * randomUnit(rng);
             rays.push_back(makeRay(o, s.positions[v] - o));
         }
-    rays.push_back(makeRay({b, b, b}, {1, 2, 3}));         // along the collinear line
+    rays.push_back(makeRay({b, b, b}, {1, 2, 3})); // along the collinear line
     rays.push_back(makeRay({b + 4, b + 8, b + 12}, {-1, -2, -3}));
-    rays.push_back(makeRay({b, b + 5, b + 5}, {1, 0, 0})); // along the axis line
-    rays.push_back(makeRay({b + 2, b + 4, b + 6} , {0, 0, -1})); // across the collinear line at a vertex
+    rays.push_back(makeRay({b, b + 5, b + 5}, {1, 0, 0}));       // along the axis line
+    rays.push_back(makeRay({b + 2, b + 4, b + 6}, {0, 0, -1}));  // across the collinear line at a vertex
     rays.push_back(makeRay({b + 2, b + 5, b + 20}, {0, 0, -1})); // across the axis line
     for (int k = 0; k < 100; ++k) {
         const glm::vec3 o = glm::vec3(b + 4) + 30.0f * randomUnit(rng);
@@ -131,7 +131,8 @@ TEST(HardScenes, SubUlpCollinearAndZeroAreaTrianglesMissAndDoNotCrash)
     }
     for (const Ray& r : rays) {
         const Hit h = bruteForce(s, r);
-        EXPECT_LE(h.prim, 0) << "case 17: a degenerate triangle was hit by " << describeRay(r) << ": " << describeHit(h);
+        EXPECT_LE(h.prim, 0) << "case 17: a degenerate triangle was hit by " << describeRay(r) << ": "
+                             << describeHit(h);
     }
     std::vector<GridCase> grids = standardGrids();
     grids.push_back({9, 32, Threshold::Prims, 1});
@@ -156,14 +157,17 @@ TEST(HardScenes, TenThousandDuplicatesBuildAndReturnTheLowestIndex)
     std::vector<Ray> rays;
     for (int k = 0; k < 60; ++k) {
         const float u = rng.uniform(), v = rng.uniform() * (1.0f - u);
-        const glm::vec3 target = (1 - u - v) * s.positions[base] + u * s.positions[base + 1] + v * s.positions[base + 2];
+        const glm::vec3 target =
+            (1 - u - v) * s.positions[base] + u * s.positions[base + 1] + v * s.positions[base + 2];
         const glm::vec3 o(rng.range(0, 1), rng.range(0, 1), k % 2 ? 1.0f : 0.0f);
         const Ray r = makeRay(o, target - o);
         EXPECT_EQ(bruteForce(s, r).prim, 2) << describeRay(r);
         rays.push_back(r);
     }
-    const std::vector<GridCase> grids = {{0, 16, Threshold::Cells, 1}, {3, 24, Threshold::Cells, 1},
-                                         {3, 32, Threshold::Prims, 1}, {6, 32, Threshold::Sah, 8},
+    const std::vector<GridCase> grids = {{0, 16, Threshold::Cells, 1},
+                                         {3, 24, Threshold::Cells, 1},
+                                         {3, 32, Threshold::Prims, 1},
+                                         {6, 32, Threshold::Sah, 8},
                                          {6, 16, Threshold::Sah, 1}};
     expectAllMatch("18 duplicates", s, rays, grids);
 }
@@ -211,10 +215,17 @@ TEST(HardScenes, PlanarScenesMatchWithoutDivisionByZero)
             target[flat] = p;
             glm::vec3 o = target + 3.0f * randomUnit(rng);
             switch (k % 4) {
-            case 0: o[flat] = p + 2.0f; break;
-            case 1: o[flat] = p - 2.0f; break;
-            case 2: o[flat] = p; break;                                          // in the plane
-            default: o[flat] = p + (rng.below(2) ? 1e-4f : -1e-4f) * (1 + ext.x); // grazing
+            case 0:
+                o[flat] = p + 2.0f;
+                break;
+            case 1:
+                o[flat] = p - 2.0f;
+                break;
+            case 2:
+                o[flat] = p;
+                break; // in the plane
+            default:
+                o[flat] = p + (rng.below(2) ? 1e-4f : -1e-4f) * (1 + ext.x); // grazing
             }
             Ray r = makeRay(o, target - o);
             if (k % 4 == 2) r.d[flat] = rng.below(2) ? 0.0f : -0.0f;
@@ -250,7 +261,8 @@ TEST(HardScenes, DeepestPossibleSubtreeCannotOverflowTheStack)
     KdBuildParams deep;
     deep.maxDepth = 1000;
     EXPECT_EQ(kdEffectiveMaxDepth(deep, s.triangles.size()), kMaxKdDepth) << "explicit depths are clamped";
-    for (size_t n : {size_t(1), size_t(1000), size_t(1) << 30}) EXPECT_LE(kdEffectiveMaxDepth(KdBuildParams{}, n), kMaxKdDepth);
+    for (size_t n : {size_t(1), size_t(1000), size_t(1) << 30})
+        EXPECT_LE(kdEffectiveMaxDepth(KdBuildParams{}, n), kMaxKdDepth);
     const KdTree tree = buildWholeKd(s, deep);
     EXPECT_LE(tree.stats.maxDepth, kMaxKdDepth);
     EXPECT_GE(tree.stats.maxDepth, kMaxKdDepth - 4) << "the scene must be pathological enough to reach the cap";
@@ -314,6 +326,8 @@ TEST(HardScenes, RaysGrazingAFloorOnTheGridFace)
             rays.push_back(makeRay(o, target - o));
         }
     expectAllMatch("19 grazing the grid face", s, rays,
-                   {{6, 24, Threshold::Sah, 8}, {3, 24, Threshold::Cells, 1}, {6, 32, Threshold::Cells, 1},
+                   {{6, 24, Threshold::Sah, 8},
+                    {3, 24, Threshold::Cells, 1},
+                    {6, 32, Threshold::Cells, 1},
                     {3, 16, Threshold::Prims, 1}});
 }

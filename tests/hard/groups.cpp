@@ -133,8 +133,8 @@ TEST(Groups, ExitThroughAGroupEdgeOrCornerChoosesTheNextGroupWithoutPingPong)
             test::addTriangle(s, c, c + e1, c + e2);
         }
         std::vector<Ray> rays;
-        const glm::vec3 dirs[] = {{1, 1, 1}, {1, 1, -1}, {-1, 1, 1}, {-1, -1, -1}, {1, 1, 0},
-                                  {0, -1, 1}, {1, 0, -1}, {2, 1, 1}, {1, -2, 2}};
+        const glm::vec3 dirs[] = {{1, 1, 1},  {1, 1, -1}, {-1, 1, 1}, {-1, -1, -1}, {1, 1, 0},
+                                  {0, -1, 1}, {1, 0, -1}, {2, 1, 1},  {1, -2, 2}};
         for (int r = 0; r < 150; ++r) {
             const glm::vec3 c(float(rng.below(n + 1)) * cell, float(rng.below(n + 1)) * cell,
                               float(rng.below(n + 1)) * cell);
@@ -143,9 +143,9 @@ TEST(Groups, ExitThroughAGroupEdgeOrCornerChoosesTheNextGroupWithoutPingPong)
             rays.push_back(makeRay(c, d));
             rays.push_back(makeRay(c - 3.0f * d, d)); // from outside
         }
-        for (const GridCase& gc : {GridCase{k, 16, Threshold::Cells, 1}, GridCase{k, 32, Threshold::Cells, 1},
-                                   GridCase{k, 24, Threshold::Prims, 1},
-                                   GridCase{k, 24, Threshold::Cells, 1, 0, GridFit::Bounds}}) {
+        for (const GridCase& gc :
+             {GridCase{k, 16, Threshold::Cells, 1}, GridCase{k, 32, Threshold::Cells, 1},
+              GridCase{k, 24, Threshold::Prims, 1}, GridCase{k, 24, Threshold::Cells, 1, 0, GridFit::Bounds}}) {
             const auto b = buildGrugImage(s, gc);
             const GridSpace g = b->img.constants.grid();
             Driver drv(b->img, Scheme::Grug);
@@ -173,7 +173,8 @@ TEST(Groups, ExitThroughAGroupEdgeOrCornerChoosesTheNextGroupWithoutPingPong)
                     << what << ": groups visited differ from the DDA's sequence";
                 std::vector<uint32_t> sorted = run.records;
                 std::sort(sorted.begin(), sorted.end());
-                EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end()) << what << ": a group revisited";
+                EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end())
+                    << what << ": a group revisited";
                 EXPECT_EQ(run.ops.groupsVisited, run.records.size());
                 EXPECT_LE(run.ops.groupsVisited, run.ops.ddaSteps + 1) << what;
                 EXPECT_LE(run.ops.ddaSteps, 3u * n) << what;
@@ -233,11 +234,11 @@ TEST(Groups, ShadowRayIntervalsEndingExactlyAtAnOccluderOrAGroupBoundary)
     size_t atOccluder = 0;
     for (int k = 0; k < 300; ++k) {
         // Targets: the boundary triangle (index 10), the z = 0.5 floor (6, 7), or any.
-        const uint32_t tri = k % 3 == 0 ? 10u : (k % 3 == 1 ? 6u + rng.below(2) : rng.below(uint32_t(s.triangles.size())));
+        const uint32_t tri =
+            k % 3 == 0 ? 10u : (k % 3 == 1 ? 6u + rng.below(2) : rng.below(uint32_t(s.triangles.size())));
         const auto& t = s.triangles[tri];
         const float u = rng.uniform(), v = rng.uniform() * (1.0f - u);
-        const glm::vec3 target =
-            (1 - u - v) * s.positions[t[0]] + u * s.positions[t[1]] + v * s.positions[t[2]];
+        const glm::vec3 target = (1 - u - v) * s.positions[t[0]] + u * s.positions[t[1]] + v * s.positions[t[2]];
         const glm::vec3 o(rng.range(-0.2f, 1.2f), rng.range(-0.2f, 1.2f), rng.range(-0.2f, 1.2f));
         Ray r = makeRay(o, target - o);
         const Hit h = bruteForce(s, r);

@@ -23,21 +23,21 @@ std::vector<Ray> timedRays(const Scene& s, const GridSpace& g)
     std::vector<std::pair<int, float>> planes;
     for (int a = 0; a < 3; ++a)
         for (float p : gridPlanes(g, a, true)) planes.push_back({a, p});
-    const std::vector<Ray> inPlane = planeRays(s, planes, 100, 501);             // case 4
+    const std::vector<Ray> inPlane = planeRays(s, planes, 100, 501); // case 4
     add(inPlane, 100);
-    add(edgeLineRays(g, 60, 502), 60);                                            // case 5
+    add(edgeLineRays(g, 60, 502), 60);                                           // case 5
     for (const Ray& r : edgeLineRays(g, 12, 507)) add(signedZeroVariants(r), 8); // case 6
-    add(denormalRays(40, 503), 40);                                               // case 7
-    rays.push_back(makeRay({-0.5f, -5e-41f, 5e-41f}, {1, 1e-40f, -1e-40f}));      // case 7, denormal offset
-    rays.push_back(makeRay({0.5f, 0.5f, 0.5f}, glm::vec3(0)));                    // case 7, zero direction
-    add(nonFiniteRays(), 64);                                                     // case 8
-    add(boxEdgeRays(), 32);                                                       // case 14
+    add(denormalRays(40, 503), 40);                                              // case 7
+    rays.push_back(makeRay({-0.5f, -5e-41f, 5e-41f}, {1, 1e-40f, -1e-40f}));     // case 7, denormal offset
+    rays.push_back(makeRay({0.5f, 0.5f, 0.5f}, glm::vec3(0)));                   // case 7, zero direction
+    add(nonFiniteRays(), 64);                                                    // case 8
+    add(boxEdgeRays(), 32);                                                      // case 14
     test::Rng rng(504);
     for (int k = 0; k < 30; ++k) { // case 14: far misses
         const glm::vec3 o = glm::vec3(0.5f) + 4.0f * randomUnit(rng);
         rays.push_back(makeRay(o, glm::normalize(o - glm::vec3(0.5f)) + 0.2f * randomUnit(rng)));
     }
-    add(spawnedRays(s, test::randomRays(s, 40, 505), 506), 120);                  // case 15
+    add(spawnedRays(s, test::randomRays(s, 40, 505), 506), 120); // case 15
     return rays;
 }
 
@@ -75,8 +75,8 @@ void checkTimedAgainstFunctional(TimedMode mode)
                               << describeHit(fh[i]) << ", timed " << describeHit(t.hits[i]);
         EXPECT_EQ(differ, 0u) << schemeName(scheme) << ": timed hits must equal functional hits";
         for (int r = 0; r < kRegionCount; ++r)
-            EXPECT_EQ(t.functional.reads[size_t(r)], f.reads[size_t(r)]) << schemeName(scheme) << " "
-                                                                          << regionName(Region(r));
+            EXPECT_EQ(t.functional.reads[size_t(r)], f.reads[size_t(r)])
+                << schemeName(scheme) << " " << regionName(Region(r));
         EXPECT_EQ(t.functional.readsPerRay, f.readsPerRay) << schemeName(scheme) << ": reads per ray";
         EXPECT_EQ(t.functional.ops.hashLookups, f.ops.hashLookups);
         EXPECT_EQ(t.functional.ops.ddaSteps, f.ops.ddaSteps);
@@ -93,6 +93,12 @@ void checkTimedAgainstFunctional(TimedMode mode)
 
 } // namespace
 
-TEST(HardTimed, ApproximatelyTimedMatchesFunctionalOnHardRays) { checkTimedAgainstFunctional(TimedMode::At); }
+TEST(HardTimed, ApproximatelyTimedMatchesFunctionalOnHardRays)
+{
+    checkTimedAgainstFunctional(TimedMode::At);
+}
 
-TEST(HardTimed, LooselyTimedMatchesFunctionalOnHardRays) { checkTimedAgainstFunctional(TimedMode::Lt); }
+TEST(HardTimed, LooselyTimedMatchesFunctionalOnHardRays)
+{
+    checkTimedAgainstFunctional(TimedMode::Lt);
+}

@@ -102,11 +102,11 @@ TEST(InPlane, RaysInSplitAndGridPlanesWithTrianglesTouchingFromBothSides)
     const auto kd = buildKdImage(s);
     // In-plane rays through fold edges: the edge is hit, by one triangle or the other.
     const std::pair<glm::vec3, glm::vec3> folds[] = {
-        {{0.5f, 0.25f, 0.3f}, {0.5f, 0.25f, 0.7f}},   // in x = 0.5 (and y = 0.25), at the x = 0.5 fold
-        {{0.5f, 0.0f, 0.5f}, {0.5f, 0.3f, 0.7f}},     // in x = 0.5, oblique
-        {{0.2f, 0.0f, 0.5f}, {0.125f, 0.1f, 0.5f}},   // in z = 0.5, at the z = 0.5 fold
-        {{0.3f, 0.25f, 0.0f}, {0.3f, 0.25f, 0.75f}},  // in y = 0.25, at the y = 0.25 fold
-        {{0.0f, 0.25f, 0.5f}, {0.3f, 0.25f, 0.75f}},  // in y = 0.25, oblique
+        {{0.5f, 0.25f, 0.3f}, {0.5f, 0.25f, 0.7f}},    // in x = 0.5 (and y = 0.25), at the x = 0.5 fold
+        {{0.5f, 0.0f, 0.5f}, {0.5f, 0.3f, 0.7f}},      // in x = 0.5, oblique
+        {{0.2f, 0.0f, 0.5f}, {0.125f, 0.1f, 0.5f}},    // in z = 0.5, at the z = 0.5 fold
+        {{0.3f, 0.25f, 0.0f}, {0.3f, 0.25f, 0.75f}},   // in y = 0.25, at the y = 0.25 fold
+        {{0.0f, 0.25f, 0.5f}, {0.3f, 0.25f, 0.75f}},   // in y = 0.25, oblique
         {{0.4f, 0.0f, 0.125f}, {0.4f, 0.75f, 0.125f}}, // in z = 0.125, at the z = 0.125 fold
     };
     std::vector<Ray> foldRays;
@@ -178,8 +178,8 @@ TEST(InPlane, AllSignedZeroCombinationsGiveIdenticalResults)
         ++groups;
         const Hit ref = bruteForce(s, vs[0]);
         for (const Ray& v : vs)
-            EXPECT_TRUE(identicalHit(bruteForce(s, v), ref)) << "brute force: " << describeRay(v) << " vs "
-                                                             << describeRay(vs[0]);
+            EXPECT_TRUE(identicalHit(bruteForce(s, v), ref))
+                << "brute force: " << describeRay(v) << " vs " << describeRay(vs[0]);
         for (const auto& b : images) {
             Driver drv(b->img, b->scheme);
             for (Query q : {Query::Closest, Query::Any}) {
@@ -188,11 +188,11 @@ TEST(InPlane, AllSignedZeroCombinationsGiveIdenticalResults)
                     const Hit h = drv.run(v, q).hit;
                     if (q == Query::Closest) {
                         EXPECT_TRUE(identicalHit(h, first))
-                            << "case 6, " << b->label() << ": " << describeRay(v) << " gives " << describeHit(h)
-                            << ", " << describeRay(vs[0]) << " gives " << describeHit(first);
+                            << "case 6, " << b->label() << ": " << describeRay(v) << " gives " << describeHit(h) << ", "
+                            << describeRay(vs[0]) << " gives " << describeHit(first);
                     } else {
-                        EXPECT_EQ(h.valid(), first.valid()) << "case 6 any-hit, " << b->label() << ": "
-                                                            << describeRay(v);
+                        EXPECT_EQ(h.valid(), first.valid())
+                            << "case 6 any-hit, " << b->label() << ": " << describeRay(v);
                     }
                 }
             }

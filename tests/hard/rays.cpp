@@ -181,8 +181,10 @@ TEST(DegenerateRays, MissesCostNoLookupAndBoxTouchingRaysMatch)
         glm::vec3 o(rng.range(-3, 4), rng.range(-3, 4), rng.range(-3, 4));
         if (o.x >= -0.01f && o.x <= 1.01f && o.y >= -0.01f && o.y <= 1.01f && o.z >= -0.01f && o.z <= 1.01f) continue;
         const Ray r = makeRay(o, randomUnit(rng));
-        if (clearlyMissesUnitBox(r)) misses.push_back(r);
-        else if (outside.size() < 300) outside.push_back(r);
+        if (clearlyMissesUnitBox(r))
+            misses.push_back(r);
+        else if (outside.size() < 300)
+            outside.push_back(r);
     }
     for (const auto& b : images) {
         const SchemeStats st = runFunctional(b->img, b->scheme, misses, Query::Closest, nullptr);
@@ -201,7 +203,8 @@ TEST(DegenerateRays, MissesCostNoLookupAndBoxTouchingRaysMatch)
         rays.push_back(makeRay(o, s.positions[i] - o));
     }
     const BruteRef ref = bruteRef(s, rays);
-    for (const auto& b : images) expectMatchesBruteForce("14 outside / box edge", s, *b, rays, &ref, &b - images.data() < 2);
+    for (const auto& b : images)
+        expectMatchesBruteForce("14 outside / box edge", s, *b, rays, &ref, &b - images.data() < 2);
 }
 
 // Case 14': the ray parallel to the face x = 0 one ulp outside it (o.x = -1.4e-45, the

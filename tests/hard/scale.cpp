@@ -86,8 +86,7 @@ void expectScaleInvariant(float k)
             if (got[i].prim == want[i].prim && (!want[i].valid() || got[i].t == want[i].t * k)) continue;
             if (bad++ < 5)
                 ADD_FAILURE() << schemeName(scheme) << " at scale " << k << ", ray " << i << ": prim " << got[i].prim
-                              << " t " << got[i].t << ", unscaled prim " << want[i].prim << " t * k "
-                              << want[i].t * k;
+                              << " t " << got[i].t << ", unscaled prim " << want[i].prim << " t * k " << want[i].t * k;
         }
         EXPECT_EQ(bad, 0u) << schemeName(scheme) << " at scale " << k;
         EXPECT_EQ(hits, rays.size()) << "every ray hits the closed box";

@@ -103,7 +103,8 @@ TEST(AtOrder, NoiseProcessesDoNotChangeResults)
 {
     const std::string quiet = runChild({Scheme::Kd, Scheme::Grug}, 0);
     ASSERT_NE(quiet.find("total_cycles"), std::string::npos);
-    for (uint64_t p : {997u, 1013u, 250u}) EXPECT_EQ(runChild({Scheme::Kd, Scheme::Grug}, p), quiet) << "noise every " << p << " ps";
+    for (uint64_t p : {997u, 1013u, 250u})
+        EXPECT_EQ(runChild({Scheme::Kd, Scheme::Grug}, p), quiet) << "noise every " << p << " ps";
 }
 
 TEST(AtOrder, OneSchemeAloneEqualsItsMachineBesideAnother)

@@ -36,7 +36,10 @@ TimedSpec machine(TimedMode mode, bool caches)
     return s;
 }
 
-uint64_t u(const nlohmann::json& j) { return j.get<uint64_t>(); }
+uint64_t u(const nlohmann::json& j)
+{
+    return j.get<uint64_t>();
+}
 
 void checkCaches(TimedMode mode)
 {
@@ -116,6 +119,12 @@ void checkCaches(TimedMode mode)
 
 } // namespace
 
-TEST(Caches, ApproximatelyTimedKeepsHitsAndReads) { checkCaches(TimedMode::At); }
+TEST(Caches, ApproximatelyTimedKeepsHitsAndReads)
+{
+    checkCaches(TimedMode::At);
+}
 
-TEST(Caches, LooselyTimedKeepsHitsAndReads) { checkCaches(TimedMode::Lt); }
+TEST(Caches, LooselyTimedKeepsHitsAndReads)
+{
+    checkCaches(TimedMode::Lt);
+}

@@ -23,7 +23,10 @@ DramConfig simpleDram()
     c.refresh = false;
     return c;
 }
-MemoryImage smallImage() { return buildImage(test::randomSoup(200, 1), ImageBuildParams{}); }
+MemoryImage smallImage()
+{
+    return buildImage(test::randomSoup(200, 1), ImageBuildParams{});
+}
 } // namespace
 
 TEST(DramModule, IdleReadTakesExactlyTrcdPlusTclPlusBurst)

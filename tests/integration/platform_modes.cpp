@@ -45,7 +45,8 @@ void checkAgainstFunctional(TimedMode mode)
         for (size_t i = 0; i < rays.size(); ++i) differ += !sameHit(fh[i], t.hits[i]);
         EXPECT_EQ(differ, 0u) << schemeName(scheme) << ": timed hits must equal functional hits";
         for (int r = 0; r < kRegionCount; ++r) {
-            EXPECT_EQ(t.functional.reads[size_t(r)], f.reads[size_t(r)]) << schemeName(scheme) << " " << regionName(Region(r));
+            EXPECT_EQ(t.functional.reads[size_t(r)], f.reads[size_t(r)])
+                << schemeName(scheme) << " " << regionName(Region(r));
             EXPECT_EQ(t.functional.bytes[size_t(r)], f.bytes[size_t(r)]);
         }
         EXPECT_EQ(t.functional.traversalReadsPerRay, f.traversalReadsPerRay) << "read counts per ray";
@@ -60,6 +61,12 @@ void checkAgainstFunctional(TimedMode mode)
 
 } // namespace
 
-TEST(PlatformModes, ApproximatelyTimedMatchesFunctional) { checkAgainstFunctional(TimedMode::At); }
+TEST(PlatformModes, ApproximatelyTimedMatchesFunctional)
+{
+    checkAgainstFunctional(TimedMode::At);
+}
 
-TEST(PlatformModes, LooselyTimedMatchesFunctional) { checkAgainstFunctional(TimedMode::Lt); }
+TEST(PlatformModes, LooselyTimedMatchesFunctional)
+{
+    checkAgainstFunctional(TimedMode::Lt);
+}

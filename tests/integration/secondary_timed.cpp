@@ -40,7 +40,8 @@ void check(TimedMode mode, uint64_t quantumPs)
         size_t differ = 0;
         for (size_t i = 0; i < t.jobs.size(); ++i) {
             const size_t j = byName.at(nameOf(t.jobs[i]));
-            differ += t.jobs[i].query == Query::Closest ? !sameHit(t.hits[i], hits[j]) : t.hits[i].valid() != hits[j].valid();
+            differ +=
+                t.jobs[i].query == Query::Closest ? !sameHit(t.hits[i], hits[j]) : t.hits[i].valid() != hits[j].valid();
         }
         EXPECT_EQ(differ, 0u) << schemeName(scheme);
         for (int r = 0; r < kRayTypeCount; ++r)
@@ -50,9 +51,15 @@ void check(TimedMode mode, uint64_t quantumPs)
 }
 } // namespace
 
-TEST(SecondaryTimed, AtSpawnsTheSameRaysAndHitsAsFunctional) { check(TimedMode::At, 0); }
+TEST(SecondaryTimed, AtSpawnsTheSameRaysAndHitsAsFunctional)
+{
+    check(TimedMode::At, 0);
+}
 
 // A large quantum lets cores run far apart: secondary rays spawned by one core
 // must still wake another core that is synchronising (a lost wake-up once left
 // rays unfinished here).
-TEST(SecondaryTimed, LtWithALargeQuantumFinishesEveryRay) { check(TimedMode::Lt, 10000000); }
+TEST(SecondaryTimed, LtWithALargeQuantumFinishesEveryRay)
+{
+    check(TimedMode::Lt, 10000000);
+}

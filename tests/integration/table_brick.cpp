@@ -73,7 +73,8 @@ void check(TimedMode mode, GridFit fit, bool tableInDram, TableEncoding enc = Ta
     const uint64_t level2 = f.reads[size_t(Region::TableCells)];
     ASSERT_GT(level2, 0u) << "some lookups land in non-uniform bricks";
     EXPECT_EQ(f.reads[size_t(Region::TableBricks)], d.reads[size_t(Region::HashTable)]);
-    EXPECT_EQ(grug::stats::toJson(t.report)["table_memory"]["accesses"].get<uint64_t>(), f.reads[size_t(Region::TableBricks)] + level2)
+    EXPECT_EQ(grug::stats::toJson(t.report)["table_memory"]["accesses"].get<uint64_t>(),
+              f.reads[size_t(Region::TableBricks)] + level2)
         << "the table memory serves both levels";
     if (tableInDram) {
         const auto tc = grug::stats::toJson(t.report)["caches"]["table_cache"]["by_region"];
@@ -86,11 +87,35 @@ void check(TimedMode mode, GridFit fit, bool tableInDram, TableEncoding enc = Ta
 
 } // namespace
 
-TEST(TableBrick, AtMatchesFunctionalAndDirectPow2) { check(TimedMode::At, GridFit::Pow2, false); }
-TEST(TableBrick, LtMatchesFunctionalAndDirectPow2) { check(TimedMode::Lt, GridFit::Pow2, false); }
-TEST(TableBrick, AtMatchesFunctionalAndDirectBounds) { check(TimedMode::At, GridFit::Bounds, false); }
-TEST(TableBrick, LtMatchesFunctionalAndDirectBounds) { check(TimedMode::Lt, GridFit::Bounds, false); }
-TEST(TableBrick, AtTableInDramBehindATableCache) { check(TimedMode::At, GridFit::Bounds, true); }
-TEST(TableBrick, LtTableInDramBehindATableCache) { check(TimedMode::Lt, GridFit::Bounds, true); }
-TEST(TableBrick, AtBrickKd) { check(TimedMode::At, GridFit::Bounds, false, TableEncoding::BrickKd); }
-TEST(TableBrick, LtBrickKdTableInDram) { check(TimedMode::Lt, GridFit::Pow2, true, TableEncoding::BrickKd); }
+TEST(TableBrick, AtMatchesFunctionalAndDirectPow2)
+{
+    check(TimedMode::At, GridFit::Pow2, false);
+}
+TEST(TableBrick, LtMatchesFunctionalAndDirectPow2)
+{
+    check(TimedMode::Lt, GridFit::Pow2, false);
+}
+TEST(TableBrick, AtMatchesFunctionalAndDirectBounds)
+{
+    check(TimedMode::At, GridFit::Bounds, false);
+}
+TEST(TableBrick, LtMatchesFunctionalAndDirectBounds)
+{
+    check(TimedMode::Lt, GridFit::Bounds, false);
+}
+TEST(TableBrick, AtTableInDramBehindATableCache)
+{
+    check(TimedMode::At, GridFit::Bounds, true);
+}
+TEST(TableBrick, LtTableInDramBehindATableCache)
+{
+    check(TimedMode::Lt, GridFit::Bounds, true);
+}
+TEST(TableBrick, AtBrickKd)
+{
+    check(TimedMode::At, GridFit::Bounds, false, TableEncoding::BrickKd);
+}
+TEST(TableBrick, LtBrickKdTableInDram)
+{
+    check(TimedMode::Lt, GridFit::Pow2, true, TableEncoding::BrickKd);
+}

@@ -25,8 +25,8 @@ std::vector<uint64_t> run(uint32_t units, uint32_t banks, uint32_t ports, bool s
     for (uint32_t i = 0; i < units; ++i) {
         const uint64_t addr = base + (sameBank ? uint64_t(i) * banks : uint64_t(i)) * kHashEntryBytes;
         addrs.push_back(addr);
-        inits.push_back(std::make_unique<test::TestInitiator>(("u" + std::to_string(i)).c_str(),
-                                                              std::vector<test::HarnessRead>{{0, addr, 4, Region::HashTable}}));
+        inits.push_back(std::make_unique<test::TestInitiator>(
+            ("u" + std::to_string(i)).c_str(), std::vector<test::HarnessRead>{{0, addr, 4, Region::HashTable}}));
         inits.back()->socket.bind(table.tSocket);
     }
     sc_core::sc_start();

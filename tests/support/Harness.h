@@ -23,8 +23,8 @@ struct HarnessRead {
 class TestInitiator : public sc_core::sc_module {
 public:
     tlm_utils::simple_initiator_socket<TestInitiator> socket;
-    std::vector<uint64_t> donePs;               // per read, when its response arrived
-    std::vector<std::vector<uint8_t>> data;     // per read, the bytes returned
+    std::vector<uint64_t> donePs;           // per read, when its response arrived
+    std::vector<std::vector<uint8_t>> data; // per read, the bytes returned
 
     SC_HAS_PROCESS(TestInitiator);
     TestInitiator(const sc_core::sc_module_name& n, std::vector<HarnessRead> reads, bool lt = false)

@@ -9,8 +9,8 @@
 
 namespace grug::test {
 
-OracleResult compareWithBruteForce(const Scene& s, const MemoryImage& img, Scheme scheme,
-                                   const std::vector<Ray>& rays, Query q)
+OracleResult compareWithBruteForce(const Scene& s, const MemoryImage& img, Scheme scheme, const std::vector<Ray>& rays,
+                                   Query q)
 {
     OracleResult res;
     res.rays = rays.size();
@@ -19,13 +19,15 @@ OracleResult compareWithBruteForce(const Scene& s, const MemoryImage& img, Schem
     for (size_t i = 0; i < rays.size(); ++i) {
         const Hit want = bruteForce(s, rays[i], q);
         bool ok;
-        if (q == Query::Closest) ok = sameHit(want, got[i]);
-        else ok = want.valid() == got[i].valid();
+        if (q == Query::Closest)
+            ok = sameHit(want, got[i]);
+        else
+            ok = want.valid() == got[i].valid();
         if (ok && q == Query::Any && got[i].valid()) {
             const auto& tri = s.triangles[size_t(got[i].prim)];
             float t, u, v;
-            ok = intersectTriangle(precompute(rays[i]), s.positions[tri[0]], s.positions[tri[1]],
-                                   s.positions[tri[2]], rays[i].tmin, rays[i].tmax, t, u, v);
+            ok = intersectTriangle(precompute(rays[i]), s.positions[tri[0]], s.positions[tri[1]], s.positions[tri[2]],
+                                   rays[i].tmin, rays[i].tmax, t, u, v);
         }
         if (want.valid()) ++res.hits;
         if (!ok) {
@@ -34,10 +36,9 @@ OracleResult compareWithBruteForce(const Scene& s, const MemoryImage& img, Schem
                 std::snprintf(buf, sizeof buf,
                               "ray %zu o=(%.9g,%.9g,%.9g) d=(%.9g,%.9g,%.9g) [%g,%g]: brute prim %d t=%.9g, "
                               "%s prim %d t=%.9g",
-                              i, double(rays[i].o.x), double(rays[i].o.y), double(rays[i].o.z),
-                              double(rays[i].d.x), double(rays[i].d.y), double(rays[i].d.z),
-                              double(rays[i].tmin), double(rays[i].tmax), want.prim, double(want.t),
-                              schemeName(scheme), got[i].prim, double(got[i].t));
+                              i, double(rays[i].o.x), double(rays[i].o.y), double(rays[i].o.z), double(rays[i].d.x),
+                              double(rays[i].d.y), double(rays[i].d.z), double(rays[i].tmin), double(rays[i].tmax),
+                              want.prim, double(want.t), schemeName(scheme), got[i].prim, double(got[i].t));
                 res.firstMismatch = buf;
             }
             ++res.mismatches;

@@ -19,8 +19,8 @@ struct OracleResult {
 
 // Closest-hit: prim and t must be identical. Any-hit: hit/miss must agree, and a
 // reported hit must be a real hit of that ray.
-OracleResult compareWithBruteForce(const Scene& s, const MemoryImage& img, Scheme scheme,
-                                   const std::vector<Ray>& rays, Query q = Query::Closest);
+OracleResult compareWithBruteForce(const Scene& s, const MemoryImage& img, Scheme scheme, const std::vector<Ray>& rays,
+                                   Query q = Query::Closest);
 
 // The GrUG oracle check of the hard and grid tests, as gtest expectations: closest and
 // any-hit GrUG agree with brute force, at least 1 in 20 rays hits (the rays are not

@@ -44,14 +44,20 @@ std::vector<Ray> adversarialRays(const Scene& s, size_t n, uint64_t seed)
         const glm::vec3 v0 = s.positions[tri[0]], v1 = s.positions[tri[1]], v2 = s.positions[tri[2]];
         glm::vec3 target;
         switch (r.below(4)) {
-        case 0: target = (r.below(3) == 0 ? v0 : (r.below(2) ? v1 : v2)); break; // a vertex
-        case 1: target = 0.5f * (v0 + v1); break;                                // an edge midpoint
+        case 0:
+            target = (r.below(3) == 0 ? v0 : (r.below(2) ? v1 : v2));
+            break; // a vertex
+        case 1:
+            target = 0.5f * (v0 + v1);
+            break; // an edge midpoint
         case 2: {
             const float f = r.uniform();
             target = v1 + f * (v2 - v1); // a point on an edge
             break;
         }
-        default: target = (v0 + v1 + v2) / 3.0f; break;
+        default:
+            target = (v0 + v1 + v2) / 3.0f;
+            break;
         }
         Ray ray;
         switch (r.below(3)) {
@@ -73,8 +79,7 @@ std::vector<Ray> adversarialRays(const Scene& s, size_t n, uint64_t seed)
     return rays;
 }
 
-std::vector<Ray> inPlaneRays(const Scene& s, const std::vector<std::pair<int, float>>& planes, size_t n,
-                             uint64_t seed)
+std::vector<Ray> inPlaneRays(const Scene& s, const std::vector<std::pair<int, float>>& planes, size_t n, uint64_t seed)
 {
     Rng r(seed);
     const Aabb b = s.bounds();

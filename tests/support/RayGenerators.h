@@ -35,7 +35,6 @@ std::vector<Ray> randomRays(const Scene& s, size_t n, uint64_t seed);
 std::vector<Ray> adversarialRays(const Scene& s, size_t n, uint64_t seed);
 // Rays lying in the given axis-aligned planes (direction component exactly 0 on
 // that axis), with origins on the plane.
-std::vector<Ray> inPlaneRays(const Scene& s, const std::vector<std::pair<int, float>>& planes, size_t n,
-                             uint64_t seed);
+std::vector<Ray> inPlaneRays(const Scene& s, const std::vector<std::pair<int, float>>& planes, size_t n, uint64_t seed);
 
 } // namespace grug::test

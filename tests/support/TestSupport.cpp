@@ -16,7 +16,6 @@ std::string sourceDir()
     return GRUG_SOURCE_TREE;
 }
 
-
 std::string sharedScenesDir()
 {
     if (const char* env = std::getenv("GRUG_SCENES_DIR"); env && *env)

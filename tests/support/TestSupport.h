@@ -32,14 +32,13 @@ std::string makeTempDir(const std::string& tag);
 } // namespace grug::test
 
 // Sets `var` to the path of a shared scene, or skips the test (fails it under CI=true).
-#define GRUG_REQUIRE_SHARED_SCENE(var, file)                                                  \
-    std::string var;                                                                          \
-    do {                                                                                      \
-        std::string dir_ = ::grug::test::sharedScenesDir();                                   \
-        if (dir_.empty()) {                                                                   \
-            if (::grug::test::ciMode())                                                       \
-                FAIL() << "CI=true but the shared scenes folder is missing; it must be there"; \
-            GTEST_SKIP() << "shared scenes folder not found; skipping " << file;              \
-        }                                                                                     \
-        var = dir_ + "/" + file;                                                              \
+#define GRUG_REQUIRE_SHARED_SCENE(var, file)                                                                           \
+    std::string var;                                                                                                   \
+    do {                                                                                                               \
+        std::string dir_ = ::grug::test::sharedScenesDir();                                                            \
+        if (dir_.empty()) {                                                                                            \
+            if (::grug::test::ciMode()) FAIL() << "CI=true but the shared scenes folder is missing; it must be there"; \
+            GTEST_SKIP() << "shared scenes folder not found; skipping " << file;                                       \
+        }                                                                                                              \
+        var = dir_ + "/" + file;                                                                                       \
     } while (0)

@@ -21,12 +21,21 @@ inline DramConfig oneChannel()
     return c;
 }
 
-inline uint64_t ck(const DramConfig& c) { return c.clockPs(); }
+inline uint64_t ck(const DramConfig& c)
+{
+    return c.clockPs();
+}
 
 // Clocks -> ps for the config under test.
-inline uint64_t clocks(const DramConfig& c, uint64_t n) { return n * ck(c); }
+inline uint64_t clocks(const DramConfig& c, uint64_t n)
+{
+    return n * ck(c);
+}
 
-inline uint64_t idleClocks(const DramConfig& c) { return c.tRcd + c.tCl + c.tBurst; }
+inline uint64_t idleClocks(const DramConfig& c)
+{
+    return c.tRcd + c.tCl + c.tBurst;
+}
 
 inline uint64_t at(const DramModel& m, uint32_t bank, uint64_t row, uint32_t column = 0, uint32_t channel = 0)
 {

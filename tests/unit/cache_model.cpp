@@ -78,14 +78,14 @@ TEST(CacheModel, StrideOfSetsTimesLineThrashes)
 TEST(CacheModel, LeastRecentlyUsedIsEvicted)
 {
     CacheModel c(geom(1, 2, 64));
-    touch(c, 0);    // A
-    touch(c, 64);   // B
-    touch(c, 0);    // A again: B is now least recently used
-    touch(c, 128);  // C evicts B
+    touch(c, 0);   // A
+    touch(c, 64);  // B
+    touch(c, 0);   // A again: B is now least recently used
+    touch(c, 128); // C evicts B
     EXPECT_TRUE(c.contains(0));
     EXPECT_FALSE(c.contains(64));
     EXPECT_TRUE(c.contains(128));
-    touch(c, 64);   // B evicts A (C was used after A)
+    touch(c, 64); // B evicts A (C was used after A)
     EXPECT_FALSE(c.contains(0));
     EXPECT_TRUE(c.contains(128));
 }

@@ -48,7 +48,10 @@ std::string fileError(const std::string& toml)
     return m;
 }
 
-fs::path sourceDir() { return grug::test::sourceDir(); }
+fs::path sourceDir()
+{
+    return grug::test::sourceDir();
+}
 
 std::string readText(const fs::path& p)
 {
@@ -91,11 +94,11 @@ TEST(Config, IncludesApplyFirstInOrderAndTheIncludingFileWins)
     Config c = Config::fromFile(top);
     const Params p = Params::fromConfig(c);
     c.checkAllRead();
-    EXPECT_EQ(p.core.count, 5);          // b after a, b over its own include c
-    EXPECT_EQ(p.core.raysInFlight, 16);  // from a
-    EXPECT_EQ(p.core.cyclesPop, 9);      // from c, resolved relative to b
-    EXPECT_EQ(p.core.clockMhz, 700.0);   // the including file
-    EXPECT_EQ(p.dram.channels, 16u);     // tables merge deeply
+    EXPECT_EQ(p.core.count, 5);         // b after a, b over its own include c
+    EXPECT_EQ(p.core.raysInFlight, 16); // from a
+    EXPECT_EQ(p.core.cyclesPop, 9);     // from c, resolved relative to b
+    EXPECT_EQ(p.core.clockMhz, 700.0);  // the including file
+    EXPECT_EQ(p.dram.channels, 16u);    // tables merge deeply
     EXPECT_EQ(p.dram.banks, 4u);
     EXPECT_EQ(c.origin("core.count"), (fs::path(dir) / "parts/b.toml").lexically_normal().string() + ":3");
 
@@ -160,11 +163,11 @@ TEST(Config, SetOverridesIntStringBoolAndFiles)
     const std::string path = writeFile(test::makeTempDir("cfg_set"), "x.toml", "[core]\ncount = 2\n");
     Config c = Config::fromFile(path);
     c.set("core.count", "8");
-    c.set("dram.scheduler", "fcfs");            // bare word: a string
-    c.set("workload.camera", "\"Camera 2\"");   // quoted TOML string
+    c.set("dram.scheduler", "fcfs");          // bare word: a string
+    c.set("workload.camera", "\"Camera 2\""); // quoted TOML string
     c.set("cache.l1.enabled", "true");
     c.setAssignment("core.clock_mhz = 1.5e3");
-    c.setAssignment("build.kd.empty_bonus=0");  // an int where a float is expected
+    c.setAssignment("build.kd.empty_bonus=0"); // an int where a float is expected
     const Params p = Params::fromConfig(c);
     c.checkAllRead();
     EXPECT_EQ(p.core.count, 8);
@@ -196,22 +199,19 @@ TEST(Config, SetWithTheWrongTypeNamesSet)
 TEST(Config, ErrorMessagesCarryFileLineKeyAndValue)
 {
     EXPECT_EQ(fileError("[core]\ncount = 0\n"), "x.toml:2: core.count: must be in 1..1024 (got 0)");
-    EXPECT_EQ(fileError("[core]\n\ncount = \"four\"\n"),
-              "x.toml:3: core.count: expected an integer (got \"four\")");
+    EXPECT_EQ(fileError("[core]\n\ncount = \"four\"\n"), "x.toml:3: core.count: expected an integer (got \"four\")");
     EXPECT_EQ(fileError("[core]\ncount = 2.5\n"), "x.toml:2: core.count: expected an integer (got 2.5)");
     EXPECT_EQ(fileError("[core]\ncount = 2000\n"), "x.toml:2: core.count: must be in 1..1024 (got 2000)");
     EXPECT_EQ(fileError("[dram]\nscheduler = \"lifo\"\n"),
               "x.toml:2: dram.scheduler: must be one of frfcfs, fcfs (got \"lifo\")");
-    EXPECT_EQ(fileError("[run]\nmode = 3\n"),
-              "x.toml:2: run.mode: must be one of functional, lt, at (got 3)");
+    EXPECT_EQ(fileError("[run]\nmode = 3\n"), "x.toml:2: run.mode: must be one of functional, lt, at (got 3)");
     EXPECT_EQ(fileError("[build.grug]\ngrid_cells = 100\n"),
               "x.toml:2: build.grug.grid_cells: must be a power of two in 1..1024 (got 100)");
     EXPECT_EQ(fileError("[build.grug]\ngrid_cells = 2048\n"),
               "x.toml:2: build.grug.grid_cells: must be a power of two in 1..1024 (got 2048)");
     EXPECT_EQ(fileError("[build.kd]\nempty_bonus = 1.5\n"),
               "x.toml:2: build.kd.empty_bonus: must be in 0.0..1.0 (got 1.5)");
-    EXPECT_EQ(fileError("[cache.l1]\nenabled = 1\n"),
-              "x.toml:2: cache.l1.enabled: expected true or false (got 1)");
+    EXPECT_EQ(fileError("[cache.l1]\nenabled = 1\n"), "x.toml:2: cache.l1.enabled: expected true or false (got 1)");
     EXPECT_EQ(fileError("[workload]\ncamera = 7\n"), "x.toml:2: workload.camera: expected a string (got 7)");
     EXPECT_EQ(fileError("[core]\nclock_mhz = \"fast\"\n"),
               "x.toml:2: core.clock_mhz: expected a number (got \"fast\")");
@@ -253,8 +253,9 @@ TEST(Config, FixedBitsBelowLog2GridCellsNamesBothKeys)
     Config c = Config::fromFile(p2);
     c.set("build.grug.grid_cells", "1024");
     const std::string m2 = validationError(c);
-    EXPECT_EQ(m2.rfind("--set: build.grug.grid_cells: log2 of it (10) exceeds build.grug.fixed_bits = 9 (" + p2 + ":2)", 0),
-              0u)
+    EXPECT_EQ(
+        m2.rfind("--set: build.grug.grid_cells: log2 of it (10) exceeds build.grug.fixed_bits = 9 (" + p2 + ":2)", 0),
+        0u)
         << m2;
     EXPECT_EQ(fileError("[build.grug]\ngrid_cells = 512\nfixed_bits = 9\n"), "");
 }
@@ -411,15 +412,17 @@ TEST(Config, DramPresetsApplyAndExplicitKeysOverrideThem)
     }
     // Keys beside the preset override it; keys from an included file do not.
     writeFile(dir, "low.toml", "[dram]\nt_rcd = 99\nt_ras = 100\nt_cl = 13\n");
-    const std::string top = writeFile(dir, "top.toml", "include = \"low.toml\"\n[dram]\npreset = \"gddr6\"\nt_cl = 30\n");
+    const std::string top =
+        writeFile(dir, "top.toml", "include = \"low.toml\"\n[dram]\npreset = \"gddr6\"\nt_cl = 30\n");
     {
         Config c = Config::fromFile(top);
         const DramParams d = Params::fromConfig(c).dram;
         c.checkAllRead();
         EXPECT_EQ(d.tRcd, 24); // preset over the included file
         EXPECT_EQ(d.tRas, 54);
-        EXPECT_EQ(d.tCl, 30);  // beside the preset
-        EXPECT_NE(c.origin("dram.t_rcd").find("(dram.preset = \"gddr6\")"), std::string::npos) << c.origin("dram.t_rcd");
+        EXPECT_EQ(d.tCl, 30); // beside the preset
+        EXPECT_NE(c.origin("dram.t_rcd").find("(dram.preset = \"gddr6\")"), std::string::npos)
+            << c.origin("dram.t_rcd");
     }
     {
         // --set beats the preset in either order, and a --set preset beats the files.
@@ -456,8 +459,9 @@ TEST(Config, WorkloadPresetSetsThePaperResolution)
     w = Params::fromConfig(c2).workload;
     EXPECT_EQ(w.width, 320);
     EXPECT_EQ(w.height, 1080);
-    EXPECT_NE(fileError("[workload]\npreset = \"paper-4k\"\n").find("workload.preset: must be one of \"\", paper-1080p"),
-              std::string::npos);
+    EXPECT_NE(
+        fileError("[workload]\npreset = \"paper-4k\"\n").find("workload.preset: must be one of \"\", paper-1080p"),
+        std::string::npos);
 }
 
 TEST(Config, ShippedConfigsLoadAndValidate)
@@ -479,7 +483,8 @@ TEST(Config, ShippedConfigsLoadAndValidate)
     Config none;
     Params::fromConfig(none);
     EXPECT_EQ(base.resolvedToml(), none.resolvedToml());
-    for (const Config::KeyInfo& k : none.registeredKeys()) EXPECT_TRUE(base.has(k.key)) << k.key << " missing from base.toml";
+    for (const Config::KeyInfo& k : none.registeredKeys())
+        EXPECT_TRUE(base.has(k.key)) << k.key << " missing from base.toml";
 
     Config paper = Config::fromFile((configs / "paper-2009.toml").string());
     const Params pp = Params::fromConfig(paper);
@@ -512,7 +517,8 @@ TEST(Config, ReadmeDocumentsEveryKey)
     for (const Config::KeyInfo& k : c.registeredKeys()) {
         const std::string row = "| `" + k.key + "` | " + k.type + " | `" + k.defaultToml + "` | " + k.range + " | ";
         EXPECT_NE(readme.find(row), std::string::npos)
-            << k.key << " is missing or stale in configs/README.md; expected a row starting\n" << row;
+            << k.key << " is missing or stale in configs/README.md; expected a row starting\n"
+            << row;
         EXPECT_FALSE(k.doc.empty()) << k.key;
     }
     const std::string doc = Params::documentation();
@@ -557,9 +563,9 @@ TEST(Config, DramImportIsAPresetAtItsPlace)
     EXPECT_EQ(p.dram.bankGroups, 2u);
     EXPECT_EQ(p.dram.banks, 8u);
     EXPECT_EQ(p.dram.tFaw, 36u);
-    EXPECT_EQ(p.dram.tRp, 17u);   // from the file
-    EXPECT_EQ(p.dram.tCl, 20u);   // written beside the import
-    EXPECT_EQ(p.dram.tRcd, 18u);  // --set
+    EXPECT_EQ(p.dram.tRp, 17u);  // from the file
+    EXPECT_EQ(p.dram.tCl, 20u);  // written beside the import
+    EXPECT_EQ(p.dram.tRcd, 18u); // --set
     EXPECT_EQ(p.dram.importProtocol, "DDR4");
     ASSERT_EQ(p.dram.warnings.size(), 1u); // one warning lists every unhonoured setting
     EXPECT_NE(p.dram.warnings[0].find("tWR = 18"), std::string::npos) << p.dram.warnings[0];
@@ -603,7 +609,8 @@ TEST(Config, EyeAndLookAtTakeExactlyThreeNumbers)
     EXPECT_EQ(v[2], 3.0f);
     EXPECT_TRUE(parseXyz(" -1.5 , 2e3 ,3 ", v));
     EXPECT_EQ(v[1], 2000.0f);
-    for (const char* bad : {"1,2,3,4", "1,2", "1,2,3,", "1,2,3x", "1;2;3", "", "1,,3", "nan,0,0", "1e40,0,0", "inf,1,2"})
+    for (const char* bad :
+         {"1,2,3,4", "1,2", "1,2,3,", "1,2,3x", "1;2;3", "", "1,,3", "nan,0,0", "1e40,0,0", "inf,1,2"})
         EXPECT_FALSE(parseXyz(bad, v)) << bad;
 
     for (const char* key : {"workload.eye", "workload.look_at"}) {

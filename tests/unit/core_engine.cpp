@@ -48,7 +48,8 @@ struct Rig {
         std::vector<RayJob> jobs(slots);
         for (RayJob& j : jobs) j.ray.d = {1, 0, 0};
         rays = std::make_unique<RaySource>(jobs, nullptr);
-        engine = std::make_unique<CoreEngine>(t, [] { return std::make_unique<FakeKernel>(2, 10); }, *rays);
+        engine = std::make_unique<CoreEngine>(
+            t, [] { return std::make_unique<FakeKernel>(2, 10); }, *rays);
         engine->begin();
     }
     CoreEngine::Issue issueNext()
@@ -112,7 +113,8 @@ TEST(CoreEngine, LongRunsOfRaysWithoutReadsDoNotRecurse)
     std::vector<RayJob> jobs(n);
     for (RayJob& j : jobs) j.ray.d = {1, 0, 0};
     RaySource rays(jobs, nullptr);
-    CoreEngine engine(t, [] { return std::make_unique<FakeKernel>(0, 0); }, rays);
+    CoreEngine engine(
+        t, [] { return std::make_unique<FakeKernel>(0, 0); }, rays);
     engine.begin();
     EXPECT_TRUE(rays.exhausted());
     EXPECT_EQ(engine.stats().rays, n);
@@ -158,7 +160,8 @@ uint64_t ddaBusyPs(CoreTiming t, uint32_t groups, uint32_t cells)
     std::vector<RayJob> jobs(1);
     jobs[0].ray.d = {1, 0, 0};
     RaySource rays(jobs, nullptr);
-    CoreEngine engine(t, [&] { return std::make_unique<FakeGroupKernel>(groups, cells); }, rays);
+    CoreEngine engine(
+        t, [&] { return std::make_unique<FakeGroupKernel>(groups, cells); }, rays);
     engine.begin();
     uint64_t now = 0;
     for (uint32_t i = 0; i < groups; ++i) {
@@ -213,9 +216,12 @@ public:
     void supply(const uint8_t*) override
     {
         ++m_step;
-        if (m_step < m_table.size()) m_req = {0x4000, 4, m_table[m_step]};
-        else if (m_step == m_table.size()) m_req = {0x2000, 16, Region::GrugRecords};
-        else ++m_ops.groupsVisited;
+        if (m_step < m_table.size())
+            m_req = {0x4000, 4, m_table[m_step]};
+        else if (m_step == m_table.size())
+            m_req = {0x2000, 16, Region::GrugRecords};
+        else
+            ++m_ops.groupsVisited;
     }
     const Hit& hit() const override { return m_hit; }
 
@@ -238,7 +244,8 @@ std::vector<CoreEngine::Issue> lookupIssues(const std::vector<Region>& table, ui
     std::vector<RayJob> jobs(1);
     jobs[0].ray.d = {1, 0, 0};
     RaySource rays(jobs, nullptr);
-    CoreEngine engine(t, [&] { return std::make_unique<FakeLookupKernel>(table); }, rays);
+    CoreEngine engine(
+        t, [&] { return std::make_unique<FakeLookupKernel>(table); }, rays);
     engine.begin();
     std::vector<CoreEngine::Issue> out;
     CoreEngine::Issue is;

@@ -117,7 +117,8 @@ TEST(Dda, IntegerWalkAgreesWithFloatReference)
         id.init(g, q, d);
         fd.init(g, p, d);
         for (int s = 0; s < 200; ++s) {
-            const bool same = id.cell()[0] == fd.cell()[0] && id.cell()[1] == fd.cell()[1] && id.cell()[2] == fd.cell()[2];
+            const bool same =
+                id.cell()[0] == fd.cell()[0] && id.cell()[1] == fd.cell()[1] && id.cell()[2] == fd.cell()[2];
             if (!same) {
                 ++differing;
                 break;

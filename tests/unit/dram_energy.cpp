@@ -42,7 +42,7 @@ TEST(DramEnergy, OneActivateReadPrechargeIsTheFormula)
     const DramActivity a = activityOf(m.channel(0), end);
     EXPECT_EQ(a.activates, 1u);
     EXPECT_EQ(a.readBursts, 1u);
-    EXPECT_EQ(a.activePs, clocks(c, c.tRas)); // ACT at 0, auto-precharge at tRAS
+    EXPECT_EQ(a.activePs, clocks(c, c.tRas));     // ACT at 0, auto-precharge at tRAS
     const double ck = double(c.clockPs()) * 1e-3; // ns
     const double act = 1.5 * (100 * (28 + 12) * ck - (50 * 28 * ck + 40 * 12 * ck)) * 2;
     const double rd = 1.5 * (300 - 50) * c.tBurst * ck * 2;
@@ -110,7 +110,8 @@ TEST(DramEnergy, LtResidencyMatchesAtOnASparseStream)
         DramModel m(c);
         DramReservation lt(c, true);
         std::vector<DramRequest> reqs;
-        for (uint64_t i = 0; i < 100; ++i) reqs.push_back(req(i, at(m, uint32_t(i % 3), i / 5 % 2), i * clocks(c, 300)));
+        for (uint64_t i = 0; i < 100; ++i)
+            reqs.push_back(req(i, at(m, uint32_t(i % 3), i / 5 % 2), i * clocks(c, 300)));
         drive(m, reqs);
         for (const DramRequest& r : reqs) lt.reserve(r.addr, r.bytes, r.arrivalPs);
         const uint64_t end = clocks(c, 100 * 300 + 1000);

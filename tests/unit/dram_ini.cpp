@@ -25,7 +25,10 @@ namespace {
 
 // The source tree: $GRUG_SOURCE_DIR, else the first parent of the working directory
 // holding configs/README.md, else the tree this file was compiled from.
-fs::path sourceDir() { return grug::test::sourceDir(); }
+fs::path sourceDir()
+{
+    return grug::test::sourceDir();
+}
 
 Dramsim3Import shipped(const std::string& name)
 {
@@ -53,7 +56,10 @@ std::string joined(const std::vector<std::string>& v)
 }
 
 // The clock period grugsim derives from the emitted dram.clock_mhz.
-uint64_t periodPs(const std::map<std::string, std::string>& v) { return dramPeriodPsFromMHz(std::stod(v.at("dram.clock_mhz"))); }
+uint64_t periodPs(const std::map<std::string, std::string>& v)
+{
+    return dramPeriodPsFromMHz(std::stod(v.at("dram.clock_mhz")));
+}
 
 // The emitted values the current DramConfig knows, validated by it.
 DramConfig asDramConfig(const std::map<std::string, std::string>& v)
@@ -79,25 +85,25 @@ DramConfig asDramConfig(const std::map<std::string, std::string>& v)
 }
 
 // A small valid DDR4 file, one required key per line (line numbers in comments).
-const std::string kMinimal = "[dram_structure]\n"  // 1
-                             "protocol = DDR4\n"   // 2
-                             "bankgroups = 2\n"    // 3
+const std::string kMinimal = "[dram_structure]\n" // 1
+                             "protocol = DDR4\n"  // 2
+                             "bankgroups = 2\n"   // 3
                              "banks_per_group = 4\n"
                              "rows = 65536\n"
                              "columns = 1024\n"
                              "device_width = 16\n"
-                             "BL = 8\n"            // 8
-                             "[timing]\n"          // 9
-                             "tCK = 0.833\n"       // 10
+                             "BL = 8\n"      // 8
+                             "[timing]\n"    // 9
+                             "tCK = 0.833\n" // 10
                              "CL = 17\n"
-                             "tRCD = 17\n"         // 12
+                             "tRCD = 17\n" // 12
                              "tRP = 17\n"
                              "tRAS = 39\n"
                              "tRFC = 420\n"
-                             "tREFI = 9360\n"      // 16
-                             "[system]\n"          // 17
+                             "tREFI = 9360\n" // 16
+                             "[system]\n"     // 17
                              "channels = 1\n"
-                             "bus_width = 64\n";   // 19
+                             "bus_width = 64\n"; // 19
 
 std::string replaced(std::string text, const std::string& from, const std::string& to)
 {
@@ -118,7 +124,10 @@ std::string errorOf(const std::string& text)
     return "";
 }
 
-Dramsim3Import imported(const std::string& text) { return importDramsim3IniText(text, "dev.ini"); }
+Dramsim3Import imported(const std::string& text)
+{
+    return importDramsim3IniText(text, "dev.ini");
+}
 
 } // namespace
 
@@ -131,16 +140,16 @@ TEST(DramIni, ShippedDdr4MatchesHandComputedValues)
     EXPECT_EQ(v.at("dram.refresh"), "true");
     EXPECT_EQ(periodPs(v), 833u);
     EXPECT_EQ(v.at("dram.channels"), "2");
-    EXPECT_EQ(v.at("dram.banks"), "8");       // 2 groups x 4
+    EXPECT_EQ(v.at("dram.banks"), "8"); // 2 groups x 4
     EXPECT_EQ(v.at("dram.bank_groups"), "2");
     EXPECT_EQ(v.at("dram.rows"), "65536");
     EXPECT_EQ(v.at("dram.burst_bytes"), "64"); // 64 bits / 8 x BL8
     EXPECT_EQ(v.at("dram.row_bytes"), "8192"); // 1024 columns x 8 B (four x16 devices)
     EXPECT_EQ(v.at("dram.t_burst"), "4");      // DDR: BL/2
     const std::map<std::string, std::string> clocks = {
-        {"dram.t_cl", "17"},     {"dram.t_rcd", "17"},   {"dram.t_rp", "17"},    {"dram.t_ras", "39"},
-        {"dram.t_rfc", "420"},   {"dram.t_refi", "9360"}, {"dram.t_rrd_s", "7"},  {"dram.t_rrd_l", "8"},
-        {"dram.t_ccd_s", "4"},   {"dram.t_ccd_l", "6"},   {"dram.t_faw", "36"},   {"dram.t_rtp", "9"}};
+        {"dram.t_cl", "17"},   {"dram.t_rcd", "17"},    {"dram.t_rp", "17"},   {"dram.t_ras", "39"},
+        {"dram.t_rfc", "420"}, {"dram.t_refi", "9360"}, {"dram.t_rrd_s", "7"}, {"dram.t_rrd_l", "8"},
+        {"dram.t_ccd_s", "4"}, {"dram.t_ccd_l", "6"},   {"dram.t_faw", "36"},  {"dram.t_rtp", "9"}};
     for (const auto& [k, want] : clocks) EXPECT_EQ(v.at(k), want) << k;
     EXPECT_EQ(v.at("dram.page_policy"), "\"open\"");
     EXPECT_EQ(v.at("dram.queue_depth"), "32");
@@ -153,8 +162,9 @@ TEST(DramIni, ShippedDdr4MatchesHandComputedValues)
     EXPECT_EQ(v.at("dram.power.vdd"), "1.2");
     EXPECT_EQ(v.at("dram.power.devices"), "4"); // 64-bit bus of x16 devices
     EXPECT_FALSE(listed(im, "[power] IDD4R"));
-    for (const char* k : {"[timing] CWL = 12 (", "[timing] tWR = 18 (", "[timing] tRFC2 = 312 (", "[power] IDD2P = 25 (",
-                          "[power] VPP = 2.5 (", "[system] queue_structure = PER_BANK (", "[other] epoch_period = 100000 ("})
+    for (const char* k :
+         {"[timing] CWL = 12 (", "[timing] tWR = 18 (", "[timing] tRFC2 = 312 (", "[power] IDD2P = 25 (",
+          "[power] VPP = 2.5 (", "[system] queue_structure = PER_BANK (", "[other] epoch_period = 100000 ("})
         EXPECT_TRUE(listed(im, k)) << k << "\n" << joined(im.unhonoured);
     EXPECT_FALSE(listed(im, "[timing] AL")) << "AL = 0 is what the model does";
     EXPECT_FALSE(listed(im, "[system] channel_size")) << "one rank";
@@ -177,7 +187,7 @@ TEST(DramIni, ShippedGddr5MatchesHandComputedValues)
     EXPECT_EQ(v.at("dram.row_bytes"), "4096"); // 128 bursts x 8 beats x 4 B
     EXPECT_EQ(v.at("dram.t_burst"), "2");      // GDDR5: BL/4
     EXPECT_EQ(v.at("dram.t_cl"), "24");
-    EXPECT_EQ(v.at("dram.t_rcd"), "24");       // from tRCDRD
+    EXPECT_EQ(v.at("dram.t_rcd"), "24"); // from tRCDRD
     EXPECT_EQ(v.at("dram.t_rp"), "24");
     EXPECT_EQ(v.at("dram.t_ras"), "56");
     EXPECT_EQ(v.at("dram.t_rfc"), "220");
@@ -195,11 +205,43 @@ TEST(DramIni, ShippedGddr5MatchesHandComputedValues)
 // Every key of a shipped file is translated or listed: none is dropped silently.
 TEST(DramIni, ShippedFilesDropNothing)
 {
-    const std::set<std::string> translated = {
-        "protocol", "bankgroups", "banks_per_group", "bankgroup_enable", "rows", "columns", "device_width", "BL",
-        "tCK", "AL", "CL", "tRCD", "tRCDRD", "tRP", "tRAS", "tRFC", "tREFI", "tRRD_S", "tRRD_L", "tCCD_S", "tCCD_L",
-        "tFAW", "tRTP", "channels", "bus_width", "channel_size", "address_mapping", "row_buf_policy",
-        "trans_queue_size", "refresh_policy", "VDD", "IDD0", "IDD2N", "IDD3N", "IDD4R", "IDD4W", "IDD5AB"};
+    const std::set<std::string> translated = {"protocol",
+                                              "bankgroups",
+                                              "banks_per_group",
+                                              "bankgroup_enable",
+                                              "rows",
+                                              "columns",
+                                              "device_width",
+                                              "BL",
+                                              "tCK",
+                                              "AL",
+                                              "CL",
+                                              "tRCD",
+                                              "tRCDRD",
+                                              "tRP",
+                                              "tRAS",
+                                              "tRFC",
+                                              "tREFI",
+                                              "tRRD_S",
+                                              "tRRD_L",
+                                              "tCCD_S",
+                                              "tCCD_L",
+                                              "tFAW",
+                                              "tRTP",
+                                              "channels",
+                                              "bus_width",
+                                              "channel_size",
+                                              "address_mapping",
+                                              "row_buf_policy",
+                                              "trans_queue_size",
+                                              "refresh_policy",
+                                              "VDD",
+                                              "IDD0",
+                                              "IDD2N",
+                                              "IDD3N",
+                                              "IDD4R",
+                                              "IDD4W",
+                                              "IDD5AB"};
     for (const char* name : {"ddr4-2400-x16.ini", "gddr5.ini"}) {
         const Dramsim3Import im = shipped(name);
         std::ifstream in(sourceDir() / "configs" / "dram" / name);
@@ -226,12 +268,12 @@ TEST(DramIni, ShippedFilesDropNothing)
 TEST(DramIni, ValuesComeInTheContractOrder)
 {
     const std::vector<std::string> order = {
-        "dram.model",      "dram.refresh",   "dram.clock_mhz", "dram.channels",   "dram.banks",
-        "dram.bank_groups", "dram.rows",     "dram.burst_bytes", "dram.row_bytes", "dram.t_burst",
-        "dram.t_cl",       "dram.t_rcd",     "dram.t_rp",      "dram.t_ras",      "dram.t_rfc",
-        "dram.t_refi",     "dram.t_rrd_s",   "dram.t_rrd_l",   "dram.t_ccd_s",    "dram.t_ccd_l",
-        "dram.t_faw",      "dram.t_rtp",     "dram.page_policy", "dram.queue_depth", "dram.address_mapping",
-        "dram.power.vdd",  "dram.power.idd0", "dram.power.idd2n", "dram.power.idd3n", "dram.power.idd4r",
+        "dram.model",       "dram.refresh",      "dram.clock_mhz",    "dram.channels",    "dram.banks",
+        "dram.bank_groups", "dram.rows",         "dram.burst_bytes",  "dram.row_bytes",   "dram.t_burst",
+        "dram.t_cl",        "dram.t_rcd",        "dram.t_rp",         "dram.t_ras",       "dram.t_rfc",
+        "dram.t_refi",      "dram.t_rrd_s",      "dram.t_rrd_l",      "dram.t_ccd_s",     "dram.t_ccd_l",
+        "dram.t_faw",       "dram.t_rtp",        "dram.page_policy",  "dram.queue_depth", "dram.address_mapping",
+        "dram.power.vdd",   "dram.power.idd0",   "dram.power.idd2n",  "dram.power.idd3n", "dram.power.idd4r",
         "dram.power.idd4w", "dram.power.idd5ab", "dram.power.devices"};
     const Dramsim3Import im = shipped("ddr4-2400-x16.ini");
     ASSERT_EQ(im.values.size(), order.size());
@@ -248,7 +290,8 @@ TEST(DramIni, OptionalKeysTakeTheirDefaults)
     EXPECT_EQ(v.at("dram.address_mapping"), "\"chrobabgraco\"");
     EXPECT_TRUE(imported(kMinimal).unhonoured.empty()) << joined(imported(kMinimal).unhonoured);
 
-    const std::string sys = kMinimal + "row_buf_policy = CLOSE_PAGE\ntrans_queue_size = 12\naddress_mapping = RoRaBgBaChCo\n";
+    const std::string sys =
+        kMinimal + "row_buf_policy = CLOSE_PAGE\ntrans_queue_size = 12\naddress_mapping = RoRaBgBaChCo\n";
     const auto w = valuesOf(imported(sys));
     EXPECT_EQ(w.at("dram.page_policy"), "\"closed\"");
     EXPECT_EQ(w.at("dram.queue_depth"), "12");
@@ -263,10 +306,10 @@ TEST(DramIni, BurstClocksAndColumnsFollowDramsim3PerProtocol)
         const char* protocol;
         int bl, columns, width, tBurst, rowBytes;
     };
-    const Case cases[] = {{"DDR3", 8, 1024, 64, 4, 8192},  {"DDR4", 8, 1024, 64, 4, 8192},
+    const Case cases[] = {{"DDR3", 8, 1024, 64, 4, 8192},    {"DDR4", 8, 1024, 64, 4, 8192},
                           {"LPDDR4", 16, 1024, 32, 8, 4096}, {"GDDR5", 8, 128, 32, 2, 4096},
-                          {"GDDR5X", 16, 64, 32, 2, 4096},  {"GDDR6", 16, 64, 16, 1, 2048},
-                          {"HBM", 4, 64, 128, 2, 2048},     {"HBM2", 4, 64, 128, 2, 2048}};
+                          {"GDDR5X", 16, 64, 32, 2, 4096},   {"GDDR6", 16, 64, 16, 1, 2048},
+                          {"HBM", 4, 64, 128, 2, 2048},      {"HBM2", 4, 64, 128, 2, 2048}};
     for (const Case& c : cases) {
         std::string t = replaced(kMinimal, "protocol = DDR4", std::string("protocol = ") + c.protocol);
         t = replaced(t, "BL = 8", "BL = " + std::to_string(c.bl));
@@ -279,8 +322,9 @@ TEST(DramIni, BurstClocksAndColumnsFollowDramsim3PerProtocol)
         EXPECT_EQ(v.at("dram.burst_bytes"), std::to_string(c.width / 8 * c.bl)) << c.protocol;
         EXPECT_EQ(dramsim3BurstClocks(c.protocol, uint32_t(c.bl)), uint32_t(c.tBurst)) << c.protocol;
     }
-    EXPECT_NE(errorOf(replaced(kMinimal, "protocol = DDR4", "protocol = GDDR6")).find("dev.ini:8: [dram_structure] BL:"),
-              std::string::npos); // BL8 is half a GDDR6 clock in DRAMsim3's rule
+    EXPECT_NE(
+        errorOf(replaced(kMinimal, "protocol = DDR4", "protocol = GDDR6")).find("dev.ini:8: [dram_structure] BL:"),
+        std::string::npos); // BL8 is half a GDDR6 clock in DRAMsim3's rule
 }
 
 TEST(DramIni, GddrTimesActToReadWithTrcdrd)
@@ -300,7 +344,8 @@ TEST(DramIni, GddrTimesActToReadWithTrcdrd)
 // dram.clock_mhz carries enough digits that grugsim's period rounding gives tCK to the ps.
 TEST(DramIni, ClockRoundTripsToTheDevicePeriod)
 {
-    for (const char* tck : {"0.357", "0.5", "0.625", "0.667", "0.682", "0.75", "0.833", "0.937", "1.071", "1.25", "2.5"}) {
+    for (const char* tck :
+         {"0.357", "0.5", "0.625", "0.667", "0.682", "0.75", "0.833", "0.937", "1.071", "1.25", "2.5"}) {
         const auto v = valuesOf(imported(replaced(kMinimal, "tCK = 0.833", std::string("tCK = ") + tck)));
         EXPECT_EQ(std::stod(v.at("dram.clock_mhz")), 1000.0 / std::stod(tck)) << tck << ": " << v.at("dram.clock_mhz");
         EXPECT_EQ(periodPs(v), uint64_t(std::llround(std::stod(tck) * 1000))) << tck;
@@ -316,21 +361,24 @@ TEST(DramIni, BankgroupEnableFalseFoldsTheGroups)
 
 TEST(DramIni, UnhonouredSettingsAreListed)
 {
-    const std::string t = replaced(kMinimal, "tRCD = 17\n", "tRCD = 17\ntWR = 18\nAL = 2\nfoo_bar = 3\n") +
-                          "channel_size = 8192\nrefresh_policy = BANK_LEVEL_STAGGERED\ncmd_queue_size = 8\n"
-                          "[power]\nVDD = 1.2\nIDD0 = 60\nIDD6x = 30\n[other]\noutput_level = 1\n[thermal]\namb_temp = 40\n";
+    const std::string t =
+        replaced(kMinimal, "tRCD = 17\n", "tRCD = 17\ntWR = 18\nAL = 2\nfoo_bar = 3\n") +
+        "channel_size = 8192\nrefresh_policy = BANK_LEVEL_STAGGERED\ncmd_queue_size = 8\n"
+        "[power]\nVDD = 1.2\nIDD0 = 60\nIDD6x = 30\n[other]\noutput_level = 1\n[thermal]\namb_temp = 40\n";
     const Dramsim3Import im = imported(t);
     const std::string all = joined(im.unhonoured);
     EXPECT_TRUE(listed(im, "[timing] tWR = 18 (writes are not modelled)")) << all;
     EXPECT_TRUE(listed(im, "[timing] AL = 2 (")) << all;
     EXPECT_TRUE(listed(im, "[timing] foo_bar = 3 (not a DRAMsim3 setting")) << all;
     // 8 Gb x16, four devices: 4096 MB a rank.
-    EXPECT_TRUE(listed(im, "[system] channel_size = 8192 (2 ranks of 4096 MB; the model has one rank per channel)")) << all;
+    EXPECT_TRUE(listed(im, "[system] channel_size = 8192 (2 ranks of 4096 MB; the model has one rank per channel)"))
+        << all;
     EXPECT_TRUE(listed(im, "[system] refresh_policy = BANK_LEVEL_STAGGERED (")) << all;
     EXPECT_TRUE(listed(im, "[system] cmd_queue_size = 8 (")) << all;
     EXPECT_FALSE(listed(im, "[power] VDD")) << all; // read: dram.power.vdd
     EXPECT_FALSE(listed(im, "[power] IDD0")) << all;
-    EXPECT_TRUE(listed(im, "[power] IDD6x = 30 (power-down and self-refresh currents are not in the energy model)")) << all;
+    EXPECT_TRUE(listed(im, "[power] IDD6x = 30 (power-down and self-refresh currents are not in the energy model)"))
+        << all;
     EXPECT_TRUE(listed(im, "[other] output_level = 1 (")) << all;
     EXPECT_TRUE(listed(im, "[thermal] amb_temp = 40 (")) << all;
     EXPECT_EQ(im.unhonoured.size(), 9u) << all;
@@ -348,7 +396,8 @@ TEST(DramIni, RanksFromChannelSize)
     EXPECT_NE(small.unhonoured[0].find("channel_size absent"), std::string::npos) << small.unhonoured[0];
     EXPECT_NE(small.unhonoured[0].find("4 ranks of 256 MB"), std::string::npos) << small.unhonoured[0];
     EXPECT_TRUE(imported(kMinimal + "channel_size = 4096\n").unhonoured.empty());
-    EXPECT_TRUE(listed(imported(kMinimal + "channel_size = 2048\n"), "[system] channel_size = 2048 (less than one rank"));
+    EXPECT_TRUE(
+        listed(imported(kMinimal + "channel_size = 2048\n"), "[system] channel_size = 2048 (less than one rank"));
     EXPECT_TRUE(listed(imported(kMinimal + "channel_size = 6144\n"),
                        "[system] channel_size = 6144 (DRAMsim3 rounds it down to 4096 MB)"));
 }
@@ -368,13 +417,22 @@ TEST(DramIni, SyntaxCommentsCaseAndWhitespace)
 
 TEST(DramIni, MissingRequiredKeysNameFileAndKey)
 {
-    const std::vector<std::pair<std::string, std::string>> lines = {
-        {"protocol = DDR4\n", "protocol"}, {"bankgroups = 2\n", "bankgroups"}, {"banks_per_group = 4\n", "banks_per_group"},
-        {"rows = 65536\n", "rows"},        {"columns = 1024\n", "columns"},    {"device_width = 16\n", "device_width"},
-        {"BL = 8\n", "BL"},                {"tCK = 0.833\n", "tCK"},           {"CL = 17\n", "CL"},
-        {"tRCD = 17\n", "tRCD"},           {"tRP = 17\n", "tRP"},              {"tRAS = 39\n", "tRAS"},
-        {"tRFC = 420\n", "tRFC"},          {"tREFI = 9360\n", "tREFI"},        {"channels = 1\n", "channels"},
-        {"bus_width = 64\n", "bus_width"}};
+    const std::vector<std::pair<std::string, std::string>> lines = {{"protocol = DDR4\n", "protocol"},
+                                                                    {"bankgroups = 2\n", "bankgroups"},
+                                                                    {"banks_per_group = 4\n", "banks_per_group"},
+                                                                    {"rows = 65536\n", "rows"},
+                                                                    {"columns = 1024\n", "columns"},
+                                                                    {"device_width = 16\n", "device_width"},
+                                                                    {"BL = 8\n", "BL"},
+                                                                    {"tCK = 0.833\n", "tCK"},
+                                                                    {"CL = 17\n", "CL"},
+                                                                    {"tRCD = 17\n", "tRCD"},
+                                                                    {"tRP = 17\n", "tRP"},
+                                                                    {"tRAS = 39\n", "tRAS"},
+                                                                    {"tRFC = 420\n", "tRFC"},
+                                                                    {"tREFI = 9360\n", "tREFI"},
+                                                                    {"channels = 1\n", "channels"},
+                                                                    {"bus_width = 64\n", "bus_width"}};
     EXPECT_EQ(errorOf(kMinimal), "");
     for (const auto& [line, key] : lines) {
         const std::string m = errorOf(replaced(kMinimal, line, ""));
@@ -387,13 +445,16 @@ TEST(DramIni, MissingRequiredKeysNameFileAndKey)
 
 TEST(DramIni, BadValuesNameFileLineAndKey)
 {
-    EXPECT_EQ(errorOf(replaced(kMinimal, "tCK = 0.833", "tCK = abc")), "dev.ini:10: [timing] tCK: not a number (got 'abc')");
+    EXPECT_EQ(errorOf(replaced(kMinimal, "tCK = 0.833", "tCK = abc")),
+              "dev.ini:10: [timing] tCK: not a number (got 'abc')");
     EXPECT_EQ(errorOf(replaced(kMinimal, "tRCD = 17", "tRCD = 17.5")),
               "dev.ini:12: [timing] tRCD: must be a whole number from 0 to 4294967295 (got '17.5')");
     EXPECT_EQ(errorOf(replaced(kMinimal, "tRCD = 17", "tRCD = -1")),
               "dev.ini:12: [timing] tRCD: must be a whole number from 0 to 4294967295 (got '-1')");
-    EXPECT_EQ(errorOf(replaced(kMinimal, "tCK = 0.833", "tCK = 0")), "dev.ini:10: [timing] tCK: must be a positive period in ns (got '0')");
-    EXPECT_NE(errorOf(replaced(kMinimal, "rows = 65536", "rows = 60000")).find("dev.ini:5: [dram_structure] rows: must be a power of two"),
+    EXPECT_EQ(errorOf(replaced(kMinimal, "tCK = 0.833", "tCK = 0")),
+              "dev.ini:10: [timing] tCK: must be a positive period in ns (got '0')");
+    EXPECT_NE(errorOf(replaced(kMinimal, "rows = 65536", "rows = 60000"))
+                  .find("dev.ini:5: [dram_structure] rows: must be a power of two"),
               std::string::npos);
     EXPECT_NE(errorOf(replaced(kMinimal, "bus_width = 64", "bus_width = 8")).find("dev.ini:19: [system] bus_width: "),
               std::string::npos);
@@ -420,10 +481,13 @@ TEST(DramIni, BadMappingPolicyAndProtocolNameTheValue)
     }
     EXPECT_EQ(errorOf(kMinimal + "row_buf_policy = OPEN\n"),
               "dev.ini:20: [system] row_buf_policy: must be OPEN_PAGE or CLOSE_PAGE (got 'OPEN')");
-    EXPECT_EQ(errorOf(kMinimal + "refresh_policy = SOMETIMES\n").rfind("dev.ini:20: [system] refresh_policy: must be", 0), 0u);
+    EXPECT_EQ(
+        errorOf(kMinimal + "refresh_policy = SOMETIMES\n").rfind("dev.ini:20: [system] refresh_policy: must be", 0),
+        0u);
     for (const char* p : {"DDR5", "HMC", "ddr4"}) {
         const std::string e = errorOf(replaced(kMinimal, "protocol = DDR4", std::string("protocol = ") + p));
-        EXPECT_EQ(e.rfind(std::string("dev.ini:2: [dram_structure] protocol: unknown protocol '") + p + "'", 0), 0u) << e;
+        EXPECT_EQ(e.rfind(std::string("dev.ini:2: [dram_structure] protocol: unknown protocol '") + p + "'", 0), 0u)
+            << e;
     }
 }
 
@@ -441,7 +505,8 @@ TEST(DramIni, UnreadableFileNamesThePath)
             importDramsim3Ini(path);
             FAIL() << path << ": no error";
         } catch (const InputError& e) {
-            EXPECT_EQ(std::string(e.what()), std::string(path) + ": not a regular file (a DRAMsim3 device file is expected)");
+            EXPECT_EQ(std::string(e.what()),
+                      std::string(path) + ": not a regular file (a DRAMsim3 device file is expected)");
         }
     }
 }

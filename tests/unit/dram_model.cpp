@@ -339,7 +339,8 @@ TEST(DramReservation, IdleLatencyEqualsBankedModel)
     DramModel m(c);
     DramReservation lt(c, true);
     std::vector<DramRequest> reqs;
-    for (uint64_t i = 0; i < 200; ++i) reqs.push_back(req(i, (rng() % (1u << 20)) & ~uint64_t(63), i * clocks(c, 500), 64));
+    for (uint64_t i = 0; i < 200; ++i)
+        reqs.push_back(req(i, (rng() % (1u << 20)) & ~uint64_t(63), i * clocks(c, 500), 64));
     const auto done = drive(m, reqs);
     for (uint64_t i = 0; i < 200; ++i) EXPECT_EQ(lt.reserve(reqs[i].addr, 64, reqs[i].arrivalPs), done[i].finishPs);
     EXPECT_EQ(lt.stats().rowHits, m.stats().rowHits);
@@ -361,7 +362,8 @@ TEST(DramReservation, SparseStreamMatchesBankedModelUnderEveryPagePolicy)
             std::mt19937_64 rng(29);
             std::vector<DramRequest> reqs;
             for (uint64_t i = 0; i < 300; ++i)
-                reqs.push_back(req(i, (rng() % (1u << 18)) & ~uint64_t(31), i * clocks(c, 400), uint32_t(32 + rng() % 97)));
+                reqs.push_back(
+                    req(i, (rng() % (1u << 18)) & ~uint64_t(31), i * clocks(c, 400), uint32_t(32 + rng() % 97)));
             const auto done = drive(m, reqs);
             for (uint64_t i = 0; i < reqs.size(); ++i) {
                 // LT has no command bus: a request of several bursts may get its ACTs
@@ -566,7 +568,7 @@ TEST(DramConfig, PresetsHaveTheirPeakBandwidth)
         EXPECT_DOUBLE_EQ(c.peakBytesPerSecond(),
                          double(c.channels) * c.burstBytes * 1e12 / (double(c.tBurst) * double(c.clockPs())));
     }
-    EXPECT_DOUBLE_EQ(DramConfig::preset("ddr4").peakBytesPerSecond(), 51.2e9); // 625 ps exactly
+    EXPECT_DOUBLE_EQ(DramConfig::preset("ddr4").peakBytesPerSecond(), 51.2e9);     // 625 ps exactly
     EXPECT_NEAR(DramConfig::preset("gddr3").peakBytesPerSecond(), 140.8e9, 0.1e9); // GTX 280 class
     EXPECT_NEAR(DramConfig::preset("gddr6").peakBytesPerSecond(), 448e9, 1e9);
     EXPECT_THROW(DramConfig::preset("hbm9"), InputError);

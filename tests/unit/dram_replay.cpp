@@ -24,7 +24,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path sourceDir() { return grug::test::sourceDir(); }
+fs::path sourceDir()
+{
+    return grug::test::sourceDir();
+}
 
 // The shipped DDR4-2400 x16 device, through dram.import as a run reads it.
 DramConfig ddr4File()
@@ -47,7 +50,10 @@ DramReplayResult replayText(const DramConfig& c, const std::string& text, uint32
     return replayAt(c, requestsFromTrace(parseDramTrace(text, "t.trace"), c, maxRequestBytes, "t.trace"));
 }
 
-double meanPs(const std::vector<uint64_t>& v) { return summariseLatency(v).meanPs; }
+double meanPs(const std::vector<uint64_t>& v)
+{
+    return summariseLatency(v).meanPs;
+}
 
 } // namespace
 
@@ -119,8 +125,8 @@ TEST(DramTrace, MalformedLinesAndWritesNameTheLine)
 TEST(DramTrace, ARequestsBurstsJoinAgainUpToItsSize)
 {
     const DramConfig c = oneChannel(); // 32 B bursts
-    const std::string text = traceLine(0x100, 6) + traceLine(0x120, 6) + traceLine(0x140, 6) + traceLine(0x160, 6) +
-                             traceLine(0x180, 7);
+    const std::string text =
+        traceLine(0x100, 6) + traceLine(0x120, 6) + traceLine(0x140, 6) + traceLine(0x160, 6) + traceLine(0x180, 7);
     const auto lines = parseDramTrace(text, "t");
     // Up to 40 B: at most three bursts per request; the next cycle starts anew.
     const auto joined = requestsFromTrace(lines, c, 40, "t");
@@ -212,7 +218,8 @@ TEST(DramReplay, LtReplaysAnUnsaturatedStreamAsAtDoes)
             const AddressDecoder d(c);
             std::string text;
             for (int i = 0; i < 2000; ++i)
-                text += traceLine(d.encode({0, uint32_t(i * 7 % 8), uint64_t(i / 16 % 3), uint32_t(i % 64)}), uint64_t(i) * gap);
+                text += traceLine(d.encode({0, uint32_t(i * 7 % 8), uint64_t(i / 16 % 3), uint32_t(i % 64)}),
+                                  uint64_t(i) * gap);
             const auto reqs = requestsFromTrace(parseDramTrace(text, "t"), c, 0, "t");
             const DramReplayResult at = replayAt(c, reqs), lt = replayLt(c, reqs);
             EXPECT_EQ(lt.bytes, at.bytes);

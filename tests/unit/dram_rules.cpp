@@ -82,10 +82,10 @@ TEST(DramRules, ReadSpacingDependsOnTheBankGroup)
 {
     const DramConfig c = grouped();
     TimingChecker ck(c, false);
-    ck.insert(DramCommand::Act, 0, 0, 1);                 // reads from 12
-    ck.insert(DramCommand::Act, 4, clocks(c, 3), 1);      // from 15
-    ck.insert(DramCommand::Act, 1, clocks(c, 6), 1);      // from 18
-    ck.insert(DramCommand::Rd, 0, clocks(c, c.tRcd));     // RD at 12
+    ck.insert(DramCommand::Act, 0, 0, 1);                             // reads from 12
+    ck.insert(DramCommand::Act, 4, clocks(c, 3), 1);                  // from 15
+    ck.insert(DramCommand::Act, 1, clocks(c, 6), 1);                  // from 18
+    ck.insert(DramCommand::Rd, 0, clocks(c, c.tRcd));                 // RD at 12
     EXPECT_EQ(ck.earliest(DramCommand::Rd, 4, 0), clocks(c, 12 + 5)); // tCCD_S = 5 beats nextRd 15
     EXPECT_EQ(ck.earliest(DramCommand::Rd, 1, 0), clocks(c, 12 + 7)); // tCCD_L = 7 beats nextRd 18
 }
@@ -165,14 +165,20 @@ TEST(DramRules, IdleRequestsCostTheSameInLtAndAt)
             const uint64_t at = drive(m, {req(1, addr, now, bytes)})[0].finishPs;
             const uint64_t booked = lt.reserve(addr, bytes, now);
             const uint64_t copy = free.reserve(addr, bytes, now);
-            if (!rules) { EXPECT_EQ(copy, booked); } // contention off: an in-order idle copy
+            if (!rules) {
+                EXPECT_EQ(copy, booked);
+            } // contention off: an in-order idle copy
             const uint64_t bursts = m.decoder().burstCount(addr, bytes);
             const uint64_t diff = booked > at ? booked - at : at - booked;
-            if (!rules) { EXPECT_EQ(booked, at) << addr << " " << bytes; }
+            if (!rules) {
+                EXPECT_EQ(booked, at) << addr << " " << bytes;
+            }
             EXPECT_LE(diff, clocks(c, bursts)) << addr << " " << bytes;
             slips += diff != 0;
         }
-        if (rules) { EXPECT_GT(slips, 0u); } // the bound is tested, not vacuous
+        if (rules) {
+            EXPECT_GT(slips, 0u);
+        } // the bound is tested, not vacuous
     }
 }
 
@@ -182,7 +188,8 @@ TEST(DramRules, RulesSlowAStreamDownOnlyWhenOn)
     c.refresh = false;
     std::vector<DramRequest> reqs;
     std::mt19937_64 rng(5);
-    for (uint64_t i = 0; i < 400; ++i) reqs.push_back(req(i, (rng() % (1u << 26)) & ~uint64_t(63), i * clocks(c, 3), 64));
+    for (uint64_t i = 0; i < 400; ++i)
+        reqs.push_back(req(i, (rng() % (1u << 26)) & ~uint64_t(63), i * clocks(c, 3), 64));
     DramModel base(c);
     const uint64_t t0 = lastFinish(drive(base, reqs));
     c.bankGroups = 4;
@@ -249,7 +256,7 @@ TEST(AddressMapping, BadStringsNameTheKey)
     rejects("rocobach", 0, "dram.address_mapping");     // five fields
     rejects("rorobgbachco", 0, "dram.address_mapping"); // ro twice, ra missing
     rejects("xxrobgbachco", 0, "dram.address_mapping");
-    rejects("chrobabgraco", 0, "dram.rows");            // ch has bits above ro
+    rejects("chrobabgraco", 0, "dram.rows"); // ch has bits above ro
     DramConfig ok = DramConfig::preset("ddr4");
     ok.addressMapping = "rarochbgbaco"; // only ra (no bits) above ro: rows unbounded
     EXPECT_NO_THROW(ok.validate());

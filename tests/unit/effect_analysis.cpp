@@ -206,9 +206,9 @@ TEST(EffectAnalysis, OnlySmoothMetalsAreMirrors)
     EXPECT_FALSE(r.reflections.calledFor) << reasonsOf(r.reflections);
     EXPECT_FALSE(r.reflections.enabled);
     EXPECT_EQ(r.materialReflects, (std::vector<uint8_t>{0, 0}));
-    EXPECT_TRUE(anyReasonContains(r.reflections,
-                                  "material 'default' metallic 1.00 is rough (1.00 > 0.10): glossy, no mirror ray, on 4 "
-                                  "triangles"))
+    EXPECT_TRUE(anyReasonContains(
+        r.reflections, "material 'default' metallic 1.00 is rough (1.00 > 0.10): glossy, no mirror ray, on 4 "
+                       "triangles"))
         << reasonsOf(r.reflections);
     EXPECT_TRUE(anyReasonContains(r.reflections, "with roughness <= 0.10")) << reasonsOf(r.reflections);
 
@@ -230,7 +230,7 @@ TEST(EffectAnalysis, DefaultSpecularNeverCallsForReflections)
 {
     Material smooth = named("smooth_plastic"); // glTF default specular 1.0
     smooth.roughness = 0.0f;
-    Material hot = named("hot_specular");      // out of the extension's [0, 1]
+    Material hot = named("hot_specular"); // out of the extension's [0, 1]
     hot.specular = 1.5f;
     hot.roughness = 0.1f;
     Material hotRough = named("hot_rough");

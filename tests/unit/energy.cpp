@@ -44,10 +44,18 @@ SchemeStats tinyGrug()
 
 // Every figure a round number, so the expected sums are exact.
 const std::vector<std::string> kFigures = {
-    "energy.core.pj_ray_setup=50", "energy.core.pj_node=5",        "energy.core.pj_leaf=1",
-    "energy.core.pj_triangle=100", "energy.core.pj_push=2",        "energy.core.pj_pop=3",
-    "energy.grug_unit.pj_hash=4",  "energy.grug_unit.pj_dda_init=16", "energy.grug_unit.pj_dda_step=2",
-    "energy.grug_unit.pj_done_check=1", "energy.table_memory.pj_per_read=20", "energy.done_buffer.pj_per_access=8",
+    "energy.core.pj_ray_setup=50",
+    "energy.core.pj_node=5",
+    "energy.core.pj_leaf=1",
+    "energy.core.pj_triangle=100",
+    "energy.core.pj_push=2",
+    "energy.core.pj_pop=3",
+    "energy.grug_unit.pj_hash=4",
+    "energy.grug_unit.pj_dda_init=16",
+    "energy.grug_unit.pj_dda_step=2",
+    "energy.grug_unit.pj_done_check=1",
+    "energy.table_memory.pj_per_read=20",
+    "energy.done_buffer.pj_per_access=8",
 };
 
 } // namespace
@@ -229,12 +237,13 @@ TEST(Energy, TimedCachesCostTheirAccessesAndFills)
 // GrUG's table in DRAM; all of it in total_mm2 of both schemes (kd: L1 and L2).
 TEST(Energy, CacheAreaIsTheSramRuleAtEachCapacity)
 {
-    const std::vector<std::string> s = {"core.count=4", "area.sram.um2_per_bit=0.5", "area.sram.bank_um2=1000",
-                                        "cache.l1.enabled=true", "cache.l1.size_kib=16", "cache.l2.enabled=true",
-                                        "cache.l2.size_kib=512", "table_memory.organisation=dram",
-                                        "table_memory.cache_kib=64"};
+    const std::vector<std::string> s = {
+        "core.count=4",          "area.sram.um2_per_bit=0.5",      "area.sram.bank_um2=1000",
+        "cache.l1.enabled=true", "cache.l1.size_kib=16",           "cache.l2.enabled=true",
+        "cache.l2.size_kib=512", "table_memory.organisation=dram", "table_memory.cache_kib=64"};
     const Params p = params(s);
-    // um^2: L1 16 KiB = 131072 bits x 0.5 + 1000 = 66536; L2 512 KiB = 2097152 + 1000; table cache 64 KiB = 262144 + 1000.
+    // um^2: L1 16 KiB = 131072 bits x 0.5 + 1000 = 66536; L2 512 KiB = 2097152 + 1000; table cache 64 KiB = 262144 +
+    // 1000.
     const double l1 = 66536e-6, l2 = 2098152e-6, tc = 263144e-6;
     const nlohmann::json g = areaJson(p, tinyGrug(), 1 << 20);
     EXPECT_DOUBLE_EQ(g["cache"]["levels"]["l1"]["mm2_each"].get<double>(), l1);

@@ -76,8 +76,7 @@ public:
         int view = addView(p.data(), p.size() * sizeof(glm::vec3));
         return addAccessor(view, kFloat, "VEC3", p.size());
     }
-    template <typename T>
-    int addIndices(const std::vector<T>& idx)
+    template <typename T> int addIndices(const std::vector<T>& idx)
     {
         const int comp = sizeof(T) == 1 ? kU8 : sizeof(T) == 2 ? kU16 : kU32;
         return addAccessor(addView(idx.data(), idx.size() * sizeof(T)), comp, "SCALAR", idx.size());
@@ -126,7 +125,10 @@ private:
 
 const std::vector<glm::vec3> kTri = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
 
-json quat(double x, double y, double z, double w) { return json::array({x, y, z, w}); }
+json quat(double x, double y, double z, double w)
+{
+    return json::array({x, y, z, w});
+}
 
 void expectNear(const glm::vec3& a, const glm::vec3& b, const char* what, float tol = 1e-5f)
 {
@@ -135,7 +137,10 @@ void expectNear(const glm::vec3& a, const glm::vec3& b, const char* what, float 
     EXPECT_NEAR(a.z, b.z, tol) << what;
 }
 
-glm::vec3 vertex(const Scene& s, size_t tri, int k) { return s.positions[s.triangles[tri][k]]; }
+glm::vec3 vertex(const Scene& s, size_t tri, int k)
+{
+    return s.positions[s.triangles[tri][k]];
+}
 
 // Loads and returns the InputError message ("" and a failure when nothing is thrown).
 std::string loadError(const std::string& path)
@@ -149,12 +154,12 @@ std::string loadError(const std::string& path)
     return {};
 }
 
-#define EXPECT_INPUT_ERROR(path, phrase)                                                       \
-    do {                                                                                       \
-        const std::string p_ = (path);                                                         \
-        const std::string m_ = loadError(p_);                                                  \
-        EXPECT_EQ(m_.rfind(p_, 0), 0u) << "message does not start with the path: " << m_;     \
-        EXPECT_NE(m_.find(phrase), std::string::npos) << "missing '" << (phrase) << "': " << m_; \
+#define EXPECT_INPUT_ERROR(path, phrase)                                                                               \
+    do {                                                                                                               \
+        const std::string p_ = (path);                                                                                 \
+        const std::string m_ = loadError(p_);                                                                          \
+        EXPECT_EQ(m_.rfind(p_, 0), 0u) << "message does not start with the path: " << m_;                              \
+        EXPECT_NE(m_.find(phrase), std::string::npos) << "missing '" << (phrase) << "': " << m_;                       \
     } while (0)
 
 TEST(GltfLoader, NodeHierarchyMatrixAndTrs)
@@ -164,11 +169,9 @@ TEST(GltfLoader, NodeHierarchyMatrixAndTrs)
     // Node 0 is the second root, to show the walk follows scene.nodes, not node indices.
     d.push("nodes", {{"mesh", mesh}, {"translation", {0, 0, -50}}});
     // Root: matrix = T(10,0,0) * S(2), column-major.
-    d.push("nodes", {{"mesh", mesh}, {"children", {2}},
-                     {"matrix", {2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 10, 0, 0, 1}}});
+    d.push("nodes", {{"mesh", mesh}, {"children", {2}}, {"matrix", {2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 10, 0, 0, 1}}});
     // Child: T(0,1,0) * Rz(90).
-    d.push("nodes", {{"mesh", mesh}, {"children", {3}}, {"translation", {0, 1, 0}},
-                     {"rotation", quat(0, 0, kS, kS)}});
+    d.push("nodes", {{"mesh", mesh}, {"children", {3}}, {"translation", {0, 1, 0}}, {"rotation", quat(0, 0, kS, kS)}});
     // Grandchild: T(0,0,5) * S(1,1,3).
     d.push("nodes", {{"mesh", mesh}, {"translation", {0, 0, 5}}, {"scale", {1, 1, 3}}});
     d.push("scenes", {{"nodes", {1, 0}}});
@@ -198,9 +201,7 @@ TEST(GltfLoader, TriangleOrderAcrossRootsChildrenAndPrimitives)
 {
     GltfDoc d;
     for (int m = 0; m < 6; ++m) d.push("materials", {{"name", "m" + std::to_string(m)}});
-    auto prim = [&](int mat) {
-        return json{{"attributes", {{"POSITION", d.addVec3(kTri)}}}, {"material", mat}};
-    };
+    auto prim = [&](int mat) { return json{{"attributes", {{"POSITION", d.addVec3(kTri)}}}, {"material", mat}}; };
     int meshA = d.push("meshes", {{"primitives", {prim(0), prim(1)}}});
     int meshB = d.push("meshes", {{"primitives", {prim(2)}}});
     int meshC = d.push("meshes", {{"primitives", {prim(3), prim(4)}}});
@@ -236,9 +237,7 @@ TEST(GltfLoader, IndexedU8U16U32AndNonIndexed)
     GltfDoc d;
     const std::vector<glm::vec3> quad = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
     int pos = d.addVec3(quad);
-    auto indexed = [&](int acc) {
-        return json{{"attributes", {{"POSITION", pos}}}, {"indices", acc}, {"mode", 4}};
-    };
+    auto indexed = [&](int acc) { return json{{"attributes", {{"POSITION", pos}}}, {"indices", acc}, {"mode", 4}}; };
     json prims = {indexed(d.addIndices(std::vector<uint8_t>{0, 1, 2, 2, 1, 3})),
                   indexed(d.addIndices(std::vector<uint16_t>{0, 1, 2, 2, 1, 3})),
                   indexed(d.addIndices(std::vector<uint32_t>{0, 1, 2, 2, 1, 3})),
@@ -271,8 +270,8 @@ TEST(GltfLoader, ByteStrideAndOffsets)
     // Indices with an accessor byteOffset: skip two leading u16 values.
     int iv = d.addView(std::vector<uint16_t>{99, 99, 2, 1, 0, 0}.data(), 12);
     int idxAcc = d.addAccessor(iv, kU16, "SCALAR", 3, 4);
-    d.push("meshes", {{"primitives", {{{"attributes", {{"POSITION", posAcc}, {"NORMAL", nrmAcc}}},
-                                       {"indices", idxAcc}}}}});
+    d.push("meshes",
+           {{"primitives", {{{"attributes", {{"POSITION", posAcc}, {"NORMAL", nrmAcc}}}, {"indices", idxAcc}}}}});
     d.push("nodes", {{"mesh", 0}});
     Scene s = loadGltf(d.writeGlb(test::makeTempDir("gltf"), "stride"));
     ASSERT_EQ(s.triangleCount(), 1u);
@@ -338,8 +337,9 @@ TEST(GltfLoader, StripAndFanAreTriangulated)
 {
     GltfDoc d;
     int pos = d.addVec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}});
-    d.push("meshes", {{"primitives", {{{"attributes", {{"POSITION", pos}}}, {"mode", 5}},
-                                      {{"attributes", {{"POSITION", pos}}}, {"mode", 6}}}}});
+    d.push("meshes", {{"primitives",
+                       {{{"attributes", {{"POSITION", pos}}}, {"mode", 5}},
+                        {{"attributes", {{"POSITION", pos}}}, {"mode", 6}}}}});
     d.push("nodes", {{"mesh", 0}});
     Scene s = loadGltf(d.writeGltf(test::makeTempDir("gltf"), "strip"));
     ASSERT_EQ(s.triangleCount(), 6u);
@@ -355,15 +355,15 @@ TEST(GltfLoader, MaterialsExtensionsAndDefaults)
     GltfDoc d;
     d.push("materials",
            {{"name", "full"},
-            {"pbrMetallicRoughness", {{"baseColorFactor", {0.1, 0.2, 0.3, 0.4}},
-                                      {"metallicFactor", 0.25},
-                                      {"roughnessFactor", 0.75}}},
+            {"pbrMetallicRoughness",
+             {{"baseColorFactor", {0.1, 0.2, 0.3, 0.4}}, {"metallicFactor", 0.25}, {"roughnessFactor", 0.75}}},
             {"emissiveFactor", {1, 0.5, 0.25}},
             {"doubleSided", true},
-            {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 17}}},
-                            {"KHR_materials_transmission", {{"transmissionFactor", 1}}},
-                            {"KHR_materials_ior", {{"ior", 2.5}}},
-                            {"KHR_materials_specular", {{"specularFactor", 0.5}}}}}});
+            {"extensions",
+             {{"KHR_materials_emissive_strength", {{"emissiveStrength", 17}}},
+              {"KHR_materials_transmission", {{"transmissionFactor", 1}}},
+              {"KHR_materials_ior", {{"ior", 2.5}}},
+              {"KHR_materials_specular", {{"specularFactor", 0.5}}}}}});
     d.push("materials", {{"name", "bare"}});
     auto prim = [&](int mat) {
         json p = {{"attributes", {{"POSITION", d.addVec3(kTri)}}}};
@@ -409,13 +409,12 @@ TEST(GltfLoader, CamerasAndPunctualLights)
     GltfDoc d;
     d.j()["extensionsUsed"] = {"KHR_lights_punctual"};
     d.j()["extensions"]["KHR_lights_punctual"]["lights"] = {
-        {{"name", "bulb"}, {"type", "point"}, {"color", {1, 0.5, 0.25}}, {"intensity", 3},
-         {"range", 7}},
-        {{"name", "spot"}, {"type", "spot"},
-         {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.5}}}},
+        {{"name", "bulb"}, {"type", "point"}, {"color", {1, 0.5, 0.25}}, {"intensity", 3}, {"range", 7}},
+        {{"name", "spot"}, {"type", "spot"}, {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.5}}}},
         {{"name", "sun"}, {"type", "directional"}, {"intensity", 2}},
         {{"name", "lonely"}, {"type", "point"}}};
-    d.push("cameras", {{"name", "Main"}, {"type", "perspective"},
+    d.push("cameras", {{"name", "Main"},
+                       {"type", "perspective"},
                        {"perspective", {{"yfov", 0.5}, {"aspectRatio", 1.5}, {"znear", 0.1}}}});
     d.push("cameras", {{"type", "perspective"}, {"perspective", {{"yfov", 0.9}, {"znear", 0.1}}}});
     auto light = [](int i) { return json{{"KHR_lights_punctual", {{"light", i}}}}; };
@@ -423,10 +422,8 @@ TEST(GltfLoader, CamerasAndPunctualLights)
     d.push("nodes", {{"camera", 0}, {"translation", {1, 2, 3}}, {"rotation", quat(0, kS, 0, kS)}});
     d.push("nodes", {{"camera", 1}, {"name", "nodeB"}});
     d.push("nodes", {{"translation", {0, 5, 0}}, {"extensions", light(0)}});
-    d.push("nodes", {{"translation", {1, 1, 1}}, {"rotation", quat(-kS, 0, 0, kS)},
-                     {"extensions", light(1)}});
-    d.push("nodes", {{"scale", {3, 3, 3}}, {"rotation", quat(0, kS, 0, kS)},
-                     {"extensions", light(2)}});
+    d.push("nodes", {{"translation", {1, 1, 1}}, {"rotation", quat(-kS, 0, 0, kS)}, {"extensions", light(1)}});
+    d.push("nodes", {{"scale", {3, 3, 3}}, {"rotation", quat(0, kS, 0, kS)}, {"extensions", light(2)}});
     d.push("scenes", {{"nodes", {0, 5}}});
     const std::string path = d.writeGltf(test::makeTempDir("gltf"), "camlight");
     Scene s = loadGltf(path);
@@ -465,8 +462,7 @@ TEST(GltfLoader, CamerasAndPunctualLights)
         loadGltf(path, LoadOptions{"Nope"});
         ADD_FAILURE() << "unknown camera name accepted";
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("no camera named 'Nope'"), std::string::npos)
-            << e.what();
+        EXPECT_NE(std::string(e.what()).find("no camera named 'Nope'"), std::string::npos) << e.what();
     }
 }
 
@@ -487,8 +483,8 @@ TEST(GltfLoader, DataUrisAndUndecodableImagesLoad)
 {
     GltfDoc d;
     d.push("nodes", {{"mesh", d.addMesh(kTri)}});
-    d.j()["buffers"] = {{{"uri", "data:application/octet-stream;base64," + base64(d.bin())},
-                         {"byteLength", d.bin().size()}}};
+    d.j()["buffers"] = {
+        {{"uri", "data:application/octet-stream;base64," + base64(d.bin())}, {"byteLength", d.bin().size()}}};
     const std::string dir = test::makeTempDir("gltf");
     writeBytes(dir + "/garbage.png", "this is not a png");
     d.push("images", {{"uri", "garbage.png"}});
@@ -503,9 +499,10 @@ TEST(GltfLoader, PointsAndLinesAreSkippedWithWarning)
     GltfDoc d;
     int pos = d.addVec3(kTri);
     d.push("meshes", {{"name", "mixed"},
-                      {"primitives", {{{"attributes", {{"POSITION", pos}}}},
-                                      {{"attributes", {{"POSITION", pos}}}, {"mode", 0}},
-                                      {{"attributes", {{"POSITION", pos}}}, {"mode", 1}}}}});
+                      {"primitives",
+                       {{{"attributes", {{"POSITION", pos}}}},
+                        {{"attributes", {{"POSITION", pos}}}, {"mode", 0}},
+                        {{"attributes", {{"POSITION", pos}}}, {"mode", 1}}}}});
     d.push("nodes", {{"mesh", 0}});
     Scene s = loadGltf(d.writeGltf(test::makeTempDir("gltf"), "points"));
     EXPECT_EQ(s.triangleCount(), 1u);
@@ -638,8 +635,7 @@ TEST(GltfLoaderErrors, WrongComponentTypesAndSparse)
         int pos = d.addVec3(kTri);
         int view = d.addView(std::vector<float>{0, 1, 2}.data(), 12);
         int idx = d.addAccessor(view, kFloat, "SCALAR", 3);
-        d.push("meshes",
-               {{"primitives", {{{"attributes", {{"POSITION", pos}}}, {"indices", idx}}}}});
+        d.push("meshes", {{"primitives", {{{"attributes", {{"POSITION", pos}}}, {"indices", idx}}}}});
         d.push("nodes", {{"mesh", 0}});
         EXPECT_INPUT_ERROR(d.writeGltf(dir, "idxtype"), "indices must be SCALAR UNSIGNED_BYTE");
     }
@@ -649,9 +645,7 @@ TEST(GltfLoaderErrors, WrongComponentTypesAndSparse)
         int iv = d.addView(std::vector<uint16_t>{0, 0}.data(), 4);
         int vv = d.addView(kTri.data(), 12);
         d.j()["accessors"][0]["sparse"] = {
-            {"count", 1},
-            {"indices", {{"bufferView", iv}, {"componentType", kU16}}},
-            {"values", {{"bufferView", vv}}}};
+            {"count", 1}, {"indices", {{"bufferView", iv}, {"componentType", kU16}}}, {"values", {{"bufferView", vv}}}};
         EXPECT_INPUT_ERROR(d.writeGltf(dir, "sparse"), "sparse accessors are not supported");
     }
     {
@@ -693,8 +687,7 @@ TEST(GltfLoaderSharedScenes, CornellBox)
     EXPECT_EQ(s.materials.size(), 8u);
     EXPECT_TRUE(s.normals.empty());
     EXPECT_TRUE(s.warnings.empty());
-    const Material* light =
-        findMaterial(s, [](const Material& m) { return m.emissiveStrength == 17.0f; });
+    const Material* light = findMaterial(s, [](const Material& m) { return m.emissiveStrength == 17.0f; });
     ASSERT_NE(light, nullptr);
     EXPECT_EQ(light->name, "light");
     EXPECT_NEAR(light->emissive.x, 1.0f, 1e-6);
@@ -711,8 +704,7 @@ TEST(GltfLoaderSharedScenes, CornellBoxSpheres)
     EXPECT_EQ(s.materials.size(), 8u);
     EXPECT_EQ(s.normals.size(), s.positions.size());
     EXPECT_NE(findMaterial(s, [](const Material& m) { return m.metallic == 1.0f; }), nullptr);
-    const Material* glass =
-        findMaterial(s, [](const Material& m) { return m.transmission == 1.0f; });
+    const Material* glass = findMaterial(s, [](const Material& m) { return m.transmission == 1.0f; });
     ASSERT_NE(glass, nullptr);
     EXPECT_FLOAT_EQ(glass->ior, 2.5f);
 }

@@ -121,4 +121,3 @@ TEST(LaneHash64, EveryChangedBitOrLengthChangesTheValue)
                           data.substr(0, LaneHash64::kBlockBytes) + data.substr(2 * LaneHash64::kBlockBytes);
     EXPECT_NE(laneHash64(swapped.data(), n), h0);
 }
-

@@ -53,8 +53,10 @@ std::string fakeImage(const std::string& dir, const std::string& key, size_t byt
 struct EnvGuard {
     explicit EnvGuard(const char* value)
     {
-        if (value) ::setenv(kCacheCapVariable, value, 1);
-        else ::unsetenv(kCacheCapVariable);
+        if (value)
+            ::setenv(kCacheCapVariable, value, 1);
+        else
+            ::unsetenv(kCacheCapVariable);
     }
     ~EnvGuard() { ::unsetenv(kCacheCapVariable); }
 };
@@ -74,7 +76,8 @@ TEST(ImageCache, ByteSizesParseWithBinarySuffixes)
     EXPECT_EQ(parseByteSize("2T", "x"), uint64_t(2) << 40);
     EXPECT_EQ(parseByteSize("100B", "x"), 100u);
     EXPECT_EQ(parseByteSize("3 M", "x"), uint64_t(3) << 20);
-    for (const char* bad : {"", "G", "-1", "4Q", "4GG", "1.2.3", ".5G", "4 GiBs", "99999999999999999999", "20000000T"}) {
+    for (const char* bad :
+         {"", "G", "-1", "4Q", "4GG", "1.2.3", ".5G", "4 GiBs", "99999999999999999999", "20000000T"}) {
         try {
             parseByteSize(bad, "GRUG_CACHE_MAX_BYTES");
             ADD_FAILURE() << "accepted '" << bad << "'";
@@ -144,8 +147,7 @@ TEST(ImageCache, ConcurrentPrunersEvictExactlyTheOldestOnes)
         }
         std::atomic<size_t> evicted{0};
         std::vector<std::thread> ts;
-        for (int t = 0; t < 4; ++t)
-            ts.emplace_back([&]() { evicted += pruneCache(dir, 10 * 1002).evicted.size(); });
+        for (int t = 0; t < 4; ++t) ts.emplace_back([&]() { evicted += pruneCache(dir, 10 * 1002).evicted.size(); });
         for (auto& t : ts) t.join();
         EXPECT_EQ(evicted.load(), 30u);
         const auto left = listCache(dir);
@@ -212,8 +214,9 @@ TEST(ImageCache, ACacheFolderThatIsAFileIsAnInputErrorNamingIt)
         }
         return std::string();
     };
-    EXPECT_EQ(message(file), "--cache-dir " + file + ": is a file, not a folder; give a folder (it is created when "
-                                                     "missing) or none");
+    EXPECT_EQ(message(file), "--cache-dir " + file +
+                                 ": is a file, not a folder; give a folder (it is created when "
+                                 "missing) or none");
     EXPECT_EQ(message(file + "/sub"), "--cache-dir " + file + "/sub: cannot be created: " + file + " is a file");
     // A folder, or one that can be created, or none: no error.
     EXPECT_EQ(resolveCacheDir(dir.string()), dir.string());
@@ -224,7 +227,9 @@ TEST(ImageCache, ACacheFolderThatIsAFileIsAnInputErrorNamingIt)
     const std::string saved = old ? old : "";
     ::setenv("GRUG_CACHE_DIR", file.c_str(), 1);
     const std::string m = message("");
-    if (old) ::setenv("GRUG_CACHE_DIR", saved.c_str(), 1);
-    else ::unsetenv("GRUG_CACHE_DIR");
+    if (old)
+        ::setenv("GRUG_CACHE_DIR", saved.c_str(), 1);
+    else
+        ::unsetenv("GRUG_CACHE_DIR");
     EXPECT_EQ(m.rfind("$GRUG_CACHE_DIR (the default cache folder) " + file + ": is a file", 0), 0u) << m;
 }

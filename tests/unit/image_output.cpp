@@ -52,8 +52,7 @@ bool hasTempFile(const std::string& dir)
 }
 
 // Bitwise equality: exact, and NaN compares equal to itself.
-template <class T>
-bool sameBits(const std::vector<T>& a, const std::vector<T>& b)
+template <class T> bool sameBits(const std::vector<T>& a, const std::vector<T>& b)
 {
     return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
@@ -382,10 +381,10 @@ TEST(Png, FalseColorScalesToThe99thPercentile)
     EXPECT_EQ(falseColorMax(v, 10.0f), 10.0f);
     EXPECT_EQ(falseColorMax(v, -1.0f), 99.0f);
     const auto px = falseColorPixels(v);
-    EXPECT_EQ(px[0], 68);                          // 0 -> bottom
-    EXPECT_EQ(px[3 * 99 + 0], 253);                // the percentile -> top
-    EXPECT_EQ(px[3 * 100 + 0], 253);               // the outlier clamps to top
-    EXPECT_NE(px[3 * 50 + 1], px[3 * 10 + 1]);     // a real ramp in between
+    EXPECT_EQ(px[0], 68);                      // 0 -> bottom
+    EXPECT_EQ(px[3 * 99 + 0], 253);            // the percentile -> top
+    EXPECT_EQ(px[3 * 100 + 0], 253);           // the outlier clamps to top
+    EXPECT_NE(px[3 * 50 + 1], px[3 * 10 + 1]); // a real ramp in between
     EXPECT_EQ(falseColorPixels(v, 10.0f)[3 * 10], 253);
 }
 

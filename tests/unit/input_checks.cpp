@@ -71,8 +71,9 @@ TEST(InputChecks, EveryInvalidRayHasOneReasonAndOnlyInvalidRaysHaveOne)
         counts.add(r);
     }
     EXPECT_EQ(counts.total(), 13u);
-    EXPECT_EQ(counts.json(), nlohmann::json({{"nan", 5}, {"infinite", 2}, {"zero_direction", 2},
-                                             {"negative_tmin", 2}, {"tmin_above_tmax", 2}}));
+    EXPECT_EQ(counts.json(),
+              nlohmann::json(
+                  {{"nan", 5}, {"infinite", 2}, {"zero_direction", 2}, {"negative_tmin", 2}, {"tmin_above_tmax", 2}}));
     EXPECT_EQ(counts.text(), "5 nan, 2 infinite, 2 zero_direction, 2 negative_tmin, 2 tmin_above_tmax");
     const std::string w = counts.warning("rays.csv");
     EXPECT_EQ(w.rfind("13 input rays of rays.csv are not valid and traced as misses: 5 nan, 2 infinite", 0), 0u) << w;

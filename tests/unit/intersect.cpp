@@ -113,6 +113,6 @@ TEST(Intersect, DegenerateTrianglesMiss)
     Ray r;
     r.o = {0.5f, 0.0f, -1.0f};
     r.d = {0, 0, 1};
-    EXPECT_FALSE(hits(r, {0, 0, 0}, {1, 0, 0}, {2, 0, 0})); // collinear
+    EXPECT_FALSE(hits(r, {0, 0, 0}, {1, 0, 0}, {2, 0, 0}));          // collinear
     EXPECT_FALSE(hits(r, {0.5f, 0, 0}, {0.5f, 0, 0}, {0.5f, 0, 0})); // a point
 }

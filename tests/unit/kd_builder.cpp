@@ -93,8 +93,8 @@ Scene quadGrid(int cells)
         for (int j = 0; j < cells; ++j)
             for (int k = 0; k <= cells; k += 2) {
                 vec3 o{float(i) * h, float(j) * h, float(k) * h};
-                addQuad(v, o, {h, 0, 0}, {0, h, 0}); // floor at z = k h
-                addQuad(v, {o.z, o.x, o.y}, {0, h, 0}, {0, 0, h}); // wall at x = k h
+                addQuad(v, o, {h, 0, 0}, {0, h, 0});                                     // floor at z = k h
+                addQuad(v, {o.z, o.x, o.y}, {0, h, 0}, {0, 0, h});                       // wall at x = k h
                 if ((i + j) % 3 == 0) addQuad(v, {o.y, o.z, o.x}, {0, 0, h}, {h, 0, 0}); // y = k h
             }
     return makeScene(v);
@@ -148,9 +148,15 @@ void triVerts(const Scene& s, uint32_t t, dvec3 v[3])
     for (int k = 0; k < 3; ++k) v[k] = dvec3(s.positions[s.triangles[t][k]]);
 }
 
-AabbD grow(const AabbD& b, double e) { return {b.lo - e, b.hi + e}; }
+AabbD grow(const AabbD& b, double e)
+{
+    return {b.lo - e, b.hi + e};
+}
 
-double maxAbs(const dvec3& p) { return std::max(std::fabs(p.x), std::max(std::fabs(p.y), std::fabs(p.z))); }
+double maxAbs(const dvec3& p)
+{
+    return std::max(std::fabs(p.x), std::max(std::fabs(p.y), std::fabs(p.z)));
+}
 
 double sceneScale(const Scene& s, const AabbD& root)
 {
@@ -161,8 +167,8 @@ double sceneScale(const Scene& s, const AabbD& root)
 
 // Checks structure, depth bound, float-exact splits, the two leaf containment directions and
 // stats consistency.
-void checkTree(const Scene& s, const std::vector<uint32_t>& prims, const AabbD& root,
-               const KdTree& tree, const KdBuildParams& p)
+void checkTree(const Scene& s, const std::vector<uint32_t>& prims, const AabbD& root, const KdTree& tree,
+               const KdBuildParams& p)
 {
     ASSERT_FALSE(tree.nodes.empty());
     ASSERT_LT(tree.nodes.size(), size_t(1) << 30);
@@ -653,8 +659,8 @@ TEST(KdBuilder, DISABLED_Speed)
     float size = 10.0f / std::cbrt(float(n)); // GRUG_KD_SPEED_SIZE scales it
     if (const char* e = std::getenv("GRUG_KD_SPEED_SIZE")) size *= float(std::atof(e));
     const char* kind = std::getenv("GRUG_KD_SPEED_SCENE");
-    Scene s = kind && std::string(kind) == "grid" ? quadGrid(int(std::cbrt(double(n) / 5.0)))
-                                                  : randomSoup(n, 1234, size, 0);
+    Scene s =
+        kind && std::string(kind) == "grid" ? quadGrid(int(std::cbrt(double(n) / 5.0))) : randomSoup(n, 1234, size, 0);
     n = s.triangles.size();
     KdBuildParams p;
     if (const char* e = std::getenv("GRUG_KD_THREADS")) p.threads = std::atoi(e);
@@ -663,8 +669,8 @@ TEST(KdBuilder, DISABLED_Speed)
     std::printf("kd build: %zu tris in %.3f s: %llu nodes, %llu leaves (%llu empty), %llu refs "
                 "(%.2f/tri), max depth %d, avg leaf depth %.2f, SAH %.2f\n",
                 n, st.buildSeconds, (unsigned long long)st.nodes, (unsigned long long)st.leaves,
-                (unsigned long long)st.emptyLeaves, (unsigned long long)st.leafRefs,
-                double(st.leafRefs) / double(n), st.maxDepth, st.avgLeafDepth, st.sahCost);
+                (unsigned long long)st.emptyLeaves, (unsigned long long)st.leafRefs, double(st.leafRefs) / double(n),
+                st.maxDepth, st.avgLeafDepth, st.sahCost);
     EXPECT_LT(st.buildSeconds, 10.0);
 }
 

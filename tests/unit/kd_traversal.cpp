@@ -47,15 +47,30 @@ void checkScene(const Scene& s, size_t nRandom, size_t nAdversarial, uint64_t se
 
 } // namespace
 
-TEST(KdTraversal, MatchesBruteForceOnRandomSoup) { checkScene(test::randomSoup(3000, 1), 3000, 3000, 10); }
+TEST(KdTraversal, MatchesBruteForceOnRandomSoup)
+{
+    checkScene(test::randomSoup(3000, 1), 3000, 3000, 10);
+}
 
-TEST(KdTraversal, MatchesBruteForceOnQuadGrid) { checkScene(test::quadGrid(24, 24), 2000, 3000, 20); }
+TEST(KdTraversal, MatchesBruteForceOnQuadGrid)
+{
+    checkScene(test::quadGrid(24, 24), 2000, 3000, 20);
+}
 
-TEST(KdTraversal, MatchesBruteForceOnProceduralRoom) { checkScene(makeProcedural("proc:room:4000:3"), 2000, 2000, 30); }
+TEST(KdTraversal, MatchesBruteForceOnProceduralRoom)
+{
+    checkScene(makeProcedural("proc:room:4000:3"), 2000, 2000, 30);
+}
 
-TEST(KdTraversal, MatchesBruteForceOnTerrain) { checkScene(makeProcedural("proc:terrain:4000:5"), 2000, 2000, 40); }
+TEST(KdTraversal, MatchesBruteForceOnTerrain)
+{
+    checkScene(makeProcedural("proc:terrain:4000:5"), 2000, 2000, 40);
+}
 
-TEST(KdTraversal, MatchesBruteForceOnForest) { checkScene(makeProcedural("proc:forest:6000:9"), 2000, 2000, 50); }
+TEST(KdTraversal, MatchesBruteForceOnForest)
+{
+    checkScene(makeProcedural("proc:forest:6000:9"), 2000, 2000, 50);
+}
 
 TEST(KdTraversal, MatchesBruteForceOnCornellBoxSpheres)
 {
@@ -73,8 +88,8 @@ TEST(KdTraversal, EmptySceneCostsNoReads)
 {
     const Scene s = test::emptyScene("empty");
     const MemoryImage img = buildImage(s, ImageBuildParams{});
-    const auto st = runFunctional(img, Scheme::Kd, test::randomRays(test::randomSoup(10, 1), 100, 3),
-                                  Query::Closest, nullptr);
+    const auto st =
+        runFunctional(img, Scheme::Kd, test::randomRays(test::randomSoup(10, 1), 100, 3), Query::Closest, nullptr);
     EXPECT_EQ(st.totalReads(), 0u);
     EXPECT_EQ(st.hits, 0u);
 }

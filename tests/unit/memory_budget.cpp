@@ -96,9 +96,8 @@ TEST(MemoryBudget, TableEstimateFollowsTheEncodingAndTheFittedCells)
     s.pixels = 64;
     s.buildThreads = 2;
     const Params big = params({"build.grug.grid_cells=1024"});
-    expectNames(failure(big, s, memoryBound(1000, 0)),
-                {"build.grug.grid_cells = 1024", "build.grug.table = \"direct\"", "build.grug.table = \"brick\"",
-                 "run.max_memory_mb"});
+    expectNames(failure(big, s, memoryBound(1000, 0)), {"build.grug.grid_cells = 1024", "build.grug.table = \"direct\"",
+                                                        "build.grug.table = \"brick\"", "run.max_memory_mb"});
     EXPECT_EQ(failure(params({"build.grug.grid_cells=1024", "build.grug.table=brick"}), s, memoryBound(1000, 0)), "");
     // A bounds grid: unknown before the scene (nothing counted), then its real cells.
     const Params bounds = params({"build.grug.grid_cells=1024", "build.grug.grid_fit=bounds"});

@@ -149,22 +149,22 @@ TEST(MemoryImage, ContentHashIsFnvOverConstantsAndRegions)
     brick.grug.table = TableEncoding::Brick;
     brick.grug.tableBrickLog2 = 2;
     for (const ImageBuildParams& bp : {ImageBuildParams{}, brick}) {
-    const MemoryImage img = buildImage(test::randomSoup(120, 6), bp);
-    Fnv1a h;
-    h.add(img.constants);
-    for (int r = 0; r < kRegionCount; ++r) {
-        const Region reg = Region(r);
-        if (r >= int(kFirstLaterRegion) && img.size(reg) == 0) continue;
-        h.add(img.base(reg));
-        h.add(img.size(reg));
-        for (uint64_t a = 0; a < img.size(reg); ++a) h.add(*img.at(reg, img.base(reg) + a, 1));
-    }
-    EXPECT_EQ(img.contentHash(), h.value());
-    EXPECT_EQ(img.describe()["content_hash"], hex64(h.value()));
-    // Changing the constants changes it (the remembered value is not reused).
-    MemoryImage other = img;
-    other.constants.kdRoot = 7;
-    EXPECT_NE(other.contentHash(), img.contentHash());
+        const MemoryImage img = buildImage(test::randomSoup(120, 6), bp);
+        Fnv1a h;
+        h.add(img.constants);
+        for (int r = 0; r < kRegionCount; ++r) {
+            const Region reg = Region(r);
+            if (r >= int(kFirstLaterRegion) && img.size(reg) == 0) continue;
+            h.add(img.base(reg));
+            h.add(img.size(reg));
+            for (uint64_t a = 0; a < img.size(reg); ++a) h.add(*img.at(reg, img.base(reg) + a, 1));
+        }
+        EXPECT_EQ(img.contentHash(), h.value());
+        EXPECT_EQ(img.describe()["content_hash"], hex64(h.value()));
+        // Changing the constants changes it (the remembered value is not reused).
+        MemoryImage other = img;
+        other.constants.kdRoot = 7;
+        EXPECT_NE(other.contentHash(), img.contentHash());
     }
 }
 

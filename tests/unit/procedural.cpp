@@ -22,16 +22,13 @@ struct Kind {
 
 const std::vector<Kind>& kinds()
 {
-    static const std::vector<Kind> k = {
-        {"room", makeRoom}, {"terrain", makeTerrain}, {"forest", makeForest}};
+    static const std::vector<Kind> k = {{"room", makeRoom}, {"terrain", makeTerrain}, {"forest", makeForest}};
     return k;
 }
 
-template <typename T>
-bool sameBytes(const std::vector<T>& a, const std::vector<T>& b)
+template <typename T> bool sameBytes(const std::vector<T>& a, const std::vector<T>& b)
 {
-    return a.size() == b.size() &&
-           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 // Structural checks every procedural scene must pass.
@@ -206,8 +203,7 @@ TEST(Procedural, DefaultSceneIsTheDefaultSpec)
     EXPECT_EQ(a.materials.size(), b.materials.size());
     EXPECT_EQ(a.lights.size(), b.lights.size());
     EXPECT_EQ(a.contentHash(), c.contentHash());
-    EXPECT_NEAR(double(a.triangleCount()), double(kDefaultTriangles),
-                0.1 * double(kDefaultTriangles));
+    EXPECT_NEAR(double(a.triangleCount()), double(kDefaultTriangles), 0.1 * double(kDefaultTriangles));
 }
 
 TEST(Procedural, SpecsPickKindCountAndSeed)
@@ -218,16 +214,13 @@ TEST(Procedural, SpecsPickKindCountAndSeed)
     EXPECT_FALSE(isProceduralSpec("proc"));
     EXPECT_FALSE(isProceduralSpec("PROC:room"));
 
-    EXPECT_EQ(makeProcedural("proc:room").contentHash(),
-              makeRoom(kDefaultTriangles, kDefaultSeed).contentHash());
-    EXPECT_EQ(makeProcedural("proc:terrain:3000").contentHash(),
-              makeTerrain(3000, kDefaultSeed).contentHash());
+    EXPECT_EQ(makeProcedural("proc:room").contentHash(), makeRoom(kDefaultTriangles, kDefaultSeed).contentHash());
+    EXPECT_EQ(makeProcedural("proc:terrain:3000").contentHash(), makeTerrain(3000, kDefaultSeed).contentHash());
     Scene f = makeProcedural("proc:forest:4000:9");
     EXPECT_EQ(f.name, "proc_forest_4000_s9");
     EXPECT_EQ(f.contentHash(), makeForest(4000, 9).contentHash());
     EXPECT_EQ(makeProcedural("proc:terrain:2000:0").name, "proc_terrain_2000_s0");
-    EXPECT_EQ(makeProcedural("proc:room:1000:18446744073709551615").name,
-              "proc_room_1000_s18446744073709551615");
+    EXPECT_EQ(makeProcedural("proc:room:1000:18446744073709551615").name, "proc_room_1000_s18446744073709551615");
 }
 
 void expectSpecError(const std::string& spec, const std::string& badPart)

@@ -38,7 +38,10 @@ struct Sink {
     }
 };
 
-void sleepS(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+void sleepS(double s)
+{
+    std::this_thread::sleep_for(std::chrono::duration<double>(s));
+}
 
 } // namespace
 

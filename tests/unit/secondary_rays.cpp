@@ -68,7 +68,10 @@ TraceRun traceAll(const Scene& s, const std::vector<Ray>& rays, Scheme scheme, c
     return r;
 }
 
-uint64_t count(const TraceRun& r, RayType t) { return r.stats.byType[int(t)].rays; }
+uint64_t count(const TraceRun& r, RayType t)
+{
+    return r.stats.byType[int(t)].rays;
+}
 
 } // namespace
 
@@ -154,10 +157,12 @@ TEST(SecondaryRays, ForestWithoutLightsPaysNothingForShadows)
     const std::vector<Ray> rays = primaryRays(chooseCamera(s, "", 1.0f), 24, 24);
     const TraceRun r = traceAll(s, rays, Scheme::Grug, EffectPolicy{});
     EXPECT_EQ(r.jobs.size(), rays.size());
-    const SchemeStats plain = runFunctional(buildImage(s, [] {
-        ImageBuildParams bp;
-        bp.grug.log2Cells = 3;
-        return bp;
-    }()), Scheme::Grug, rays, Query::Closest, nullptr);
+    const SchemeStats plain = runFunctional(buildImage(s,
+                                                       [] {
+                                                           ImageBuildParams bp;
+                                                           bp.grug.log2Cells = 3;
+                                                           return bp;
+                                                       }()),
+                                            Scheme::Grug, rays, Query::Closest, nullptr);
     EXPECT_EQ(r.stats.totalReads(), plain.totalReads()) << "the same work as a primary-only run";
 }

@@ -12,8 +12,6 @@
 #include "geometry/Error.h"
 #include "SweepSpec.h"
 
-
-
 using namespace grug;
 namespace fs = std::filesystem;
 
@@ -60,7 +58,8 @@ values = [1, 2]
 [[axis]]
 key = "workload.scene"
 values = ["proc:room:100:1", "proc:terrain:100:1", "proc:forest:100:1"]
-)")).expand();
+)"))
+                         .expand();
     ASSERT_EQ(pts.size(), 6u);
     EXPECT_EQ(axisValues(pts, 0), (std::vector<std::string>{"1", "1", "1", "2", "2", "2"}));
     EXPECT_EQ(pts[1].axisDisplay[1], "proc:terrain:100:1");
@@ -78,7 +77,8 @@ values = [1, 2, 4]
 [[axis]]
 key = "core.rays_in_flight"
 values = [8, 4, 2]
-)")).expand();
+)"))
+                         .expand();
     ASSERT_EQ(pts.size(), 3u);
     EXPECT_EQ(axisValues(pts, 1), (std::vector<std::string>{"8", "4", "2"}));
 
@@ -90,7 +90,8 @@ values = [1, 2, 4]
 [[axis]]
 key = "core.rays_in_flight"
 values = [8, 4]
-)", "z.toml"));
+)",
+                                         "z.toml"));
     EXPECT_NE(e.find("z.toml:7:"), std::string::npos) << e;
     EXPECT_NE(e.find("equal length"), std::string::npos) << e;
 }
@@ -102,7 +103,8 @@ TEST(SweepSpec, Pow2AndLinearRanges)
 [[axis]]
 key = "build.grug.grid_cells"
 range = {from = 64, to = 512, scale = "pow2"}
-)")).expand();
+)"))
+                         .expand();
     EXPECT_EQ(axisValues(pts, 0), (std::vector<std::string>{"64", "128", "256", "512"}));
 
     const auto lin = SweepSpec::fromFile(d.spec(R"(base = "base.toml"
@@ -112,7 +114,8 @@ range = {from = 2, to = 9, scale = "linear", step = 3}
 [[axis]]
 key = "dram.fixed_latency_ns"
 range = {from = 50.0, to = 100.0, step = 25.0}
-)")).expand();
+)"))
+                         .expand();
     ASSERT_EQ(lin.size(), 9u);
     EXPECT_EQ(axisValues(lin, 0), (std::vector<std::string>{"2", "2", "2", "5", "5", "5", "8", "8", "8"}));
     EXPECT_EQ(lin[1].axisDisplay[1], "75.0");
@@ -121,12 +124,18 @@ range = {from = 50.0, to = 100.0, step = 25.0}
 [[axis]]
 key = "core.count"
 range = {from = 3, to = 8, scale = "pow2"}
-)", "p.toml")).find("p.toml:4:"), std::string::npos);
+)",
+                             "p.toml"))
+                  .find("p.toml:4:"),
+              std::string::npos);
     EXPECT_NE(errorOf(d.spec(R"(base = "base.toml"
 [[axis]]
 key = "core.count"
 range = {from = 1, to = 8}
-)", "l.toml")).find("range.step: required"), std::string::npos);
+)",
+                             "l.toml"))
+                  .find("range.step: required"),
+              std::string::npos);
 }
 
 TEST(SweepSpec, ConstraintsDropPoints)
@@ -141,7 +150,8 @@ key = "build.grug.fixed_bits"
 values = [8, 9]
 [constraints]
 require = ["build.grug.fixed_bits >= log2(build.grug.grid_cells)", "core.count < 1000"]
-)S")).expand();
+)S"))
+                         .expand();
     // Kept: (256,8) (256,9) (512,9); 1024 cells need 10 bits.
     ASSERT_EQ(pts.size(), 3u);
     EXPECT_EQ(pts[2].axisDisplay[0], "512");
@@ -153,7 +163,8 @@ key = "core.count"
 values = [1]
 [constraints]
 require = ["core.count * 2 < 8"]
-)", "c.toml"));
+)",
+                                         "c.toml"));
     EXPECT_NE(e.find("c.toml:6: constraints.require: unsupported expression"), std::string::npos) << e;
 }
 
@@ -167,16 +178,21 @@ TEST(SweepSpec, SpecErrorsNameFileAndLine)
         return m;
     };
     EXPECT_EQ(err("base = \"base.toml\"\nbogus = 1\n[[axis]]\nkey = \"core.count\"\nvalues = [1]\n")
-                  .rfind("e.toml:2: bogus: unknown key", 0), 0u);
+                  .rfind("e.toml:2: bogus: unknown key", 0),
+              0u);
     EXPECT_EQ(err("base = \"base.toml\"\n[[axis]]\nkey = \"core.count\"\nvals = [1]\n")
-                  .rfind("e.toml:4: axis.vals: unknown key", 0), 0u);
+                  .rfind("e.toml:4: axis.vals: unknown key", 0),
+              0u);
     EXPECT_EQ(err("base = \"base.toml\"\ncombine = \"cross\"\n[[axis]]\nkey = \"core.count\"\nvalues = [1]\n")
-                  .rfind("e.toml:2: combine:", 0), 0u);
+                  .rfind("e.toml:2: combine:", 0),
+              0u);
     EXPECT_EQ(err("base = \"base.toml\"\n[[axis]]\nkey = \"core.count\"\nvalues = []\n").rfind("e.toml:4:", 0), 0u);
     EXPECT_EQ(err("base = \"nope.toml\"\n[[axis]]\nkey = \"core.count\"\nvalues = [1]\n")
-                  .rfind("e.toml:1: base: file not found", 0), 0u);
+                  .rfind("e.toml:1: base: file not found", 0),
+              0u);
     EXPECT_EQ(err("base = \"base.toml\"\n[[axis]]\nkey = \"core.count\"\nvalues = [1]\n[set]\n\"core.count\" = 2\n")
-                  .rfind("e.toml:6: set.core.count: the key is also an axis", 0), 0u);
+                  .rfind("e.toml:6: set.core.count: the key is also an axis", 0),
+              0u);
 }
 
 TEST(SweepSpec, IdsAreStableAndDependOnBase)
@@ -233,7 +249,9 @@ values = [4, 3]
 [[axis]]
 key = "core.rays_in_flight"
 values = [8]
-)", "dup.toml"), true);
+)",
+                                           "dup.toml"),
+                                    true);
     EXPECT_EQ(err, "") << "distinct configs";
 }
 
@@ -247,7 +265,8 @@ values = [64, 100, 3]
 [[axis]]
 key = "table_memory.porst"
 values = [2]
-)", "v.toml");
+)",
+                                    "v.toml");
     const std::string e = errorOf(path, true);
     EXPECT_NE(e.find("3 invalid point(s)"), std::string::npos) << e;
     EXPECT_NE(e.find(path + ":3: build.grug.grid_cells: must be a power of two"), std::string::npos) << e;
@@ -259,7 +278,8 @@ values = [2]
 TEST(SweepSpec, ShippedSweepsExpand)
 {
     const fs::path src = fs::path(grug::test::sourceDir()) / "configs" / "sweeps";
-    for (const char* name : {"grid_resolution.toml", "cores_ports.toml", "latency_inflight.toml", "grug_in_time.toml"}) {
+    for (const char* name :
+         {"grid_resolution.toml", "cores_ports.toml", "latency_inflight.toml", "grug_in_time.toml"}) {
         SCOPED_TRACE(name);
         EXPECT_NO_THROW(EXPECT_GT(SweepSpec::fromFile((src / name).string()).expand().size(), 1u));
     }
@@ -274,8 +294,8 @@ TEST(SweepSpec, ProductOfAxesIsBounded)
 {
     SpecDir d;
     std::string text = "base = \"base.toml\"\n";
-    const char* keys[] = {"core.cycles_node", "core.cycles_leaf", "core.cycles_triangle", "core.cycles_push",
-                          "core.cycles_pop", "core.cycles_ray_setup", "grug_unit.hash_cycles"};
+    const char* keys[] = {"core.cycles_node", "core.cycles_leaf",      "core.cycles_triangle", "core.cycles_push",
+                          "core.cycles_pop",  "core.cycles_ray_setup", "grug_unit.hash_cycles"};
     for (const char* k : keys)
         text += std::string("[[axis]]\nkey = \"") + k + "\"\nrange = {from = 1, to = 100000, step = 1}\n";
     const std::string e = errorOf(d.spec(text), true);
@@ -291,7 +311,8 @@ TEST(SweepSpec, FloatRangesGiveTheDecimalsMeant)
 [[axis]]
 key = "lt.quantum_ns"
 range = {from = 0.1, to = 0.7, step = 0.1}
-)")).expand();
+)"))
+                         .expand();
     // 0.1 + 2 * 0.1 is 0.30000000000000004 in binary; the value meant is 0.3, and the
     // run is given what is shown.
     const std::vector<std::string> want = {"0.1", "0.2", "0.3", "0.4", "0.5", "0.6", "0.7"};
@@ -302,7 +323,7 @@ range = {from = 0.1, to = 0.7, step = 0.1}
     EXPECT_EQ(rangeValue(-0.3, 0.1, 3), 0.0); // not 5.55e-17
     EXPECT_FALSE(std::signbit(rangeValue(-0.3, 0.1, 3)));
     EXPECT_EQ(rangeValue(1e-7, 1e-7, 2), 3e-7);
-    EXPECT_EQ(rangeValue(0.0, 0.25, 3), 0.75);       // exact values stay
+    EXPECT_EQ(rangeValue(0.0, 0.25, 3), 0.75);              // exact values stay
     EXPECT_EQ(rangeValue(1.0, 1.0 / 3.0, 1), 1.3333333333); // within a billionth of a step
     EXPECT_EQ(rangeValue(5e20, 1e20, 1), 6e20);
 }
@@ -319,7 +340,8 @@ key = "build.grug.fixed_bits"
 values = [8, 9]
 [constraints]
 require = ["build.grug.fixed_bits >= log2(build.grug.grid_cells)", "core.count < 1000"]
-)S", "none.toml");
+)S",
+                                    "none.toml");
     const std::string e = errorOf(path, true);
     EXPECT_NE(e.find("constraints.require removes every one of the 2 points"), std::string::npos) << e;
     EXPECT_NE(e.find("none.toml:9: 'build.grug.fixed_bits >= log2(build.grug.grid_cells)' removes 2 of 2"),

@@ -43,15 +43,15 @@ struct Case {
 };
 
 const Case kCases[] = {
-    {"proc:room:3000:4", 5, GridFit::Pow2, 2},     {"proc:room:3000:4", 5, GridFit::Bounds, 2},
+    {"proc:room:3000:4", 5, GridFit::Pow2, 2},      {"proc:room:3000:4", 5, GridFit::Bounds, 2},
     {"proc:terrain:4000:5", 6, GridFit::Bounds, 3}, {"proc:terrain:4000:5", 6, GridFit::Pow2, 1},
-    {"proc:forest:3000:9", 5, GridFit::Bounds, 4}, {"proc:forest:3000:9", 3, GridFit::Bounds, 6},
+    {"proc:forest:3000:9", 5, GridFit::Bounds, 4},  {"proc:forest:3000:9", 3, GridFit::Bounds, 6},
 };
 
 std::string name(const Case& c, TableEncoding e)
 {
-    return std::string(c.scene) + " 2^" + std::to_string(c.k) + " " + gridFitName(c.fit) + " " +
-           tableEncodingName(e) + std::to_string(1 << c.brickLog2);
+    return std::string(c.scene) + " 2^" + std::to_string(c.k) + " " + gridFitName(c.fit) + " " + tableEncodingName(e) +
+           std::to_string(1 << c.brickLog2);
 }
 
 const TableEncoding kCompact[] = {TableEncoding::Brick, TableEncoding::BrickKd};
@@ -68,85 +68,87 @@ TEST(TableEncoding, BrickDecodesToTheDirectEntryOfEveryCell)
 {
     uint64_t kdBlocks = 0; // brick_kd bricks whose tree did not fit: the fallback is exercised
     for (const Case& c : kCases)
-    for (const TableEncoding enc : kCompact) {
-        const Scene s = makeProcedural(c.scene);
-        const MemoryImage direct = buildImage(s, params(c.k, c.fit, TableEncoding::Direct, 0));
-        const MemoryImage brick = buildImage(s, params(c.k, c.fit, enc, c.brickLog2));
-        const uint32_t L1 = enc == TableEncoding::Brick ? 4u : 16u;
-        const GridSpace g = direct.constants.grid();
-        const TableLayout t = brick.constants.tableLayout();
-        ASSERT_EQ(t.encoding, enc) << name(c, enc);
-        ASSERT_EQ(t.brickLog2, c.brickLog2);
-        EXPECT_EQ(direct.constants.tableEncoding, 0u) << "a direct image keeps the word that was padding";
-        EXPECT_EQ(brick.size(Region::HashTable), 0u);
-        EXPECT_EQ(direct.size(Region::TableBricks) + direct.size(Region::TableCells), 0u);
-        // Everything but the table is the direct image's.
-        for (Region r : {Region::GrugNodes, Region::GrugLeafLists, Region::GrugRecords, Region::Triangles}) {
-            ASSERT_EQ(brick.size(r), direct.size(r)) << name(c, enc) << " " << regionName(r);
-            if (direct.size(r)) {
-                EXPECT_EQ(0, std::memcmp(brick.at(r, brick.base(r), 1), direct.at(r, direct.base(r), 1), direct.size(r)))
-                    << name(c, enc) << " " << regionName(r);
-            }
-        }
-        const uint32_t B = 1u << c.brickLog2;
-        for (int a = 0; a < 3; ++a) EXPECT_EQ(t.bricks[a], (g.cells[a] + B - 1) / B) << "partial bricks count";
-        ASSERT_EQ(brick.elements(Region::TableBricks), t.brickCount()) << name(c, enc);
-        // Per brick: the distinct records of its cells inside the grid.
-        std::vector<std::set<uint32_t>> recordsOfBrick(t.brickCount());
-        uint64_t oneReadCells = 0, twoReads = 0;
-        for (uint32_t x = 0; x < g.cells[0]; ++x)
-            for (uint32_t y = 0; y < g.cells[1]; ++y)
-                for (uint32_t z = 0; z < g.cells[2]; ++z) {
-                    const uint32_t cell[3] = {x, y, z};
-                    int rd = 0, rb = 0;
-                    const uint32_t want = direct.tableRecord(cell, &rd);
-                    ASSERT_EQ(rd, 1) << "direct: one read";
-                    const uint32_t got = brick.tableRecord(cell, &rb);
-                    ASSERT_EQ(got, want) << name(c, enc) << " cell " << x << "," << y << "," << z;
-                    recordsOfBrick[t.brickIndex(x, y, z)].insert(want);
-                    (rb == 1 ? oneReadCells : twoReads) += 1;
-                    const uint8_t* entry = brick.at(Region::TableBricks,
-                                                    brick.base(Region::TableBricks) + t.brickIndex(x, y, z) * L1, L1);
-                    EXPECT_EQ(rb == 1, oneRead(enc, entry));
+        for (const TableEncoding enc : kCompact) {
+            const Scene s = makeProcedural(c.scene);
+            const MemoryImage direct = buildImage(s, params(c.k, c.fit, TableEncoding::Direct, 0));
+            const MemoryImage brick = buildImage(s, params(c.k, c.fit, enc, c.brickLog2));
+            const uint32_t L1 = enc == TableEncoding::Brick ? 4u : 16u;
+            const GridSpace g = direct.constants.grid();
+            const TableLayout t = brick.constants.tableLayout();
+            ASSERT_EQ(t.encoding, enc) << name(c, enc);
+            ASSERT_EQ(t.brickLog2, c.brickLog2);
+            EXPECT_EQ(direct.constants.tableEncoding, 0u) << "a direct image keeps the word that was padding";
+            EXPECT_EQ(brick.size(Region::HashTable), 0u);
+            EXPECT_EQ(direct.size(Region::TableBricks) + direct.size(Region::TableCells), 0u);
+            // Everything but the table is the direct image's.
+            for (Region r : {Region::GrugNodes, Region::GrugLeafLists, Region::GrugRecords, Region::Triangles}) {
+                ASSERT_EQ(brick.size(r), direct.size(r)) << name(c, enc) << " " << regionName(r);
+                if (direct.size(r)) {
+                    EXPECT_EQ(
+                        0, std::memcmp(brick.at(r, brick.base(r), 1), direct.at(r, direct.base(r), 1), direct.size(r)))
+                        << name(c, enc) << " " << regionName(r);
                 }
-        uint64_t uniform = 0, inlined = 0, blocks = 0;
-        for (uint64_t i = 0; i < t.brickCount(); ++i) {
-            const uint8_t* entry = brick.at(Region::TableBricks, brick.base(Region::TableBricks) + i * L1, L1);
-            ASSERT_FALSE(recordsOfBrick[i].empty()) << "every brick holds a cell of the grid";
-            const bool isUniform = recordsOfBrick[i].size() == 1;
-            uniform += isUniform;
-            if (enc == TableEncoding::Brick) {
-                EXPECT_EQ(isUniform, oneRead(enc, entry)) << name(c, enc) << " brick " << i
-                                                          << ": uniform exactly when one group fills it";
+            }
+            const uint32_t B = 1u << c.brickLog2;
+            for (int a = 0; a < 3; ++a) EXPECT_EQ(t.bricks[a], (g.cells[a] + B - 1) / B) << "partial bricks count";
+            ASSERT_EQ(brick.elements(Region::TableBricks), t.brickCount()) << name(c, enc);
+            // Per brick: the distinct records of its cells inside the grid.
+            std::vector<std::set<uint32_t>> recordsOfBrick(t.brickCount());
+            uint64_t oneReadCells = 0, twoReads = 0;
+            for (uint32_t x = 0; x < g.cells[0]; ++x)
+                for (uint32_t y = 0; y < g.cells[1]; ++y)
+                    for (uint32_t z = 0; z < g.cells[2]; ++z) {
+                        const uint32_t cell[3] = {x, y, z};
+                        int rd = 0, rb = 0;
+                        const uint32_t want = direct.tableRecord(cell, &rd);
+                        ASSERT_EQ(rd, 1) << "direct: one read";
+                        const uint32_t got = brick.tableRecord(cell, &rb);
+                        ASSERT_EQ(got, want) << name(c, enc) << " cell " << x << "," << y << "," << z;
+                        recordsOfBrick[t.brickIndex(x, y, z)].insert(want);
+                        (rb == 1 ? oneReadCells : twoReads) += 1;
+                        const uint8_t* entry = brick.at(
+                            Region::TableBricks, brick.base(Region::TableBricks) + t.brickIndex(x, y, z) * L1, L1);
+                        EXPECT_EQ(rb == 1, oneRead(enc, entry));
+                    }
+            uint64_t uniform = 0, inlined = 0, blocks = 0;
+            for (uint64_t i = 0; i < t.brickCount(); ++i) {
+                const uint8_t* entry = brick.at(Region::TableBricks, brick.base(Region::TableBricks) + i * L1, L1);
+                ASSERT_FALSE(recordsOfBrick[i].empty()) << "every brick holds a cell of the grid";
+                const bool isUniform = recordsOfBrick[i].size() == 1;
+                uniform += isUniform;
+                if (enc == TableEncoding::Brick) {
+                    EXPECT_EQ(isUniform, oneRead(enc, entry))
+                        << name(c, enc) << " brick " << i << ": uniform exactly when one group fills it";
+                } else {
+                    if (isUniform || recordsOfBrick[i].size() <= 3) {
+                        EXPECT_TRUE(oneRead(enc, entry))
+                            << name(c, enc) << " brick " << i << ": up to 3 groups fit inline";
+                    }
+                    inlined += oneRead(enc, entry);
+                }
+                blocks += !oneRead(enc, entry);
+            }
+            if (enc == TableEncoding::BrickKd && t.brickLog2 <= 3) {
+                EXPECT_GT(inlined, uniform) << name(c, enc) << ": some non-uniform bricks are inline";
+            }
+            // Only bricks that need it have a block, B^3 entries each.
+            EXPECT_EQ(brick.elements(Region::TableCells), blocks * t.cellsPerBrick()) << name(c, enc);
+            if (enc == TableEncoding::BrickKd) kdBlocks += blocks;
+            if (t.brickCount() == 1) {
+                EXPECT_EQ(uniform, 0u) << name(c, enc) << ": one partial brick, cut by the groups";
             } else {
-                if (isUniform || recordsOfBrick[i].size() <= 3) {
-                    EXPECT_TRUE(oneRead(enc, entry)) << name(c, enc) << " brick " << i << ": up to 3 groups fit inline";
-                }
-                inlined += oneRead(enc, entry);
+                EXPECT_GT(uniform, 0u) << name(c, enc) << ": a scene's empty space is uniform bricks";
             }
-            blocks += !oneRead(enc, entry);
+            EXPECT_GT(twoReads, 0u) << name(c, enc) << ": some group boundary cuts a brick";
+            EXPECT_EQ(oneReadCells + twoReads, g.cellCount());
+            EXPECT_EQ(brick.tableBytes(), t.brickCount() * L1 + blocks * t.cellsPerBrick() * 4)
+                << name(c, enc) << ": an entry a brick, B^3 x 4 B a block (small grids with big bricks beat no direct)";
+            const nlohmann::json d = brick.describe();
+            EXPECT_EQ(d["grug_build"]["table"], tableEncodingName(enc));
+            EXPECT_EQ(d["grug_build"]["table_blocks"].get<uint64_t>(), blocks);
+            EXPECT_DOUBLE_EQ(d["grug_build"]["table_mb"].get<double>(), double(brick.tableBytes()) / double(1 << 20));
+            EXPECT_EQ(direct.describe()["grug_build"]["table"], "direct");
         }
-        if (enc == TableEncoding::BrickKd && t.brickLog2 <= 3) {
-            EXPECT_GT(inlined, uniform) << name(c, enc) << ": some non-uniform bricks are inline";
-        }
-        // Only bricks that need it have a block, B^3 entries each.
-        EXPECT_EQ(brick.elements(Region::TableCells), blocks * t.cellsPerBrick()) << name(c, enc);
-        if (enc == TableEncoding::BrickKd) kdBlocks += blocks;
-        if (t.brickCount() == 1) {
-            EXPECT_EQ(uniform, 0u) << name(c, enc) << ": one partial brick, cut by the groups";
-        } else {
-            EXPECT_GT(uniform, 0u) << name(c, enc) << ": a scene's empty space is uniform bricks";
-        }
-        EXPECT_GT(twoReads, 0u) << name(c, enc) << ": some group boundary cuts a brick";
-        EXPECT_EQ(oneReadCells + twoReads, g.cellCount());
-        EXPECT_EQ(brick.tableBytes(), t.brickCount() * L1 + blocks * t.cellsPerBrick() * 4)
-            << name(c, enc) << ": an entry a brick, B^3 x 4 B a block (small grids with big bricks beat no direct)";
-        const nlohmann::json d = brick.describe();
-        EXPECT_EQ(d["grug_build"]["table"], tableEncodingName(enc));
-        EXPECT_EQ(d["grug_build"]["table_blocks"].get<uint64_t>(), blocks);
-        EXPECT_DOUBLE_EQ(d["grug_build"]["table_mb"].get<double>(), double(brick.tableBytes()) / double(1 << 20));
-        EXPECT_EQ(direct.describe()["grug_build"]["table"], "direct");
-    }
     EXPECT_GT(kdBlocks, 0u) << "some brick_kd brick has too many groups to be inline";
 }
 
@@ -172,67 +174,68 @@ TEST(TableEncoding, BrickBytesDoNotDependOnThreadsAndTheKeySaysTheEncoding)
 TEST(TableEncoding, UniformBricksTakeOneReadAndHitsAndOtherReadsAreDirects)
 {
     for (const Case& c : kCases)
-    for (const TableEncoding enc : kCompact) {
-        const Scene s = makeProcedural(c.scene);
-        const MemoryImage direct = buildImage(s, params(c.k, c.fit, TableEncoding::Direct, 0));
-        const MemoryImage brick = buildImage(s, params(c.k, c.fit, enc, c.brickLog2));
-        std::vector<Ray> rays = primaryRays(chooseCamera(s, "", 1.0f), 24, 24);
-        const auto extra = test::randomRays(s, 400, 11);
-        rays.insert(rays.end(), extra.begin(), extra.end());
-        // Step the kernel by hand: after each level-1 read, the next read is the record
-        // (a uniform brick) or the brick's block (then the record).
-        auto k = makeKernel(Scheme::Grug, brick);
-        uint64_t uniformLookups = 0, blockLookups = 0;
-        for (const Ray& r : rays) {
-            k->start(r, Query::Closest);
-            bool afterUniform = false, afterBlock = false;
-            while (!k->done()) {
-                const MemRequest rq = k->request();
-                if (afterUniform) {
-                    EXPECT_EQ(rq.region, Region::GrugRecords) << name(c, enc) << ": a uniform brick, one read";
+        for (const TableEncoding enc : kCompact) {
+            const Scene s = makeProcedural(c.scene);
+            const MemoryImage direct = buildImage(s, params(c.k, c.fit, TableEncoding::Direct, 0));
+            const MemoryImage brick = buildImage(s, params(c.k, c.fit, enc, c.brickLog2));
+            std::vector<Ray> rays = primaryRays(chooseCamera(s, "", 1.0f), 24, 24);
+            const auto extra = test::randomRays(s, 400, 11);
+            rays.insert(rays.end(), extra.begin(), extra.end());
+            // Step the kernel by hand: after each level-1 read, the next read is the record
+            // (a uniform brick) or the brick's block (then the record).
+            auto k = makeKernel(Scheme::Grug, brick);
+            uint64_t uniformLookups = 0, blockLookups = 0;
+            for (const Ray& r : rays) {
+                k->start(r, Query::Closest);
+                bool afterUniform = false, afterBlock = false;
+                while (!k->done()) {
+                    const MemRequest rq = k->request();
+                    if (afterUniform) {
+                        EXPECT_EQ(rq.region, Region::GrugRecords) << name(c, enc) << ": a uniform brick, one read";
+                    }
+                    if (afterBlock) {
+                        EXPECT_EQ(rq.region, Region::TableCells) << name(c, enc) << ": a block, a second read";
+                    }
+                    afterUniform = afterBlock = false;
+                    EXPECT_NE(rq.region, Region::HashTable);
+                    const uint8_t* data = brick.at(rq.region, rq.addr, rq.bytes);
+                    if (rq.region == Region::TableBricks) {
+                        EXPECT_EQ(rq.bytes, enc == TableEncoding::Brick ? 4u : 16u);
+                        const bool uniform = oneRead(enc, data);
+                        (uniform ? afterUniform : afterBlock) = true;
+                        (uniform ? uniformLookups : blockLookups) += 1;
+                    }
+                    k->supply(data);
                 }
-                if (afterBlock) {
-                    EXPECT_EQ(rq.region, Region::TableCells) << name(c, enc) << ": a block, a second read";
-                }
-                afterUniform = afterBlock = false;
-                EXPECT_NE(rq.region, Region::HashTable);
-                const uint8_t* data = brick.at(rq.region, rq.addr, rq.bytes);
-                if (rq.region == Region::TableBricks) {
-                    EXPECT_EQ(rq.bytes, enc == TableEncoding::Brick ? 4u : 16u);
-                    const bool uniform = oneRead(enc, data);
-                    (uniform ? afterUniform : afterBlock) = true;
-                    (uniform ? uniformLookups : blockLookups) += 1;
-                }
-                k->supply(data);
             }
-        }
-        if (brick.constants.tableLayout().brickCount() > 1) {
-            EXPECT_GT(uniformLookups, 0u) << name(c, enc);
-        }
-        if (enc == TableEncoding::Brick) {
-            EXPECT_GT(blockLookups, 0u) << name(c, enc);
-        } else if (brick.size(Region::TableCells) == 0) {
-            EXPECT_EQ(blockLookups, 0u) << name(c, enc) << ": every brick inline";
-        }
+            if (brick.constants.tableLayout().brickCount() > 1) {
+                EXPECT_GT(uniformLookups, 0u) << name(c, enc);
+            }
+            if (enc == TableEncoding::Brick) {
+                EXPECT_GT(blockLookups, 0u) << name(c, enc);
+            } else if (brick.size(Region::TableCells) == 0) {
+                EXPECT_EQ(blockLookups, 0u) << name(c, enc) << ": every brick inline";
+            }
 
-        std::vector<Hit> hd, hb;
-        const SchemeStats d = runFunctional(direct, Scheme::Grug, rays, Query::Closest, &hd);
-        const SchemeStats b = runFunctional(brick, Scheme::Grug, rays, Query::Closest, &hb);
-        size_t differ = 0;
-        for (size_t i = 0; i < rays.size(); ++i) differ += std::memcmp(&hd[i], &hb[i], sizeof(Hit)) != 0;
-        EXPECT_EQ(differ, 0u) << name(c, enc) << ": hits bit for bit";
-        for (int r = 0; r < kRegionCount; ++r)
-            if (!isTableRegion(Region(r))) {
-                EXPECT_EQ(b.reads[size_t(r)], d.reads[size_t(r)]) << name(c, enc) << " " << regionName(Region(r));
-            }
-        EXPECT_EQ(b.ops.hashLookups, d.ops.hashLookups);
-        EXPECT_EQ(d.reads[size_t(Region::HashTable)], d.ops.hashLookups);
-        EXPECT_EQ(b.reads[size_t(Region::TableBricks)], b.ops.hashLookups) << "one level-1 read per lookup";
-        EXPECT_EQ(b.reads[size_t(Region::TableBricks)], uniformLookups + blockLookups);
-        EXPECT_EQ(b.reads[size_t(Region::TableCells)], blockLookups) << "a level-2 read per non-uniform brick lookup";
-        EXPECT_EQ(b.reads[size_t(Region::HashTable)], 0u);
-        EXPECT_EQ(b.traversalReads(), d.traversalReads() + blockLookups);
-    }
+            std::vector<Hit> hd, hb;
+            const SchemeStats d = runFunctional(direct, Scheme::Grug, rays, Query::Closest, &hd);
+            const SchemeStats b = runFunctional(brick, Scheme::Grug, rays, Query::Closest, &hb);
+            size_t differ = 0;
+            for (size_t i = 0; i < rays.size(); ++i) differ += std::memcmp(&hd[i], &hb[i], sizeof(Hit)) != 0;
+            EXPECT_EQ(differ, 0u) << name(c, enc) << ": hits bit for bit";
+            for (int r = 0; r < kRegionCount; ++r)
+                if (!isTableRegion(Region(r))) {
+                    EXPECT_EQ(b.reads[size_t(r)], d.reads[size_t(r)]) << name(c, enc) << " " << regionName(Region(r));
+                }
+            EXPECT_EQ(b.ops.hashLookups, d.ops.hashLookups);
+            EXPECT_EQ(d.reads[size_t(Region::HashTable)], d.ops.hashLookups);
+            EXPECT_EQ(b.reads[size_t(Region::TableBricks)], b.ops.hashLookups) << "one level-1 read per lookup";
+            EXPECT_EQ(b.reads[size_t(Region::TableBricks)], uniformLookups + blockLookups);
+            EXPECT_EQ(b.reads[size_t(Region::TableCells)], blockLookups)
+                << "a level-2 read per non-uniform brick lookup";
+            EXPECT_EQ(b.reads[size_t(Region::HashTable)], 0u);
+            EXPECT_EQ(b.traversalReads(), d.traversalReads() + blockLookups);
+        }
 }
 
 TEST(TableEncoding, LayoutWordRoundTripsAndPartialBricks)

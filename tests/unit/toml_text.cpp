@@ -42,14 +42,14 @@ const std::string kSection = "\xC2\xA7"; // U+00A7, in the range toml++ 3.3 mish
 TEST(TomlText, RefusesWhatTomlPlusPlusCannotParse)
 {
     const std::vector<std::pair<std::string, std::pair<int, int>>> bad = {
-        {"\xC3\xA9 = 1\n", {1, 1}},                          // a key with an accent
+        {"\xC3\xA9 = 1\n", {1, 1}},                           // a key with an accent
         {"a = 1 " + kSection + "\n", {1, 7}},                 // after a value
         {"[t" + kSection + "]\n", {1, 3}},                    // in a table name
         {"x = 1\na." + kSection + " = 2\n", {2, 3}},          // in a dotted key
         {"\xEF\xBB\xAFRAM = 1\n", {1, 1}},                    // fuzz_config's input: U+FEEF first
-        {"a = \"\"\"\\\n  " + kSection + "\"\"\"\n", {2, 3}},  // after a line-ending backslash
-        {"a = \"\"\"x\\" + kSection + "\"\"\"\n", {1, 10}},     // escaped in a multi-line string
-        {"a = \"\"\"x\"\"\"\"\"" + kSection + "\n", {1, 14}},   // after a closing run of five quotes
+        {"a = \"\"\"\\\n  " + kSection + "\"\"\"\n", {2, 3}}, // after a line-ending backslash
+        {"a = \"\"\"x\\" + kSection + "\"\"\"\n", {1, 10}},   // escaped in a multi-line string
+        {"a = \"\"\"x\"\"\"\"\"" + kSection + "\n", {1, 14}}, // after a closing run of five quotes
     };
     for (const auto& [text, where] : bad) {
         const TomlScreen s = screenTomlText(text);
@@ -61,11 +61,19 @@ TEST(TomlText, RefusesWhatTomlPlusPlusCannotParse)
 TEST(TomlText, NonAsciiInStringsAndCommentsStillParses)
 {
     const std::string dir = test::makeTempDir("toml_text");
-    const std::string good = "# Gr\xC3\xB6\xC3\x9F" "e " + kSection + "\n"
+    const std::string good = "# Gr\xC3\xB6\xC3\x9F"
+                             "e " +
+                             kSection +
+                             "\n"
                              "[workload]\n"
-                             "scene = \"sc\xC3\xA8ne " + kSection + ".glb\" # " + kSection + "\n"
-                             "camera = \"\"\"\\\n  c" + kSection + "\"\"\"\n"
-                             "rays_file = '''" + kSection + "\n" + kSection + "'''\n";
+                             "scene = \"sc\xC3\xA8ne " +
+                             kSection + ".glb\" # " + kSection +
+                             "\n"
+                             "camera = \"\"\"\\\n  c" +
+                             kSection +
+                             "\"\"\"\n"
+                             "rays_file = '''" +
+                             kSection + "\n" + kSection + "'''\n";
     EXPECT_TRUE(screenTomlText(good).ok);
     Config c;
     c.load(writeFile(dir, "good.toml", good));

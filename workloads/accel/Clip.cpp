@@ -57,16 +57,14 @@ void clipPlane(const Poly& in, Poly& out, int axis, double plane, double sign)
 
 } // namespace
 
-AabbD clipTriangleBounds(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c,
-                         const AabbD& box)
+AabbD clipTriangleBounds(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const AabbD& box)
 {
     if (box.empty()) return {};
     AabbD tb;
     tb.extend(a);
     tb.extend(b);
     tb.extend(c);
-    if (glm::all(glm::greaterThanEqual(tb.lo, box.lo)) && glm::all(glm::lessThanEqual(tb.hi, box.hi)))
-        return tb;
+    if (glm::all(glm::greaterThanEqual(tb.lo, box.lo)) && glm::all(glm::lessThanEqual(tb.hi, box.hi))) return tb;
 
     double scale = std::max(std::max(maxAbs(a), maxAbs(b)), maxAbs(c));
     scale = std::max(scale, std::max(maxAbsFinite(box.lo), maxAbsFinite(box.hi)));

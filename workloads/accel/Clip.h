@@ -20,7 +20,6 @@ constexpr double kClipTolerance = 1e-12;
 // Conservative: the result contains every point of triangle ∩ box, and it always lies
 // inside the box (it is clamped). A triangle entirely inside the box returns its exact
 // bounds. Degenerate triangles (collinear or a single point) clip as segments / points.
-AabbD clipTriangleBounds(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c,
-                         const AabbD& box);
+AabbD clipTriangleBounds(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const AabbD& box);
 
 } // namespace grug

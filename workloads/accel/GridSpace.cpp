@@ -11,8 +11,10 @@ namespace grug {
 const char* gridFitName(GridFit f)
 {
     switch (f) {
-    case GridFit::Pow2: return "pow2";
-    case GridFit::Bounds: return "bounds";
+    case GridFit::Pow2:
+        return "pow2";
+    case GridFit::Bounds:
+        return "bounds";
     }
     return "?";
 }
@@ -42,7 +44,8 @@ GridSpace GridSpace::fit(const Aabb& box, int log2Cells, int bits, GridFit fitMo
         for (;; ++ex) {
             const double u = std::ldexp(1.0, ex - bits);
             const double ou = std::floor(b.lo[a] / u); // exact: division by a power of two
-            if (std::abs(ou) + std::ldexp(1.0, bits) >= std::ldexp(1.0, 53)) // unit coordinates must stay exact in double
+            if (std::abs(ou) + std::ldexp(1.0, bits) >=
+                std::ldexp(1.0, 53)) // unit coordinates must stay exact in double
                 throw InputError("scene is too far from the origin relative to its size for " + std::to_string(bits) +
                                  "-bit grid coordinates (axis " + std::to_string(a) + ")");
             if (ou * u + std::ldexp(1.0, ex) >= b.hi[a]) {
@@ -67,7 +70,7 @@ uint32_t GridSpace::quantize(int a, double x) const
 {
     const double xs = std::floor(scale2(x, bits - exp[a])); // exact scaling, exact floor
     const double o = double(originUnits[a]);
-    if (!(xs > o)) return 0; // also NaN
+    if (!(xs > o)) return 0;   // also NaN
     const double rel = xs - o; // exact: both are integers below 2^53
     if (rel >= double(gridUnits(a))) return uint32_t(maxUnit(a));
     return uint32_t(rel);
@@ -120,7 +123,10 @@ Aabb roundOut(const AabbD& b)
     return f;
 }
 
-Aabb GridSpace::worldBoxFloat() const { return roundOut(worldBox()); }
+Aabb GridSpace::worldBoxFloat() const
+{
+    return roundOut(worldBox());
+}
 
 AabbD GridSpace::cellBox(const uint32_t lo[3], const uint32_t hi[3], int64_t margin) const
 {

@@ -54,9 +54,9 @@ enum class GridFit : uint8_t { Pow2, Bounds };
 const char* gridFitName(GridFit f);
 
 struct GridSpace {
-    int log2Cells = 6;           // k
-    int bits = 24;               // N
-    int exp[3] = {0, 0, 0};      // 2^exp[a] = 2^k cells of axis a (the N-bit space's extent)
+    int log2Cells = 6;      // k
+    int bits = 24;          // N
+    int exp[3] = {0, 0, 0}; // 2^exp[a] = 2^k cells of axis a (the N-bit space's extent)
     int64_t originUnits[3] = {0, 0, 0};
     uint32_t cells[3] = {64, 64, 64}; // n_a: cells along a, 1..2^k (2^k for pow2)
     GridFit fitMode = GridFit::Pow2;
@@ -72,7 +72,7 @@ struct GridSpace {
     // The top unit of the N-bit space (2^N - 1); the grid along a ends below gridUnits(a).
     uint64_t maxUnit() const { return (uint64_t(1) << bits) - 1; }
     uint64_t gridUnits(int a) const { return uint64_t(cells[a]) << cellShift(); } // <= 2^N
-    uint64_t maxUnit(int a) const { return gridUnits(a) - 1; } // the last cell's top unit
+    uint64_t maxUnit(int a) const { return gridUnits(a) - 1; }                    // the last cell's top unit
 
     double unit(int a) const { return scale2(1.0, exp[a] - bits); }
     double cellSize(int a) const { return scale2(1.0, exp[a] - log2Cells); }
@@ -95,7 +95,7 @@ struct GridSpace {
     // Share of the grid's cells that overlap the box.
     double cellsInsideFraction(const Aabb& box) const;
 
-    AabbD worldBox() const;   // exact: [origin, origin + n_a cells] per axis
+    AabbD worldBox() const;     // exact: [origin, origin + n_a cells] per axis
     Aabb worldBoxFloat() const; // rounded outwards, contains worldBox()
     // World box of cells [lo, hi] (inclusive), grown by `margin` units on every side.
     AabbD cellBox(const uint32_t lo[3], const uint32_t hi[3], int64_t margin) const;

@@ -17,15 +17,22 @@ namespace grug {
 const char* thresholdName(Threshold t)
 {
     switch (t) {
-    case Threshold::Sah: return "sah";
-    case Threshold::Prims: return "prims";
-    case Threshold::Cells: return "cells";
-    case Threshold::Depth: return "depth";
+    case Threshold::Sah:
+        return "sah";
+    case Threshold::Prims:
+        return "prims";
+    case Threshold::Cells:
+        return "cells";
+    case Threshold::Depth:
+        return "depth";
     }
     return "?";
 }
 
-uint32_t GrugBuildParams::effectiveMargin() const { return marginUnits ? marginUnits : kDefaultMarginUnits; }
+uint32_t GrugBuildParams::effectiveMargin() const
+{
+    return marginUnits ? marginUnits : kDefaultMarginUnits;
+}
 
 namespace {
 
@@ -58,8 +65,7 @@ int threadCount(int requested)
 
 // Runs fn(i) for i in [0, n) on up to `threads` threads, in the order `order` gives
 // (largest first balances the threads). Rethrows the first failure in index order.
-template <typename Fn>
-void parallelFor(size_t n, int threads, const std::vector<size_t>& order, Fn fn)
+template <typename Fn> void parallelFor(size_t n, int threads, const std::vector<size_t>& order, Fn fn)
 {
     std::atomic<size_t> next{0};
     std::vector<std::exception_ptr> errors(n);
@@ -129,7 +135,8 @@ public:
         if (!threshold) {
             double cost = 0;
             bestAlignedSplit(r, m_arena.data() + begin, n, axis, plane, cost);
-            if (axis < 0) threshold = true;
+            if (axis < 0)
+                threshold = true;
             else if (m_p.threshold == Threshold::Sah && cost >= m_p.subtree.intersectCost * double(n))
                 threshold = true;
         }
@@ -226,8 +233,8 @@ private:
                 right.lo[a] = c;
                 const double al = g.cellBox(left.lo, left.hi, 0).surfaceArea() / area;
                 const double ar = g.cellBox(right.lo, right.hi, 0).surfaceArea() / area;
-                double cost = m_p.subtree.traversalCost +
-                              m_p.subtree.intersectCost * (al * double(nl) + ar * double(nr));
+                double cost =
+                    m_p.subtree.traversalCost + m_p.subtree.intersectCost * (al * double(nl) + ar * double(nr));
                 if (nl == 0 || nr == 0) cost *= 1.0 - m_p.subtree.emptyBonus;
                 if (bestAxis < 0 || cost < bestCost) {
                     bestAxis = a;
@@ -371,8 +378,8 @@ GrugForest buildGrug(const Scene& scene, const GrugBuildParams& p)
     f.tableLayout = TableLayout::of(f.grid, p.table, p.tableBrickLog2);
     const bool direct = p.table == TableEncoding::Direct;
     // Direct: the whole table; brick: its first level (the second is checked once built).
-    const uint64_t tableBytes = direct ? f.grid.cellCount() * kHashEntryBytes
-                                       : f.tableLayout.brickCount() * f.tableLayout.level1Bytes();
+    const uint64_t tableBytes =
+        direct ? f.grid.cellCount() * kHashEntryBytes : f.tableLayout.brickCount() * f.tableLayout.level1Bytes();
     if (tableBytes > p.maxTableBytes)
         throw InputError("GrUG hash table of " + std::to_string(tableBytes >> 20) + " MiB (" +
                          std::to_string(f.grid.cells[0]) + " x " + std::to_string(f.grid.cells[1]) + " x " +
@@ -445,8 +452,10 @@ GrugForest buildGrug(const Scene& scene, const GrugBuildParams& p)
             const uint32_t nodeBase = uint32_t(f.nodes.size());
             const uint32_t leafBase = uint32_t(f.leafIndices.size());
             for (KdNode nd : t.nodes) {
-                if (!nd.isLeaf()) nd = KdNode::interior(nd.axis(), nd.split(), nd.aboveChild() + nodeBase);
-                else if (nd.primCount() >= 2) nd = KdNode::leaf(nd.primCount(), nd.primOrOffset() + leafBase);
+                if (!nd.isLeaf())
+                    nd = KdNode::interior(nd.axis(), nd.split(), nd.aboveChild() + nodeBase);
+                else if (nd.primCount() >= 2)
+                    nd = KdNode::leaf(nd.primCount(), nd.primOrOffset() + leafBase);
                 f.nodes.push_back(nd);
             }
             f.leafIndices.insert(f.leafIndices.end(), t.leafIndices.begin(), t.leafIndices.end());
@@ -460,8 +469,8 @@ GrugForest buildGrug(const Scene& scene, const GrugBuildParams& p)
     trees.clear();
     // The groups tile the grid (the aligned phase only ever halves a range), so covering
     // every cell once is the same as their volumes adding up to the grid's.
-    GRUG_CHECK(coveredCells == f.grid.cellCount(), "groups cover " << coveredCells << " of "
-                                                                   << f.grid.cellCount() << " cells");
+    GRUG_CHECK(coveredCells == f.grid.cellCount(),
+               "groups cover " << coveredCells << " of " << f.grid.cellCount() << " cells");
 
     // 3. The hash table, in slabs of x on every thread (each cell is written once, by the
     //    thread that owns its slab, so the first touch of each page is spread too).

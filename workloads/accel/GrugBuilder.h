@@ -48,14 +48,14 @@ enum class Threshold : uint8_t { Sah, Prims, Cells, Depth };
 const char* thresholdName(Threshold t);
 
 struct GrugBuildParams {
-    int log2Cells = 6;  // 64^3 for quick runs; the paper uses 9 (512^3)
-    int fixedBits = 24; // N
+    int log2Cells = 6;               // 64^3 for quick runs; the paper uses 9 (512^3)
+    int fixedBits = 24;              // N
     GridFit gridFit = GridFit::Pow2; // pow2: 2^k cells per axis; bounds: n_a cells fitted to the scene
     Threshold threshold = Threshold::Sah;
     uint32_t thresholdValue = 8;
-    uint32_t marginUnits = 0; // 0: default
-    KdBuildParams subtree;    // the free splits below threshold nodes
-    uint64_t maxTableBytes = uint64_t(2) << 30; // refuse bigger tables (every table region together)
+    uint32_t marginUnits = 0;                    // 0: default
+    KdBuildParams subtree;                       // the free splits below threshold nodes
+    uint64_t maxTableBytes = uint64_t(2) << 30;  // refuse bigger tables (every table region together)
     TableEncoding table = TableEncoding::Direct; // how the table maps cells to records (TableEncoding.h)
     int tableBrickLog2 = 3;                      // brick: 2^b cells per brick edge
     int threads = 0; // build threads; 0: hardware concurrency. The output does not depend on it

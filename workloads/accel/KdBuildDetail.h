@@ -34,8 +34,8 @@ struct Task {
 // Builds the subtree of `refs` (all of them; the vector is consumed) inside `box` at
 // `depth` into `out`, in the layout's preorder. deferAt > 0: subtrees with at most that
 // many references are not built but recorded in `tasks`, with a placeholder node.
-void buildSubtree(const Shared& sh, Fragment& out, std::vector<Ref>& refs, const AabbD& box,
-                  int depth, size_t deferAt = 0, std::vector<Task>* tasks = nullptr);
+void buildSubtree(const Shared& sh, Fragment& out, std::vector<Ref>& refs, const AabbD& box, int depth,
+                  size_t deferAt = 0, std::vector<Task>* tasks = nullptr);
 
 // exactTiny's counts: for each candidate s = cand[k] (k < m), nL[k] = #(lo[j] <= s) and
 // nR[k] = #(hi[j] >= s) over j < np (np a multiple of 4). countTiny uses the AVX2 version

@@ -43,15 +43,17 @@ double maxAbs(const glm::dvec3& p)
     return std::max(std::fabs(p.x), std::max(std::fabs(p.y), std::fabs(p.z)));
 }
 
-bool isFinite(const glm::dvec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+bool isFinite(const glm::dvec3& p)
+{
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
 
 // Every prim indexes a triangle, at most once. Small subsets of big scenes (many builds over
 // a few prims each) must not pay for a scene-sized bitmap, so they sort a copy instead.
 void checkPrims(const Scene& scene, const std::vector<uint32_t>& prims)
 {
     const size_t nTris = scene.triangles.size();
-    for (uint32_t t : prims)
-        GRUG_CHECK(t < nTris, "kd build: prim " << t << " out of range (" << nTris << ")");
+    for (uint32_t t : prims) GRUG_CHECK(t < nTris, "kd build: prim " << t << " out of range (" << nTris << ")");
     if (prims.size() * 16 >= nTris) {
         std::vector<uint8_t> seen(nTris, 0);
         for (uint32_t t : prims) {
@@ -106,8 +108,7 @@ void runTasks(const Shared& sh, std::vector<Task>& tasks, std::vector<Fragment>&
 
 // Replaces each task's placeholder in `top` by its fragment, in preorder, relocating node
 // indices and leaf offsets: exactly the arrays a sequential build writes.
-void splice(const Fragment& top, const std::vector<Task>& tasks, const std::vector<Fragment>& frags,
-            KdTree& tree)
+void splice(const Fragment& top, const std::vector<Task>& tasks, const std::vector<Fragment>& frags, KdTree& tree)
 {
     const size_t nTop = top.nodes.size();
     std::vector<int64_t> taskAt(nTop, -1);
@@ -141,8 +142,7 @@ void splice(const Fragment& top, const std::vector<Task>& tasks, const std::vect
                 if (!fn.isLeaf())
                     tree.nodes.push_back(KdNode::interior(fn.axis(), fn.split(), fn.aboveChild() + base));
                 else if (fn.primCount() >= 2)
-                    tree.nodes.push_back(
-                        KdNode::leaf(fn.primCount(), leafOffset(fn.primOrOffset() + leafBase)));
+                    tree.nodes.push_back(KdNode::leaf(fn.primCount(), leafOffset(fn.primOrOffset() + leafBase)));
                 else
                     tree.nodes.push_back(fn);
             }
@@ -183,8 +183,7 @@ KdTree buildFromRefs(const Scene& scene, std::vector<Ref> refs, size_t nPrims, d
     sh.maxDepth = kdEffectiveMaxDepth(p, nPrims);
     sh.margin = kMarginRel * scale;
 
-    const size_t deferAt =
-        refs.size() >= kParallelMinRefs ? std::max(refs.size() / 64, kParallelMinGrain) : 0;
+    const size_t deferAt = refs.size() >= kParallelMinRefs ? std::max(refs.size() / 64, kParallelMinGrain) : 0;
     Fragment top;
     std::vector<Task> tasks;
     buildSubtree(sh, top, refs, rootBox.empty() ? AabbD{} : rootBox, 0, deferAt, &tasks);
@@ -209,13 +208,11 @@ KdTree buildFromRefs(const Scene& scene, std::vector<Ref> refs, size_t nPrims, d
 
 } // namespace
 
-KdTree buildKdTree(const Scene& scene, const std::vector<uint32_t>& prims, const AabbD& rootBox,
-                   const KdBuildParams& p)
+KdTree buildKdTree(const Scene& scene, const std::vector<uint32_t>& prims, const AabbD& rootBox, const KdBuildParams& p)
 {
     auto t0 = std::chrono::steady_clock::now();
     checkPrims(scene, prims);
-    GRUG_CHECK(rootBox.empty() || (isFinite(rootBox.lo) && isFinite(rootBox.hi)),
-               "kd build: non-finite root box");
+    GRUG_CHECK(rootBox.empty() || (isFinite(rootBox.lo) && isFinite(rootBox.hi)), "kd build: non-finite root box");
     double scale = rootBox.empty() ? 0.0 : std::max(maxAbs(rootBox.lo), maxAbs(rootBox.hi));
     std::vector<Ref> refs;
     refs.reserve(rootBox.empty() ? 0 : prims.size() * 2 + 16);
@@ -238,8 +235,7 @@ KdTree buildKdTreeClipped(const Scene& scene, std::vector<KdRef> refs, const Aab
     const size_t nPrims = refs.size();
     for (const KdRef& r : refs)
         GRUG_CHECK(r.tri < scene.triangles.size(), "kd build: prim " << r.tri << " out of range");
-    GRUG_CHECK(rootBox.empty() || (isFinite(rootBox.lo) && isFinite(rootBox.hi)),
-               "kd build: non-finite root box");
+    GRUG_CHECK(rootBox.empty() || (isFinite(rootBox.lo) && isFinite(rootBox.hi)), "kd build: non-finite root box");
     double scale = rootBox.empty() ? 0.0 : std::max(maxAbs(rootBox.lo), maxAbs(rootBox.hi));
     size_t kept = 0;
     for (const KdRef& r : refs) {

@@ -67,16 +67,16 @@ struct KdBuildParams {
     uint32_t maxLeafPrims = 0;   // 0: leaves are decided by SAH alone; >0 also forces a split attempt above this
     int threads = 0;             // subtree build threads; 0: hardware concurrency. The output does not depend on it
 };
-constexpr int kMaxKdDepth = 60; // the traversal stack has 64 entries; this makes overflow impossible
+constexpr int kMaxKdDepth = 60;             // the traversal stack has 64 entries; this makes overflow impossible
 constexpr uint32_t kKdExactThreshold = 256; // nodes up to this many references use the exact sweep
 constexpr int kKdBins = 64;                 // bins per axis for larger nodes
 constexpr int kKdHistogramBuckets = 17;     // 0..15 prims, then 16 and more
 
 struct KdBuildStats {
     uint64_t nodes = 0, interiorNodes = 0, leaves = 0, emptyLeaves = 0, leafRefs = 0;
-    int maxDepth = 0;         // deepest leaf (root = depth 0)
-    double avgLeafDepth = 0;  // over all leaves, empty ones included
-    double sahCost = 0; // SAH cost of the finished tree, normalised by root area
+    int maxDepth = 0;                    // deepest leaf (root = depth 0)
+    double avgLeafDepth = 0;             // over all leaves, empty ones included
+    double sahCost = 0;                  // SAH cost of the finished tree, normalised by root area
     std::vector<uint64_t> leafHistogram; // index i = leaves with exactly i prims for i < 16; last bucket = 16 and more
     double buildSeconds = 0;
 };
@@ -123,8 +123,7 @@ inline double kdBoxMeasure(const AabbD& b)
 
 // Visits every node depth-first (below child first) with its closed box (the parent's box
 // cut at double(split)) and depth (root = 0).
-void forEachKdNode(const KdTree& tree,
-                   const std::function<void(uint32_t index, const AabbD& box, int depth)>& fn);
+void forEachKdNode(const KdTree& tree, const std::function<void(uint32_t index, const AabbD& box, int depth)>& fn);
 
 // The triangle indices of a leaf node (inline single prim or a slice of leafIndices).
 std::vector<uint32_t> kdLeafPrims(const KdTree& tree, const KdNode& leaf);

@@ -9,8 +9,7 @@
 
 namespace grug {
 
-void forEachKdNode(const KdTree& tree,
-                   const std::function<void(uint32_t index, const AabbD& box, int depth)>& fn)
+void forEachKdNode(const KdTree& tree, const std::function<void(uint32_t index, const AabbD& box, int depth)>& fn)
 {
     if (tree.nodes.empty()) return;
     struct Item {
@@ -46,8 +45,7 @@ std::vector<uint32_t> kdLeafPrims(const KdTree& tree, const KdNode& leaf)
     if (n == 1) return {leaf.primOrOffset()};
     size_t off = leaf.primOrOffset();
     GRUG_CHECK(off + n <= tree.leafIndices.size(), "kd tree: leaf list out of range");
-    return {tree.leafIndices.begin() + std::ptrdiff_t(off),
-            tree.leafIndices.begin() + std::ptrdiff_t(off + n)};
+    return {tree.leafIndices.begin() + std::ptrdiff_t(off), tree.leafIndices.begin() + std::ptrdiff_t(off + n)};
 }
 
 KdBuildStats computeKdStats(const KdTree& tree, const KdBuildParams& p)
@@ -76,8 +74,8 @@ KdBuildStats computeKdStats(const KdTree& tree, const KdBuildParams& p)
         depthSum += depth;
         st.sahCost += p.intersectCost * double(c) * prob;
     });
-    GRUG_CHECK(st.nodes == tree.nodes.size(), "kd tree: " << tree.nodes.size() << " nodes but "
-                                                          << st.nodes << " reachable");
+    GRUG_CHECK(st.nodes == tree.nodes.size(),
+               "kd tree: " << tree.nodes.size() << " nodes but " << st.nodes << " reachable");
     st.avgLeafDepth = st.leaves ? depthSum / double(st.leaves) : 0.0;
     return st;
 }

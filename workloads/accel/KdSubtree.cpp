@@ -78,7 +78,10 @@ void countTiny(const double* lo, const double* hi, size_t np, const double* cand
     fn(lo, hi, np, cand, m, nL, nR);
 }
 #else
-bool countTinyAvx2Available() { return false; }
+bool countTinyAvx2Available()
+{
+    return false;
+}
 void countTinyAvx2(const double* lo, const double* hi, size_t np, const double* cand, size_t m, uint32_t* nL,
                    uint32_t* nR)
 {
@@ -207,8 +210,7 @@ private:
 
     uint32_t newNode()
     {
-        GRUG_CHECK(m_out.nodes.size() <= kMaxNodeIndex,
-                   "kd build: more than 2^30 nodes do not fit the node encoding");
+        GRUG_CHECK(m_out.nodes.size() <= kMaxNodeIndex, "kd build: more than 2^30 nodes do not fit the node encoding");
         m_out.nodes.emplace_back();
         return uint32_t(m_out.nodes.size() - 1);
     }
@@ -225,8 +227,7 @@ private:
             m_out.nodes[idx] = KdNode::leaf(1, m_arena[begin].tri);
         } else {
             size_t off = m_out.leafIndices.size();
-            GRUG_CHECK(off + n <= std::numeric_limits<uint32_t>::max(),
-                       "kd build: leaf lists exceed 2^32 entries");
+            GRUG_CHECK(off + n <= std::numeric_limits<uint32_t>::max(), "kd build: leaf lists exceed 2^32 entries");
             for (size_t i = begin; i < m_arena.size(); ++i) m_out.leafIndices.push_back(m_arena[i].tri);
             std::sort(m_out.leafIndices.begin() + std::ptrdiff_t(off), m_out.leafIndices.end());
             // Fragment-relative offset; the splice relocates and re-checks it.
@@ -295,16 +296,14 @@ private:
     {
         double aL = ax.cap + ax.side * (s - ax.lo);
         double aR = ax.cap + ax.side * (ax.hi - s);
-        double c = m_p.traversalCost +
-                   m_p.intersectCost * ax.invMeasure * (aL * double(nL) + aR * double(nR));
+        double c = m_p.traversalCost + m_p.intersectCost * ax.invMeasure * (aL * double(nL) + aR * double(nR));
         return (nL == 0 || nR == 0) ? c * (1.0 - m_p.emptyBonus) : c;
     }
 
     void consider(Search& S, int a, double s, double c, size_t nL, size_t nR) const
     {
         if (better(c, a, s, S.best)) S.best = {a, s, c};
-        if (m_p.maxLeafPrims > 0 && nL < S.n && nR < S.n && better(c, a, s, S.progress))
-            S.progress = {a, s, c};
+        if (m_p.maxLeafPrims > 0 && nL < S.n && nR < S.n && better(c, a, s, S.progress)) S.progress = {a, s, c};
     }
 
     void evaluate(Search& S, const Axis& ax, double s, size_t nL, size_t nR) const
@@ -498,8 +497,8 @@ private:
 
 } // namespace
 
-void buildSubtree(const Shared& sh, Fragment& out, std::vector<Ref>& refs, const AabbD& box,
-                  int depth, size_t deferAt, std::vector<Task>* tasks)
+void buildSubtree(const Shared& sh, Fragment& out, std::vector<Ref>& refs, const AabbD& box, int depth, size_t deferAt,
+                  std::vector<Task>* tasks)
 {
     Builder b(sh, out, deferAt, tasks);
     b.arena().swap(refs);

@@ -10,9 +10,12 @@ namespace grug {
 const char* tableEncodingName(TableEncoding e)
 {
     switch (e) {
-    case TableEncoding::Direct: return "direct";
-    case TableEncoding::Brick: return "brick";
-    case TableEncoding::BrickKd: return "brick_kd";
+    case TableEncoding::Direct:
+        return "direct";
+    case TableEncoding::Brick:
+        return "brick";
+    case TableEncoding::BrickKd:
+        return "brick_kd";
     }
     return "?";
 }
@@ -76,10 +79,16 @@ struct TreeWriter {
     {
         if (!ok) return;
         if (set.size() == 1) {
-            if (pos + 1 > 128) { ok = false; return; }
+            if (pos + 1 > 128) {
+                ok = false;
+                return;
+            }
             ++pos; // flag 0: a leaf
             const int at = 128 - (leaves + 1) * w;
-            if (at < pos || (w < 32 && set[0]->record >= (uint64_t(1) << w))) { ok = false; return; }
+            if (at < pos || (w < 32 && set[0]->record >= (uint64_t(1) << w))) {
+                ok = false;
+                return;
+            }
             bits.put(at, w, set[0]->record);
             ++leaves;
             return;
@@ -91,12 +100,20 @@ struct TreeWriter {
                 std::vector<const BrickBox*> lo, hi;
                 bool sep = true;
                 for (const BrickBox* x : set) {
-                    if (x->hi[a] < p) lo.push_back(x);
-                    else if (x->lo[a] >= p) hi.push_back(x);
-                    else { sep = false; break; }
+                    if (x->hi[a] < p)
+                        lo.push_back(x);
+                    else if (x->lo[a] >= p)
+                        hi.push_back(x);
+                    else {
+                        sep = false;
+                        break;
+                    }
                 }
                 if (!sep || lo.empty() || hi.empty()) continue;
-                if (pos + 3 + b > 128 - leaves * w) { ok = false; return; }
+                if (pos + 3 + b > 128 - leaves * w) {
+                    ok = false;
+                    return;
+                }
                 bits.put(pos, 1, 1);
                 bits.put(pos + 1, 2, uint64_t(a));
                 bits.put(pos + 3, b, p);

@@ -46,18 +46,18 @@ namespace grug {
 enum class TableEncoding : uint8_t { Direct = 0, Brick = 1, BrickKd = 2 };
 const char* tableEncodingName(TableEncoding e);
 
-constexpr uint32_t kBrickUniform = 1u << 31;  // level-1 tag: the entry is the record itself
+constexpr uint32_t kBrickUniform = 1u << 31;     // level-1 tag: the entry is the record itself
 constexpr uint32_t kNoRecordEntry = 0xFFFFFFFFu; // padding of a partial brick's block
-constexpr int kMinBrickLog2 = 1;               // 2 cells per brick edge
-constexpr int kMaxBrickLog2 = 6;               // 64 cells per brick edge (a 1 MiB block)
-constexpr uint32_t kTableEntryBytes = 4;       // every entry of level 2, direct's, brick's level 1
-constexpr uint32_t kBrickKdEntryBytes = 16;    // brick_kd's level-1 entry
+constexpr int kMinBrickLog2 = 1;                 // 2 cells per brick edge
+constexpr int kMaxBrickLog2 = 6;                 // 64 cells per brick edge (a 1 MiB block)
+constexpr uint32_t kTableEntryBytes = 4;         // every entry of level 2, direct's, brick's level 1
+constexpr uint32_t kBrickKdEntryBytes = 16;      // brick_kd's level-1 entry
 
 struct TableLayout {
     TableEncoding encoding = TableEncoding::Direct;
-    int brickLog2 = 0;                 // brick: b, B = 2^b cells per brick edge
-    uint32_t bricks[3] = {1, 1, 1};    // brick: b_a = ceil(n_a / B)
-    int recordBits = 0;                // brick_kd: W, bits of a record index in an inline tree
+    int brickLog2 = 0;              // brick: b, B = 2^b cells per brick edge
+    uint32_t bricks[3] = {1, 1, 1}; // brick: b_a = ceil(n_a / B)
+    int recordBits = 0;             // brick_kd: W, bits of a record index in an inline tree
 
     // recordCount: the forest's records (brick_kd's W is the bits of the largest index).
     static TableLayout of(const GridSpace& g, TableEncoding e, int brickLog2, uint64_t recordCount = 1);

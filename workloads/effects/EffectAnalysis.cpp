@@ -20,7 +20,10 @@ std::string quoted(const std::string& name, const char* kind, size_t index)
     return std::string(kind) + " '" + name + "'";
 }
 
-std::string triangleWord(uint64_t n) { return std::to_string(n) + (n == 1 ? " triangle" : " triangles"); }
+std::string triangleWord(uint64_t n)
+{
+    return std::to_string(n) + (n == 1 ? " triangle" : " triangles");
+}
 
 bool emits(const Material& m)
 {
@@ -29,7 +32,10 @@ bool emits(const Material& m)
     return false;
 }
 
-bool metallic(const Material& m, const EffectPolicy& p) { return m.metallic >= p.metallicThreshold; }
+bool metallic(const Material& m, const EffectPolicy& p)
+{
+    return m.metallic >= p.metallicThreshold;
+}
 
 bool reflectsByMetallic(const Material& m, const EffectPolicy& p)
 {
@@ -41,7 +47,10 @@ bool reflectsBySpecular(const Material& m, const EffectPolicy& p)
     return m.specular > p.specularThreshold && m.roughness <= p.specularMaxRoughness;
 }
 
-bool refracts(const Material& m) { return m.transmission > 0.0f; }
+bool refracts(const Material& m)
+{
+    return m.transmission > 0.0f;
+}
 
 // Appends one reason per item, capped so a scene with thousands of materials
 // still gives a readable report; the rest is summed up in one line.
@@ -94,9 +103,12 @@ void applyMode(EffectReport::Effect& e, EffectPolicy::Mode mode, const std::stri
 const char* effectModeName(EffectPolicy::Mode m)
 {
     switch (m) {
-    case EffectPolicy::Mode::Auto: return "auto";
-    case EffectPolicy::Mode::Off: return "off";
-    case EffectPolicy::Mode::On: return "on";
+    case EffectPolicy::Mode::Auto:
+        return "auto";
+    case EffectPolicy::Mode::Off:
+        return "off";
+    case EffectPolicy::Mode::On:
+        return "on";
     }
     return "auto";
 }
@@ -173,9 +185,9 @@ EffectReport analyseEffects(const Scene& s, const EffectPolicy& p)
     }
     r.reflections.calledFor = !r.reflectiveMaterials.empty();
     applyMode(r.reflections, p.reflections, "effects.reflections",
-              "no used material has metallic >= " + num("%.2f", p.metallicThreshold) + " with roughness <= " +
-                  num("%.2f", p.mirrorMaxRoughness) + ", or specular > " + num("%.2f", p.specularThreshold) +
-                  " with roughness <= " + num("%.2f", p.specularMaxRoughness));
+              "no used material has metallic >= " + num("%.2f", p.metallicThreshold) +
+                  " with roughness <= " + num("%.2f", p.mirrorMaxRoughness) + ", or specular > " +
+                  num("%.2f", p.specularThreshold) + " with roughness <= " + num("%.2f", p.specularMaxRoughness));
 
     // Refractions.
     {
@@ -186,8 +198,8 @@ EffectReport analyseEffects(const Scene& s, const EffectPolicy& p)
             refractCalls[m] = 1;
             r.refractiveMaterials.push_back(uint32_t(m));
             r.refractions.triangles += uses[m];
-            list.add(quoted(mat.name, "material", m) + " transmission " + num("%.2f", mat.transmission) +
-                     " (ior " + num("%.3g", mat.ior) + ") on " + triangleWord(uses[m]));
+            list.add(quoted(mat.name, "material", m) + " transmission " + num("%.2f", mat.transmission) + " (ior " +
+                     num("%.3g", mat.ior) + ") on " + triangleWord(uses[m]));
         }
     }
     r.refractions.calledFor = !r.refractiveMaterials.empty();

@@ -62,10 +62,10 @@ struct EffectReport {
     // One effect: whether the scene calls for it, whether it runs after the policy,
     // and why, in words a person can check against the scene file.
     struct Effect {
-        std::string name;  // shadows, reflections, refractions, ao
+        std::string name; // shadows, reflections, refractions, ao
         bool calledFor = false;
         bool enabled = false;
-        std::string mode;  // the policy's mode: auto, off, on
+        std::string mode; // the policy's mode: auto, off, on
         std::vector<std::string> reasons;
         // Triangles whose material calls for the effect (reflections, refractions);
         // the emissive triangles (shadows: punctual lights are in punctualLights);

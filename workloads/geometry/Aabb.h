@@ -8,8 +8,7 @@
 
 namespace grug {
 
-template <typename V>
-struct AabbT {
+template <typename V> struct AabbT {
     using S = typename V::value_type;
     V lo{std::numeric_limits<S>::infinity()};
     V hi{-std::numeric_limits<S>::infinity()};
@@ -40,8 +39,7 @@ struct AabbT {
     // Closed-box overlap: touching boxes overlap.
     bool overlaps(const AabbT& b) const
     {
-        return lo.x <= b.hi.x && b.lo.x <= hi.x && lo.y <= b.hi.y && b.lo.y <= hi.y &&
-               lo.z <= b.hi.z && b.lo.z <= hi.z;
+        return lo.x <= b.hi.x && b.lo.x <= hi.x && lo.y <= b.hi.y && b.lo.y <= hi.y && lo.z <= b.hi.z && b.lo.z <= hi.z;
     }
     AabbT intersect(const AabbT& b) const { return {glm::max(lo, b.lo), glm::min(hi, b.hi)}; }
 };
@@ -49,6 +47,9 @@ struct AabbT {
 using Aabb = AabbT<glm::vec3>;
 using AabbD = AabbT<glm::dvec3>;
 
-inline AabbD toDouble(const Aabb& b) { return {glm::dvec3(b.lo), glm::dvec3(b.hi)}; }
+inline AabbD toDouble(const Aabb& b)
+{
+    return {glm::dvec3(b.lo), glm::dvec3(b.hi)};
+}
 
 } // namespace grug

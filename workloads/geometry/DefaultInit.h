@@ -15,27 +15,14 @@ namespace grug {
 
 void adviseHuge(void* p, size_t bytes); // madvise(MADV_HUGEPAGE); failures are ignored
 
-template <typename T>
-struct DefaultInitAllocator : std::allocator<T> {
-    template <typename U>
-    struct rebind {
+template <typename T> struct DefaultInitAllocator : std::allocator<T> {
+    template <typename U> struct rebind {
         using other = DefaultInitAllocator<U>;
     };
     DefaultInitAllocator() = default;
-    template <typename U>
-    DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept
-    {
-    }
-    template <typename U>
-    bool operator==(const DefaultInitAllocator<U>&) const noexcept
-    {
-        return true;
-    }
-    template <typename U>
-    bool operator!=(const DefaultInitAllocator<U>&) const noexcept
-    {
-        return false;
-    }
+    template <typename U> DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+    template <typename U> bool operator==(const DefaultInitAllocator<U>&) const noexcept { return true; }
+    template <typename U> bool operator!=(const DefaultInitAllocator<U>&) const noexcept { return false; }
     static constexpr size_t kHugeBytes = size_t(32) << 20; // from here on: huge pages
     static constexpr size_t kHugePage = size_t(2) << 20;
 
@@ -50,17 +37,17 @@ struct DefaultInitAllocator : std::allocator<T> {
     }
     void deallocate(T* p, size_t n)
     {
-        if (n * sizeof(T) < kHugeBytes) std::allocator<T>::deallocate(p, n);
-        else std::free(p);
+        if (n * sizeof(T) < kHugeBytes)
+            std::allocator<T>::deallocate(p, n);
+        else
+            std::free(p);
     }
 
-    template <typename U>
-    void construct(U* p) noexcept(std::is_nothrow_default_constructible<U>::value)
+    template <typename U> void construct(U* p) noexcept(std::is_nothrow_default_constructible<U>::value)
     {
         ::new (static_cast<void*>(p)) U;
     }
-    template <typename U, typename... Args>
-    void construct(U* p, Args&&... args)
+    template <typename U, typename... Args> void construct(U* p, Args&&... args)
     {
         ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
     }

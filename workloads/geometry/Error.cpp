@@ -5,8 +5,7 @@ namespace grug {
 void checkFailed(const char* expr, const char* file, int line, const std::string& msg)
 {
     std::ostringstream os;
-    os << "internal error (bug in grugsim): " << file << ":" << line << ": check '" << expr
-       << "' failed: " << msg;
+    os << "internal error (bug in grugsim): " << file << ":" << line << ": check '" << expr << "' failed: " << msg;
     throw std::logic_error(os.str());
 }
 

@@ -18,11 +18,11 @@ public:
 
 } // namespace grug
 
-#define GRUG_CHECK(expr, msg)                                                                  \
-    do {                                                                                       \
-        if (!(expr)) {                                                                         \
-            std::ostringstream grugCheckOs_;                                                   \
-            grugCheckOs_ << msg;                                                               \
-            ::grug::checkFailed(#expr, __FILE__, __LINE__, grugCheckOs_.str());                \
-        }                                                                                      \
+#define GRUG_CHECK(expr, msg)                                                                                          \
+    do {                                                                                                               \
+        if (!(expr)) {                                                                                                 \
+            std::ostringstream grugCheckOs_;                                                                           \
+            grugCheckOs_ << msg;                                                                                       \
+            ::grug::checkFailed(#expr, __FILE__, __LINE__, grugCheckOs_.str());                                        \
+        }                                                                                                              \
     } while (0)

@@ -17,8 +17,14 @@ constexpr uint64_t P2 = 0xC2B2AE3D27D4EB4Full;
 constexpr uint64_t P3 = 0x165667B19E3779F9ull;
 constexpr uint64_t P4 = 0x85EBCA77C2B2AE63ull;
 
-inline uint64_t rotl(uint64_t x, int r) { return (x << r) | (x >> (64 - r)); }
-inline uint64_t round64(uint64_t acc, uint64_t w) { return rotl(acc + w * P2, 31) * P1; }
+inline uint64_t rotl(uint64_t x, int r)
+{
+    return (x << r) | (x >> (64 - r));
+}
+inline uint64_t round64(uint64_t acc, uint64_t w)
+{
+    return rotl(acc + w * P2, 31) * P1;
+}
 inline uint64_t avalanche(uint64_t h)
 {
     h ^= h >> 33;
@@ -149,9 +155,15 @@ uint64_t LaneHash64::block(const void* data, size_t n, uint64_t index)
     return merge(lane, n);
 }
 
-uint64_t LaneHash64::fold(uint64_t acc, uint64_t blockHash) { return rotl(acc ^ round64(0, blockHash), 27) * P1 + P4; }
+uint64_t LaneHash64::fold(uint64_t acc, uint64_t blockHash)
+{
+    return rotl(acc ^ round64(0, blockHash), 27) * P1 + P4;
+}
 
-uint64_t LaneHash64::finish(uint64_t acc, uint64_t totalBytes) { return avalanche(acc ^ (totalBytes * P2)); }
+uint64_t LaneHash64::finish(uint64_t acc, uint64_t totalBytes)
+{
+    return avalanche(acc ^ (totalBytes * P2));
+}
 
 void LaneHash64::startBlock()
 {
@@ -197,8 +209,10 @@ uint64_t LaneHash64::value() const
     uint64_t acc = m_acc;
     if (m_started || m_stripeFill > 0) {
         uint64_t lane[8];
-        if (m_started) std::memcpy(lane, m_lane, sizeof lane);
-        else initLanes(lane, m_blockIndex);
+        if (m_started)
+            std::memcpy(lane, m_lane, sizeof lane);
+        else
+            initLanes(lane, m_blockIndex);
         tail(lane, m_stripe, m_stripeFill);
         acc = fold(acc, merge(lane, (m_started ? m_inBlock : 0) + m_stripeFill));
     }

@@ -18,11 +18,7 @@ public:
             m_h *= 0x100000001b3ull;
         }
     }
-    template <typename T>
-    void add(const T& v)
-    {
-        addBytes(&v, sizeof(T));
-    }
+    template <typename T> void add(const T& v) { addBytes(&v, sizeof(T)); }
     void add(const std::string& s)
     {
         add(uint64_t(s.size()));

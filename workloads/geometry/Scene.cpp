@@ -34,8 +34,7 @@ void Scene::validate(const std::string& origin) const
         const auto& p = positions[i];
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
             std::ostringstream os;
-            os << origin << ": vertex " << i << " is not finite (" << p.x << ", " << p.y << ", "
-               << p.z << ")";
+            os << origin << ": vertex " << i << " is not finite (" << p.x << ", " << p.y << ", " << p.z << ")";
             throw InputError(os.str());
         }
     }
@@ -43,8 +42,8 @@ void Scene::validate(const std::string& origin) const
         for (int k = 0; k < 3; ++k)
             if (triangles[i][k] >= positions.size()) {
                 std::ostringstream os;
-                os << origin << ": triangle " << i << " uses vertex " << triangles[i][k]
-                   << " but there are only " << positions.size() << " vertices";
+                os << origin << ": triangle " << i << " uses vertex " << triangles[i][k] << " but there are only "
+                   << positions.size() << " vertices";
                 throw InputError(os.str());
             }
     if (triMaterial.size() != triangles.size())
@@ -52,8 +51,7 @@ void Scene::validate(const std::string& origin) const
     for (size_t i = 0; i < triMaterial.size(); ++i)
         if (triMaterial[i] >= materials.size()) {
             std::ostringstream os;
-            os << origin << ": triangle " << i << " uses material " << triMaterial[i]
-               << " of " << materials.size();
+            os << origin << ": triangle " << i << " uses material " << triMaterial[i] << " of " << materials.size();
             throw InputError(os.str());
         }
 }

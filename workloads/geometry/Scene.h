@@ -43,9 +43,12 @@ enum class LightType : uint8_t { Point, Spot, Directional };
 inline const char* lightTypeName(LightType t)
 {
     switch (t) {
-    case LightType::Point: return "point";
-    case LightType::Spot: return "spot";
-    case LightType::Directional: return "directional";
+    case LightType::Point:
+        return "point";
+    case LightType::Spot:
+        return "spot";
+    case LightType::Directional:
+        return "directional";
     }
     return "point";
 }

@@ -57,18 +57,17 @@ std::string ImageBuildParams::canonical() const
     std::ostringstream os;
     os.precision(17);
     os << "format=" << kImageLayoutVersion << ";kd=" << buildKd << ";kt=" << kd.traversalCost
-       << ";ki=" << kd.intersectCost << ";eb=" << kd.emptyBonus << ";md=" << kd.maxDepth
-       << ";mlp=" << kd.maxLeafPrims << ";grug=" << buildGrug;
+       << ";ki=" << kd.intersectCost << ";eb=" << kd.emptyBonus << ";md=" << kd.maxDepth << ";mlp=" << kd.maxLeafPrims
+       << ";grug=" << buildGrug;
     if (buildGrug) {
         const KdBuildParams& st = grug.subtree;
         os << ";k=" << grug.log2Cells << ";n=" << grug.fixedBits;
         if (grug.gridFit != GridFit::Pow2) os << ";fit=" << gridFitName(grug.gridFit); // pow2 keys stay as they were
-        if (grug.table != TableEncoding::Direct) // direct keys stay as they were
+        if (grug.table != TableEncoding::Direct)                                       // direct keys stay as they were
             os << ";table=" << tableEncodingName(grug.table) << ";tb=" << grug.tableBrickLog2;
-        os << ";th=" << thresholdName(grug.threshold)
-           << ";thv=" << grug.thresholdValue << ";margin=" << grug.effectiveMargin() << ";skt=" << st.traversalCost
-           << ";ski=" << st.intersectCost << ";seb=" << st.emptyBonus << ";smd=" << st.maxDepth
-           << ";smlp=" << st.maxLeafPrims;
+        os << ";th=" << thresholdName(grug.threshold) << ";thv=" << grug.thresholdValue
+           << ";margin=" << grug.effectiveMargin() << ";skt=" << st.traversalCost << ";ski=" << st.intersectCost
+           << ";seb=" << st.emptyBonus << ";smd=" << st.maxDepth << ";smlp=" << st.maxLeafPrims;
     }
     return os.str();
 }
@@ -101,9 +100,8 @@ MemoryImage buildImage(const Scene& scene, const ImageBuildParams& pIn)
         img.constants.sceneHi[a] = box.empty() ? 0.0f : box.hi[a];
     }
     img.setRegion(Region::Triangles, triangleBytes(scene), kTriangleBytes);
-    img.manifest["scene"] = {{"name", scene.name},
-                             {"triangles", scene.triangles.size()},
-                             {"content_hash", hex64(scene.contentHash())}};
+    img.manifest["scene"] = {
+        {"name", scene.name}, {"triangles", scene.triangles.size()}, {"content_hash", hex64(scene.contentHash())}};
     img.manifest["build_params"] = p.canonical();
     // The kd tree and the GrUG forest are independent: with threads to spare they are
     // built at the same time (each also uses threads inside). Their bytes do not depend on it.

@@ -32,7 +32,7 @@ int imageThreads();
 
 struct CacheResult {
     MemoryImage image;
-    std::string key;     // hex cache key
+    std::string key; // hex cache key
     bool fromCache = false;
     double buildSeconds = 0.0;
     size_t evicted = 0; // images evicted to stay under the cap after this one was added

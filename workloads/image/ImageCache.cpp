@@ -38,7 +38,10 @@ std::string keyOfImage(const std::string& name)
     return isKey(key) ? key : "";
 }
 
-int64_t mtimeNs(const struct stat& st) { return int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec; }
+int64_t mtimeNs(const struct stat& st)
+{
+    return int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+}
 
 // An exclusive flock on <dir>/.lock for the object's lifetime (none if it cannot be had:
 // a read-only folder cannot be pruned anyway).
@@ -116,8 +119,10 @@ std::string formatBytes(uint64_t bytes)
         ++u;
     }
     char buf[32];
-    if (u == 0) std::snprintf(buf, sizeof buf, "%llu B", (unsigned long long)bytes);
-    else std::snprintf(buf, sizeof buf, "%.1f %s", v, units[u]);
+    if (u == 0)
+        std::snprintf(buf, sizeof buf, "%llu B", (unsigned long long)bytes);
+    else
+        std::snprintf(buf, sizeof buf, "%.1f %s", v, units[u]);
     return buf;
 }
 
@@ -156,7 +161,10 @@ uint64_t cacheBytes(const std::vector<CacheEntry>& entries)
     return n;
 }
 
-void touchCacheEntry(const std::string& imagePath) { (void)::utimensat(AT_FDCWD, imagePath.c_str(), nullptr, 0); }
+void touchCacheEntry(const std::string& imagePath)
+{
+    (void)::utimensat(AT_FDCWD, imagePath.c_str(), nullptr, 0);
+}
 
 PruneResult pruneCache(const std::string& dir, uint64_t capBytes, const std::string& keepKey)
 {

@@ -43,7 +43,10 @@ const char* regionName(Region r);
 bool regionFromName(const std::string& name, Region& out);
 
 // Regions whose reads the paper counts as traversal reads (everything but triangles).
-inline bool isTraversalRegion(Region r) { return r != Region::Triangles; }
+inline bool isTraversalRegion(Region r)
+{
+    return r != Region::Triangles;
+}
 // Regions of the GrUG hash table, whatever its encoding: served by the table memory.
 inline bool isTableRegion(Region r)
 {

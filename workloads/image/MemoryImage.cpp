@@ -27,10 +27,12 @@ constexpr uint64_t kHeaderBytes = 8 + 4 + 4 + 8 + sizeof(ImageConstants) + uint6
 static_assert(kHeaderBytes <= kRegionAlign, "the header fits in the first page");
 const uint8_t kZeros[kRegionAlign] = {};
 
-uint64_t alignUp(uint64_t v) { return (v + kRegionAlign - 1) / kRegionAlign * kRegionAlign; }
+uint64_t alignUp(uint64_t v)
+{
+    return (v + kRegionAlign - 1) / kRegionAlign * kRegionAlign;
+}
 
-template <typename T>
-void put(std::string& s, const T& v)
+template <typename T> void put(std::string& s, const T& v)
 {
     s.append(reinterpret_cast<const char*>(&v), sizeof(T));
 }
@@ -64,8 +66,8 @@ Header parseHeader(const uint8_t* p, uint64_t n, uint64_t fileBytes, const std::
     if (std::memcmp(magic, kMagic, 8) != 0) throw InputError(path + ": not a grugsim memory image (bad magic)");
     get(&h.version, 4, "version");
     if (h.version != kImageFormatVersion)
-        throw InputError(path + ": memory image version " + std::to_string(h.version) + ", this grugsim reads version " +
-                         std::to_string(kImageFormatVersion));
+        throw InputError(path + ": memory image version " + std::to_string(h.version) +
+                         ", this grugsim reads version " + std::to_string(kImageFormatVersion));
     uint32_t count = 0;
     uint64_t csize = 0;
     get(&count, 4, "region count");
@@ -87,8 +89,8 @@ Header parseHeader(const uint8_t* p, uint64_t n, uint64_t fileBytes, const std::
     get(&h.manifestBytes, 8, "manifest length");
     get(&h.fileBytes, 8, "file size");
     if (h.fileBytes != fileBytes)
-        throw InputError(path + ": memory image is truncated or damaged: its header says " + std::to_string(h.fileBytes) +
-                         " bytes, the file has " + std::to_string(fileBytes));
+        throw InputError(path + ": memory image is truncated or damaged: its header says " +
+                         std::to_string(h.fileBytes) + " bytes, the file has " + std::to_string(fileBytes));
     const uint64_t body = fileBytes - 8; // before the trailer
     auto inside = [&](uint64_t off, uint64_t len) { return off >= kHeaderBytes && off <= body && len <= body - off; };
     for (uint32_t i = 0; i < count; ++i) {
@@ -217,7 +219,8 @@ uint32_t MemoryImage::tableRecord(const uint32_t cell[3], int* reads) const
     if (t.encoding == TableEncoding::Direct)
         return loadU32(at(Region::HashTable, base(Region::HashTable) + g.hash(cell[0], cell[1], cell[2]) * 4, 4));
     const uint32_t n = t.level1Bytes();
-    const uint8_t* p = at(Region::TableBricks, base(Region::TableBricks) + t.brickIndex(cell[0], cell[1], cell[2]) * n, n);
+    const uint8_t* p =
+        at(Region::TableBricks, base(Region::TableBricks) + t.brickIndex(cell[0], cell[1], cell[2]) * n, n);
     uint32_t block = loadU32(p);
     if (t.encoding == TableEncoding::BrickKd) {
         if (block & 1u) {
@@ -230,7 +233,8 @@ uint32_t MemoryImage::tableRecord(const uint32_t cell[3], int* reads) const
         return block & ~kBrickUniform;
     }
     if (reads) *reads = 2;
-    return loadU32(at(Region::TableCells, base(Region::TableCells) + t.blockEntry(block, cell[0], cell[1], cell[2]) * 4, 4));
+    return loadU32(
+        at(Region::TableCells, base(Region::TableCells) + t.blockEntry(block, cell[0], cell[1], cell[2]) * 4, 4));
 }
 
 uint64_t MemoryImage::computeContentHash() const
@@ -260,8 +264,7 @@ uint64_t MemoryImage::contentHash() const
 }
 
 // Calls sink(data, bytes) for every byte of the file but the trailer, in order.
-template <typename Sink>
-void MemoryImage::emitFile(Sink&& sink) const
+template <typename Sink> void MemoryImage::emitFile(Sink&& sink) const
 {
     const std::string man = manifest.dump();
     std::string head;

@@ -106,10 +106,7 @@ struct ImageConstants {
 
     TableLayout tableLayout() const { return TableLayout::fromWord(tableEncoding, grid()); }
 
-    Aabb sceneBox() const
-    {
-        return {{sceneLo[0], sceneLo[1], sceneLo[2]}, {sceneHi[0], sceneHi[1], sceneHi[2]}};
-    }
+    Aabb sceneBox() const { return {{sceneLo[0], sceneLo[1], sceneLo[2]}, {sceneHi[0], sceneHi[1], sceneHi[2]}}; }
 };
 
 // Stored raw, so it must have no implicit padding.
@@ -130,8 +127,7 @@ class MemoryImage {
 public:
     // Sets a region's contents; the vector is kept (moved in), not copied.
     // layout() must be called before addresses are used.
-    template <typename T, typename A>
-    void setRegion(Region r, std::vector<T, A> v, uint32_t elementBytes)
+    template <typename T, typename A> void setRegion(Region r, std::vector<T, A> v, uint32_t elementBytes)
     {
         static_assert(std::is_trivially_copyable<T>::value, "region elements are stored raw");
         auto keep = std::make_shared<const std::vector<T, A>>(std::move(v));
@@ -159,8 +155,7 @@ public:
     {
         const RegionData& d = m_regions[int(r)];
         GRUG_CHECK(addr >= d.base && addr + n <= d.base + d.size,
-                   "read of " << n << " bytes at 0x" << std::hex << addr << " outside region "
-                              << regionName(r));
+                   "read of " << n << " bytes at 0x" << std::hex << addr << " outside region " << regionName(r));
         return d.data + (addr - d.base);
     }
 
@@ -177,7 +172,7 @@ public:
     ImageConstants constants;
     nlohmann::json manifest = nlohmann::json::object();
 
-    uint64_t checksum() const;    // the file trailer save() writes (LaneHash64 of the file body)
+    uint64_t checksum() const; // the file trailer save() writes (LaneHash64 of the file body)
     // FNV-1a 64 over constants and region bytes: what simulated memory holds. Computed
     // once (under 1 ns a byte) and remembered until a region or the constants change; a
     // loaded image reads it from the header. The first call on a built image is not
@@ -202,8 +197,7 @@ private:
         std::shared_ptr<const void> keep; // owns the bytes: a vector, or the file mapping
     };
     void adopt(Region r, const uint8_t* data, uint64_t size, uint32_t elementBytes, std::shared_ptr<const void> keep);
-    template <typename Sink>
-    void emitFile(Sink&& sink) const;
+    template <typename Sink> void emitFile(Sink&& sink) const;
     uint64_t computeContentHash() const;
 
     std::array<RegionData, kRegionCount> m_regions;

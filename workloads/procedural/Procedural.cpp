@@ -17,9 +17,8 @@ namespace proc {
 void checkTarget(uint64_t targetTriangles, const char* who)
 {
     if (targetTriangles == 0 || targetTriangles > kMaxProceduralTriangles)
-        throw InputError(std::string(who) + ": target triangle count " +
-                         std::to_string(targetTriangles) + " is outside 1.." +
-                         std::to_string(kMaxProceduralTriangles));
+        throw InputError(std::string(who) + ": target triangle count " + std::to_string(targetTriangles) +
+                         " is outside 1.." + std::to_string(kMaxProceduralTriangles));
 }
 
 } // namespace proc
@@ -38,8 +37,7 @@ constexpr uint64_t kMinKnotTriangles = 36;   // 6 x 3 tube quads
 constexpr double kKnotAspect = 7.0;
 
 // Axis-aligned quad facing `normal` (the room's inside for walls).
-void addFlatQuad(MeshBuilder& mb, glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d,
-                 glm::vec3 normal, uint32_t mat)
+void addFlatQuad(MeshBuilder& mb, glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d, glm::vec3 normal, uint32_t mat)
 {
     uint32_t ia = mb.vertex(a, normal), ib = mb.vertex(b, normal);
     uint32_t ic = mb.vertex(c, normal), id = mb.vertex(d, normal);
@@ -64,8 +62,7 @@ void addUvSphere(MeshBuilder& mb, glm::vec3 center, float radius, uint32_t stack
         float phi = kPi * float(k) / float(stacks);
         for (uint32_t s = 0; s < slices; ++s) {
             float theta = 2.0f * kPi * float(s) / float(slices);
-            glm::vec3 dir(std::sin(phi) * std::cos(theta), std::cos(phi),
-                          std::sin(phi) * std::sin(theta));
+            glm::vec3 dir(std::sin(phi) * std::cos(theta), std::cos(phi), std::sin(phi) * std::sin(theta));
             mb.vertex(center + radius * dir, dir);
         }
     }
@@ -81,16 +78,15 @@ void addUvSphere(MeshBuilder& mb, glm::vec3 center, float radius, uint32_t stack
 
 // A (2,3) torus knot tube with noise bumps, U x V quads, closed in both directions so
 // the surface has no seam: 2*U*V triangles.
-void addTorusKnot(MeshBuilder& mb, glm::vec3 center, float scale, uint64_t budget,
-                  uint64_t seed, uint32_t mat)
+void addTorusKnot(MeshBuilder& mb, glm::vec3 center, float scale, uint64_t budget, uint64_t seed, uint32_t mat)
 {
     const double rings = std::round(std::sqrt(double(budget) / (2.0 * kKnotAspect)));
     const auto V = std::max<uint32_t>(3, uint32_t(rings));
     const auto U = std::max<uint32_t>(6, uint32_t(std::round(double(budget) / (2.0 * V))));
     constexpr float p = 2.0f, q = 3.0f;
-    constexpr float kTube = 0.55f;     // tube radius, knot units (curve radius is 1..3)
-    constexpr float kBump = 0.12f;     // displacement amplitude, knot units
-    constexpr float kBumpFreq = 2.5f;  // noise frequency, per knot unit
+    constexpr float kTube = 0.55f;    // tube radius, knot units (curve radius is 1..3)
+    constexpr float kBump = 0.12f;    // displacement amplitude, knot units
+    constexpr float kBumpFreq = 2.5f; // noise frequency, per knot unit
     const uint64_t noiseSeed = mix64(seed ^ 0x6b6e6f74ull);
 
     mb.reserve(uint64_t(U) * V, 2ull * U * V);
@@ -100,8 +96,8 @@ void addTorusKnot(MeshBuilder& mb, glm::vec3 center, float scale, uint64_t budge
         float r = 2.0f + std::cos(q * t);
         glm::vec3 P(r * std::cos(p * t), r * std::sin(p * t), -std::sin(q * t));
         float dr = -q * std::sin(q * t);
-        glm::vec3 T(dr * std::cos(p * t) - r * p * std::sin(p * t),
-                    dr * std::sin(p * t) + r * p * std::cos(p * t), -q * std::cos(q * t));
+        glm::vec3 T(dr * std::cos(p * t) - r * p * std::sin(p * t), dr * std::sin(p * t) + r * p * std::cos(p * t),
+                    -q * std::cos(q * t));
         // The position vector as reference keeps the frame periodic (no twist at the seam)
         // and is never parallel to T, since the knot always winds around the axis.
         glm::vec3 B = glm::normalize(glm::cross(T, P));
@@ -119,8 +115,7 @@ void addTorusKnot(MeshBuilder& mb, glm::vec3 center, float scale, uint64_t budge
         uint32_t i1 = (i + 1) % U;
         for (uint32_t j = 0; j < V; ++j) {
             uint32_t j1 = (j + 1) % V;
-            mb.quad(first + i * V + j, first + i1 * V + j, first + i1 * V + j1,
-                    first + i * V + j1, mat);
+            mb.quad(first + i * V + j, first + i1 * V + j, first + i1 * V + j1, first + i * V + j1, mat);
         }
     }
     mb.smoothNormals(first, triStart);
@@ -153,15 +148,13 @@ Scene makeRoom(uint64_t targetTriangles, uint64_t seed)
     glass.ior = 1.5f;
     glass.roughness = 0.0f;
     const uint32_t matGlass = mb.material(glass);
-    Material knot = diffuse("knot", {rng.uniform(0.3f, 0.9f), rng.uniform(0.3f, 0.9f),
-                                     rng.uniform(0.3f, 0.9f)});
+    Material knot = diffuse("knot", {rng.uniform(0.3f, 0.9f), rng.uniform(0.3f, 0.9f), rng.uniform(0.3f, 0.9f)});
     knot.roughness = 0.5f;
     const uint32_t matKnot = mb.material(knot);
 
     // Budget: the spheres get 8% each, the knot the rest (its count is adjustable to
     // within one tube ring, which is what keeps the total near the target).
-    const uint32_t sphereN =
-        sphereStacks(std::max<uint64_t>(kMinSphereTriangles, targetTriangles * 8 / 100));
+    const uint32_t sphereN = sphereStacks(std::max<uint64_t>(kMinSphereTriangles, targetTriangles * 8 / 100));
     const uint64_t sphereTris = 4ull * sphereN * (sphereN - 1);
     const uint64_t used = kRoomFixedTriangles + 2 * sphereTris;
     const uint64_t knotBudget =
@@ -176,8 +169,7 @@ Scene makeRoom(uint64_t targetTriangles, uint64_t seed)
     addFlatQuad(mb, {h, 0, -h}, {h, 0, h}, {h, H, h}, {h, H, -h}, {-1, 0, 0}, matRight);
     // Slightly below the ceiling so it never shares a plane with it (no z-fighting hits).
     const float py = H - 0.02f;
-    addFlatQuad(mb, {-1.2f, py, -2.6f}, {1.2f, py, -2.6f}, {1.2f, py, -0.6f}, {-1.2f, py, -0.6f},
-                {0, -1, 0}, matPanel);
+    addFlatQuad(mb, {-1.2f, py, -2.6f}, {1.2f, py, -2.6f}, {1.2f, py, -0.6f}, {-1.2f, py, -0.6f}, {0, -1, 0}, matPanel);
 
     const float mirrorR = 1.0f, glassR = 0.85f;
     glm::vec3 mirrorC(-2.3f + rng.uniform(-0.2f, 0.2f), mirrorR, -0.2f + rng.uniform(-0.2f, 0.2f));
@@ -196,14 +188,19 @@ Scene makeRoom(uint64_t targetTriangles, uint64_t seed)
     scene.lights.push_back(light);
 
     // Wide enough to show the emissive panel above the knot and both spheres.
-    scene.cameras.push_back(
-        lookAt("room_camera", {0.0f, 2.6f, h - 0.2f}, {0.0f, 2.4f, -1.8f}, 1.2f));
+    scene.cameras.push_back(lookAt("room_camera", {0.0f, 2.6f, h - 0.2f}, {0.0f, 2.4f, -1.8f}, 1.2f));
     return scene;
 }
 
-Scene makeDefaultScene() { return makeRoom(kDefaultTriangles, kDefaultSeed); }
+Scene makeDefaultScene()
+{
+    return makeRoom(kDefaultTriangles, kDefaultSeed);
+}
 
-bool isProceduralSpec(const std::string& spec) { return spec.rfind("proc:", 0) == 0; }
+bool isProceduralSpec(const std::string& spec)
+{
+    return spec.rfind("proc:", 0) == 0;
+}
 
 namespace {
 
@@ -218,8 +215,10 @@ NumParse parseU64(const std::string& s, uint64_t& out)
     for (char c : s) {
         if (c < '0' || c > '9') return NumParse::NotNumber;
         auto d = uint64_t(c - '0');
-        if (v > (std::numeric_limits<uint64_t>::max() - d) / 10) tooLarge = true;
-        else v = v * 10 + d;
+        if (v > (std::numeric_limits<uint64_t>::max() - d) / 10)
+            tooLarge = true;
+        else
+            v = v * 10 + d;
     }
     out = v;
     return tooLarge ? NumParse::TooLarge : NumParse::Ok;
@@ -261,8 +260,7 @@ Scene makeProcedural(const std::string& spec)
     uint64_t count = kDefaultTriangles;
     if (parts.size() > 1) {
         NumParse r = parseU64(parts[1], count);
-        if (r == NumParse::NotNumber)
-            throw fail("triangle count \"" + parts[1] + "\" is not a whole number");
+        if (r == NumParse::NotNumber) throw fail("triangle count \"" + parts[1] + "\" is not a whole number");
         if (r == NumParse::TooLarge || count > kMaxProceduralTriangles)
             throw fail("triangle count " + parts[1] + " is above the limit of " +
                        std::to_string(kMaxProceduralTriangles));
@@ -272,8 +270,7 @@ Scene makeProcedural(const std::string& spec)
     if (parts.size() > 2) {
         NumParse r = parseU64(parts[2], seed);
         if (r == NumParse::NotNumber) throw fail("seed \"" + parts[2] + "\" is not a whole number");
-        if (r == NumParse::TooLarge)
-            throw fail("seed " + parts[2] + " does not fit in 64 bits");
+        if (r == NumParse::TooLarge) throw fail("seed " + parts[2] + " does not fit in 64 bits");
     }
     if (kind == "room") return makeRoom(count, seed);
     if (kind == "terrain") return makeTerrain(count, seed);

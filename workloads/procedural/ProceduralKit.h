@@ -51,7 +51,10 @@ inline float latticeValue(uint64_t seed, int64_t x, int64_t y, int64_t z)
     return float(mix64(h) >> 40) * (2.0f / 16777216.0f) - 1.0f;
 }
 
-inline float fade(float t) { return t * t * (3.0f - 2.0f * t); }
+inline float fade(float t)
+{
+    return t * t * (3.0f - 2.0f * t);
+}
 
 inline float valueNoise2(uint64_t seed, float x, float y)
 {

@@ -15,10 +15,10 @@ using namespace proc;
 
 // ---- terrain ----------------------------------------------------------------------
 
-constexpr float kTerrainHalf = 50.0f;     // x and z in [-50, 50] whatever the resolution
-constexpr float kTerrainHeight = 16.0f;   // fBm amplitude
+constexpr float kTerrainHalf = 50.0f;   // x and z in [-50, 50] whatever the resolution
+constexpr float kTerrainHeight = 16.0f; // fBm amplitude
 constexpr float kTerrainWavelength = 35.0f;
-constexpr int kTerrainOctaves = 8;        // finest wavelength ~0.25 units
+constexpr int kTerrainOctaves = 8; // finest wavelength ~0.25 units
 
 // ---- forest -----------------------------------------------------------------------
 
@@ -71,9 +71,7 @@ TreeMesh makeTreeMesh()
             }
         }
         uint32_t apex = mb.vertex({0.0f, c.base + c.height, 0.0f}, {0.0f, 1.0f, 0.0f});
-        auto ring = [&](uint32_t k, uint32_t s) {
-            return first + k * kConeSlices + s % kConeSlices;
-        };
+        auto ring = [&](uint32_t k, uint32_t s) { return first + k * kConeSlices + s % kConeSlices; };
         for (uint32_t s = 0; s < kConeSlices; ++s) {
             for (uint32_t k = 0; k + 1 < kConeRings; ++k)
                 mb.quad(ring(k, s), ring(k, s + 1), ring(k + 1, s + 1), ring(k + 1, s), 1);
@@ -106,9 +104,8 @@ void addGround(MeshBuilder& mb, float half, uint32_t cols, uint32_t rows, uint32
     const glm::vec3 up(0.0f, 1.0f, 0.0f);
     for (uint32_t j = 0; j <= rows; ++j)
         for (uint32_t i = 0; i <= cols; ++i)
-            mb.vertex({-half + 2.0f * half * float(i) / float(cols), 0.0f,
-                       -half + 2.0f * half * float(j) / float(rows)},
-                      up);
+            mb.vertex(
+                {-half + 2.0f * half * float(i) / float(cols), 0.0f, -half + 2.0f * half * float(j) / float(rows)}, up);
     for (uint32_t j = 0; j < rows; ++j)
         for (uint32_t i = 0; i < cols; ++i) {
             uint32_t a = first + j * (cols + 1) + i;
@@ -151,8 +148,7 @@ Scene makeTerrain(uint64_t targetTriangles, uint64_t seed)
     for (uint32_t j = 0; j <= rows; ++j)
         for (uint32_t i = 0; i <= cols; ++i) {
             float x = -kTerrainHalf + dx * float(i), z = -kTerrainHalf + dz * float(j);
-            float y = kTerrainHeight * fbm2(noiseSeed, x / kTerrainWavelength,
-                                            z / kTerrainWavelength, kTerrainOctaves);
+            float y = kTerrainHeight * fbm2(noiseSeed, x / kTerrainWavelength, z / kTerrainWavelength, kTerrainOctaves);
             height[uint64_t(j) * stride + i] = y;
             lo = std::min(lo, y);
             hi = std::max(hi, y);
@@ -191,15 +187,14 @@ Scene makeTerrain(uint64_t targetTriangles, uint64_t seed)
     sun.name = "sun";
     sun.type = LightType::Directional;
     float azimuth = rng.uniform(0.0f, 2.0f * kPi);
-    sun.direction =
-        glm::normalize(glm::vec3(std::cos(azimuth) * 0.6f, -0.8f, std::sin(azimuth) * 0.6f));
+    sun.direction = glm::normalize(glm::vec3(std::cos(azimuth) * 0.6f, -0.8f, std::sin(azimuth) * 0.6f));
     sun.color = {1.0f, 0.96f, 0.9f};
     sun.intensity = 4.0f;
     scene.lights.push_back(sun);
 
     const float mean = float(sum / double(height.size()));
-    scene.cameras.push_back(lookAt("terrain_camera", {0.0f, hi + 22.0f, kTerrainHalf + 18.0f},
-                                   {0.0f, mean, -0.1f * kTerrainHalf}, 0.9f));
+    scene.cameras.push_back(
+        lookAt("terrain_camera", {0.0f, hi + 22.0f, kTerrainHalf + 18.0f}, {0.0f, mean, -0.1f * kTerrainHalf}, 0.9f));
     return scene;
 }
 
@@ -220,12 +215,11 @@ Scene makeForest(uint64_t targetTriangles, uint64_t seed)
     // the target by at most one grid row instead of half a tree.
     const TreeMesh tree = makeTreeMesh();
     const uint64_t treeTris = tree.triangles.size();
-    const uint64_t forTrees =
-        targetTriangles > kMinGroundTriangles ? targetTriangles - kMinGroundTriangles : 0;
+    const uint64_t forTrees = targetTriangles > kMinGroundTriangles ? targetTriangles - kMinGroundTriangles : 0;
     const uint64_t trees = std::max<uint64_t>(1, forTrees / treeTris);
     const uint64_t treeTotal = trees * treeTris;
-    const uint64_t groundBudget = std::max<uint64_t>(
-        kMinGroundTriangles, targetTriangles > treeTotal ? targetTriangles - treeTotal : 0);
+    const uint64_t groundBudget =
+        std::max<uint64_t>(kMinGroundTriangles, targetTriangles > treeTotal ? targetTriangles - treeTotal : 0);
 
     const float half = 0.5f * std::sqrt(kAreaPerTree * float(trees)) + 4.0f;
     uint32_t cols = 0, rows = 0;
@@ -240,9 +234,7 @@ Scene makeForest(uint64_t targetTriangles, uint64_t seed)
         const float scale = rng.uniform(0.7f, 1.4f);
         const uint32_t leaves = matLeaves[rng.next() & 1];
         const float c = std::cos(angle), s = std::sin(angle);
-        auto rotate = [&](const glm::vec3& v) {
-            return glm::vec3(c * v.x + s * v.z, v.y, -s * v.x + c * v.z);
-        };
+        auto rotate = [&](const glm::vec3& v) { return glm::vec3(c * v.x + s * v.z, v.y, -s * v.x + c * v.z); };
         const glm::vec3 at(px, 0.0f, pz);
         const uint32_t first = mb.vertexCount();
         for (size_t v = 0; v < tree.positions.size(); ++v)
@@ -250,14 +242,12 @@ Scene makeForest(uint64_t targetTriangles, uint64_t seed)
         // A rotation and a positive scale keep the template's winding.
         for (size_t t = 0; t < tree.triangles.size(); ++t) {
             const glm::uvec3& tri = tree.triangles[t];
-            mb.rawTriangle(first + tri.x, first + tri.y, first + tri.z,
-                           tree.part[t] ? leaves : matBark);
+            mb.rawTriangle(first + tri.x, first + tri.y, first + tri.z, tree.part[t] ? leaves : matBark);
         }
     }
 
-    scene.cameras.push_back(lookAt("forest_camera",
-                                   {0.0f, 0.45f * half + 3.0f, 1.25f * half + 4.0f},
-                                   {0.0f, 0.5f, -0.1f * half}, 0.9f));
+    scene.cameras.push_back(
+        lookAt("forest_camera", {0.0f, 0.45f * half + 3.0f, 1.25f * half + 4.0f}, {0.0f, 0.5f, -0.1f * half}, 0.9f));
     return scene;
 }
 

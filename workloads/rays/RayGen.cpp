@@ -45,8 +45,8 @@ Camera chooseCamera(const Scene& scene, const std::string& name, float aspect)
         if (c.name == name) return c;
     std::string known;
     for (const auto& c : scene.cameras) known += (known.empty() ? "" : ", ") + c.name;
-    throw InputError("scene " + scene.name + ": no camera named '" + name + "' (cameras: " +
-                     (known.empty() ? "none" : known) + ")");
+    throw InputError("scene " + scene.name + ": no camera named '" + name +
+                     "' (cameras: " + (known.empty() ? "none" : known) + ")");
 }
 
 std::vector<Ray> primaryRays(const Camera& cam, int width, int height)

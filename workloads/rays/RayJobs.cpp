@@ -8,11 +8,16 @@ namespace grug {
 const char* rayTypeName(RayType t)
 {
     switch (t) {
-    case RayType::Primary: return "primary";
-    case RayType::Shadow: return "shadow";
-    case RayType::Reflection: return "reflection";
-    case RayType::Refraction: return "refraction";
-    case RayType::Ao: return "ao";
+    case RayType::Primary:
+        return "primary";
+    case RayType::Shadow:
+        return "shadow";
+    case RayType::Reflection:
+        return "reflection";
+    case RayType::Refraction:
+        return "refraction";
+    case RayType::Ao:
+        return "ao";
     }
     return "?";
 }
@@ -34,8 +39,8 @@ namespace {
 // Order-independent randomness: a hash of the job's key and a sample index.
 double hashUniform(uint64_t seed, const RayJob& job, uint64_t sample)
 {
-    uint64_t z = seed * 0x9E3779B97F4A7C15ull ^ job.path * 0xBF58476D1CE4E5B9ull ^ (sample + 1) * 0x94D049BB133111EBull ^
-                 (uint64_t(job.pixel) << 20);
+    uint64_t z = seed * 0x9E3779B97F4A7C15ull ^ job.path * 0xBF58476D1CE4E5B9ull ^
+                 (sample + 1) * 0x94D049BB133111EBull ^ (uint64_t(job.pixel) << 20);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     z ^= z >> 31;
@@ -114,9 +119,11 @@ void SecondaryRays::spawn(const RayJob& job, const Hit& hit, std::vector<RayJob>
             child(RayType::Shadow, front, to, 1.0f - 1e-4f, Query::Any, int32_t(li));
         }
         for (int s = 0; s < m_policy.areaLightSamples && !m_emissiveTris.empty(); ++s) {
-            const double u1 = hashUniform(m_seed, job, uint64_t(3 * s)), u2 = hashUniform(m_seed, job, uint64_t(3 * s + 1)),
+            const double u1 = hashUniform(m_seed, job, uint64_t(3 * s)),
+                         u2 = hashUniform(m_seed, job, uint64_t(3 * s + 1)),
                          u3 = hashUniform(m_seed, job, uint64_t(3 * s + 2));
-            const uint32_t lt = m_emissiveTris[std::min(m_emissiveTris.size() - 1, size_t(u1 * double(m_emissiveTris.size())))];
+            const uint32_t lt =
+                m_emissiveTris[std::min(m_emissiveTris.size() - 1, size_t(u1 * double(m_emissiveTris.size())))];
             if (int32_t(lt) == hit.prim) continue;
             const auto& t2 = m_scene.triangles[lt];
             const double su = std::sqrt(u2);

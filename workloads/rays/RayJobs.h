@@ -27,10 +27,10 @@ struct RayJob {
     Ray ray;
     Query query = Query::Closest;
     RayType type = RayType::Primary;
-    uint8_t depth = 0;        // bounces from the camera (primary and its shadow rays: 0)
+    uint8_t depth = 0; // bounces from the camera (primary and its shadow rays: 0)
     uint32_t pixel = 0;
     uint64_t path = 1;
-    int32_t light = -1;       // shadow rays: punctual light index, or -2 for an area-light sample
+    int32_t light = -1; // shadow rays: punctual light index, or -2 for an area-light sample
 };
 
 std::vector<RayJob> primaryJobs(const std::vector<Ray>& rays, Query q);
@@ -48,7 +48,10 @@ struct RayNameHash {
         return size_t(z ^ (z >> 27));
     }
 };
-inline RayName nameOf(const RayJob& j) { return {j.pixel, j.path}; }
+inline RayName nameOf(const RayJob& j)
+{
+    return {j.pixel, j.path};
+}
 
 class SecondaryRays {
 public:

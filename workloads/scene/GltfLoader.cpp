@@ -54,8 +54,7 @@ void noteRefusal(FsGuard& g, const std::string& candidate)
     const std::string prefix = g.baseDir + "/";
     if (candidate.compare(0, prefix.size(), prefix) != 0) return;
     std::string uri = candidate.substr(prefix.size());
-    if (std::find(g.refused.begin(), g.refused.end(), uri) == g.refused.end())
-        g.refused.push_back(uri);
+    if (std::find(g.refused.begin(), g.refused.end(), uri) == g.refused.end()) g.refused.push_back(uri);
 }
 
 bool guardedFileExists(const std::string& path, void* user)
@@ -71,10 +70,12 @@ bool guardedFileExists(const std::string& path, void* user)
     return fs::is_regular_file(c, ec);
 }
 
-std::string guardedExpandPath(const std::string& path, void*) { return path; }
+std::string guardedExpandPath(const std::string& path, void*)
+{
+    return path;
+}
 
-bool guardedReadFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
-                     void* user)
+bool guardedReadFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user)
 {
     auto& g = *static_cast<FsGuard*>(user);
     fs::path c = resolve(path);
@@ -93,8 +94,7 @@ bool guardedReadFile(std::vector<unsigned char>* out, std::string* err, const st
 }
 
 // Image pixels are never used: accept whatever is there so textures cannot fail a load.
-bool ignoreImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                 const unsigned char*, int, void*)
+bool ignoreImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*)
 {
     return true;
 }
@@ -173,9 +173,8 @@ private:
     void checkExtensions()
     {
         // Each changes how geometry is stored or instanced; loading without it would be wrong.
-        static const char* const unsupported[] = {
-            "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_mesh_quantization",
-            "EXT_mesh_gpu_instancing"};
+        static const char* const unsupported[] = {"KHR_draco_mesh_compression", "EXT_meshopt_compression",
+                                                  "KHR_mesh_quantization", "EXT_mesh_gpu_instancing"};
         for (const auto& e : m_model.extensionsRequired)
             for (const char* u : unsupported)
                 if (e == u) fail("requires extension " + e + ", which is not supported");
@@ -188,19 +187,16 @@ private:
             m.name = src.name;
             const auto& pbr = src.pbrMetallicRoughness;
             if (pbr.baseColorFactor.size() >= 3)
-                m.baseColor = glm::vec3(glm::dvec3(pbr.baseColorFactor[0], pbr.baseColorFactor[1],
-                                                   pbr.baseColorFactor[2]));
+                m.baseColor =
+                    glm::vec3(glm::dvec3(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]));
             if (pbr.baseColorFactor.size() >= 4) m.alpha = float(pbr.baseColorFactor[3]);
             m.metallic = float(pbr.metallicFactor);
             m.roughness = float(pbr.roughnessFactor);
             if (src.emissiveFactor.size() >= 3)
-                m.emissive = glm::vec3(glm::dvec3(src.emissiveFactor[0], src.emissiveFactor[1],
-                                                  src.emissiveFactor[2]));
+                m.emissive = glm::vec3(glm::dvec3(src.emissiveFactor[0], src.emissiveFactor[1], src.emissiveFactor[2]));
             m.doubleSided = src.doubleSided;
-            extNumber(src.extensions, "KHR_materials_emissive_strength", "emissiveStrength",
-                      m.emissiveStrength);
-            extNumber(src.extensions, "KHR_materials_transmission", "transmissionFactor",
-                      m.transmission);
+            extNumber(src.extensions, "KHR_materials_emissive_strength", "emissiveStrength", m.emissiveStrength);
+            extNumber(src.extensions, "KHR_materials_transmission", "transmissionFactor", m.transmission);
             extNumber(src.extensions, "KHR_materials_ior", "ior", m.ior);
             extNumber(src.extensions, "KHR_materials_specular", "specularFactor", m.specular);
             m_scene.materials.push_back(m);
@@ -220,8 +216,7 @@ private:
     {
         if (!m_model.scenes.empty()) {
             int s = m_model.defaultScene < 0 ? 0 : m_model.defaultScene;
-            if (size_t(s) >= m_model.scenes.size())
-                fail("default scene " + std::to_string(s) + " does not exist");
+            if (size_t(s) >= m_model.scenes.size()) fail("default scene " + std::to_string(s) + " does not exist");
             return m_model.scenes[size_t(s)].nodes;
         }
         std::vector<bool> isChild(m_model.nodes.size(), false);
@@ -258,8 +253,7 @@ private:
             const tinygltf::Node& node = m_model.nodes[size_t(item.node)];
             glm::dmat4 world = item.parent * localMatrix(item.node, node);
             visitNode(item.node, node, world);
-            for (auto it = node.children.rbegin(); it != node.children.rend(); ++it)
-                stack.push_back({*it, world});
+            for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) stack.push_back({*it, world});
         }
     }
 
@@ -268,8 +262,8 @@ private:
         const std::string what = "node " + std::to_string(idx) + " '" + node.name + "'";
         auto checkLen = [&](const std::vector<double>& v, size_t n, const char* field) {
             if (!v.empty() && v.size() != n)
-                fail(what + " has a " + field + " of " + std::to_string(v.size()) +
-                     " numbers, expected " + std::to_string(n));
+                fail(what + " has a " + field + " of " + std::to_string(v.size()) + " numbers, expected " +
+                     std::to_string(n));
             for (double d : v)
                 if (!std::isfinite(d)) fail(what + " has a non-finite " + field);
         };
@@ -292,8 +286,7 @@ private:
             m = m * glm::mat4_cast(glm::dquat(q[3] / len, q[0] / len, q[1] / len, q[2] / len));
         }
         if (!node.scale.empty())
-            m = m * glm::dmat4(glm::dvec4(node.scale[0], 0, 0, 0),
-                               glm::dvec4(0, node.scale[1], 0, 0),
+            m = m * glm::dmat4(glm::dvec4(node.scale[0], 0, 0, 0), glm::dvec4(0, node.scale[1], 0, 0),
                                glm::dvec4(0, 0, node.scale[2], 0), glm::dvec4(0, 0, 0, 1));
         return m;
     }
@@ -302,23 +295,19 @@ private:
     {
         const std::string what = "node " + std::to_string(idx) + " '" + node.name + "'";
         if (node.mesh >= 0) {
-            if (size_t(node.mesh) >= m_model.meshes.size())
-                missing(what, "mesh", node.mesh);
+            if (size_t(node.mesh) >= m_model.meshes.size()) missing(what, "mesh", node.mesh);
             const auto& mesh = m_model.meshes[size_t(node.mesh)];
-            for (size_t p = 0; p < mesh.primitives.size(); ++p)
-                emitPrimitive(node.mesh, p, world);
+            for (size_t p = 0; p < mesh.primitives.size(); ++p) emitPrimitive(node.mesh, p, world);
         }
         if (node.camera >= 0) {
-            if (size_t(node.camera) >= m_model.cameras.size())
-                missing(what, "camera", node.camera);
+            if (size_t(node.camera) >= m_model.cameras.size()) missing(what, "camera", node.camera);
             emitCamera(m_model.cameras[size_t(node.camera)], node, world);
         }
         auto ext = node.extensions.find("KHR_lights_punctual");
         if (ext != node.extensions.end() && ext->second.Has("light")) {
             const tinygltf::Value& v = ext->second.Get("light");
             int li = v.IsNumber() ? v.GetNumberAsInt() : -1;
-            if (li < 0 || size_t(li) >= m_model.lights.size())
-                missing(what, "light", li);
+            if (li < 0 || size_t(li) >= m_model.lights.size()) missing(what, "light", li);
             m_lightUsed[size_t(li)] = true;
             emitLight(m_model.lights[size_t(li)], world);
         }
@@ -326,8 +315,7 @@ private:
 
     const tinygltf::Accessor& accessor(int idx, const std::string& what) const
     {
-        if (idx < 0 || size_t(idx) >= m_model.accessors.size())
-            missing(what, "accessor", idx);
+        if (idx < 0 || size_t(idx) >= m_model.accessors.size()) missing(what, "accessor", idx);
         return m_model.accessors[size_t(idx)];
     }
 
@@ -342,16 +330,15 @@ private:
         // Without sparse data such an accessor is all zeros: useless, and its count would
         // be the only bound on the memory we allocate.
         if (acc.bufferView < 0) fail(what + ": accessors without a bufferView are not supported");
-        if (size_t(acc.bufferView) >= m_model.bufferViews.size())
-            missing(what, "bufferView", acc.bufferView);
+        if (size_t(acc.bufferView) >= m_model.bufferViews.size()) missing(what, "bufferView", acc.bufferView);
         const auto& bv = m_model.bufferViews[size_t(acc.bufferView)];
         if (bv.buffer < 0 || size_t(bv.buffer) >= m_model.buffers.size())
             missing(what + ": bufferView " + std::to_string(acc.bufferView), "buffer", bv.buffer);
         const auto& buf = m_model.buffers[size_t(bv.buffer)].data;
         if (bv.byteOffset > buf.size() || bv.byteLength > buf.size() - bv.byteOffset)
-            fail(what + ": bufferView " + std::to_string(acc.bufferView) + " (offset " +
-                 std::to_string(bv.byteOffset) + ", length " + std::to_string(bv.byteLength) +
-                 ") is outside its buffer of " + std::to_string(buf.size()) + " bytes");
+            fail(what + ": bufferView " + std::to_string(acc.bufferView) + " (offset " + std::to_string(bv.byteOffset) +
+                 ", length " + std::to_string(bv.byteLength) + ") is outside its buffer of " +
+                 std::to_string(buf.size()) + " bytes");
         if (bv.byteStride != 0) {
             if (bv.byteStride < elem) fail(what + ": byteStride is smaller than one element");
             v.stride = bv.byteStride;
@@ -362,11 +349,10 @@ private:
             bool ok = acc.byteOffset <= len && elem <= len - acc.byteOffset &&
                       (v.count - 1) <= (len - acc.byteOffset - elem) / v.stride;
             if (!ok)
-                fail(what + ": accessor " + std::to_string(accIdx) + " (offset " +
-                     std::to_string(acc.byteOffset) + ", " + std::to_string(v.count) +
-                     " elements, stride " + std::to_string(v.stride) +
-                     ") reads beyond the end of bufferView " + std::to_string(acc.bufferView) +
-                     " (" + std::to_string(len) + " bytes)");
+                fail(what + ": accessor " + std::to_string(accIdx) + " (offset " + std::to_string(acc.byteOffset) +
+                     ", " + std::to_string(v.count) + " elements, stride " + std::to_string(v.stride) +
+                     ") reads beyond the end of bufferView " + std::to_string(acc.bufferView) + " (" +
+                     std::to_string(len) + " bytes)");
         }
         v.data = buf.data() + bv.byteOffset + acc.byteOffset;
         return v;
@@ -376,16 +362,15 @@ private:
     {
         const auto& acc = accessor(accIdx, what);
         if (acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || acc.type != TINYGLTF_TYPE_VEC3)
-            fail(what + " must be float VEC3 (component type " + std::to_string(acc.componentType) +
-                 ", type " + std::to_string(acc.type) + ")");
+            fail(what + " must be float VEC3 (component type " + std::to_string(acc.componentType) + ", type " +
+                 std::to_string(acc.type) + ")");
         View v = view(accIdx, what, 3 * sizeof(float));
         std::vector<glm::dvec3> out(v.count);
         for (size_t i = 0; i < v.count; ++i) {
             float f[3];
             std::memcpy(f, v.data + i * v.stride, sizeof f);
             out[i] = glm::dvec3(f[0], f[1], f[2]);
-            if (!finite3(out[i]))
-                fail(what + " value " + std::to_string(i) + " is not finite (NaN or Inf)");
+            if (!finite3(out[i])) fail(what + " value " + std::to_string(i) + " is not finite (NaN or Inf)");
         }
         return out;
     }
@@ -396,11 +381,11 @@ private:
         const int ct = acc.componentType;
         const size_t cs = ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
                           : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
-                          : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4 : 0;
+                          : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                                                                         : 0;
         if (cs == 0 || acc.type != TINYGLTF_TYPE_SCALAR)
-            fail(what + " must be SCALAR UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT " +
-                 "(component type " + std::to_string(ct) + ", type " + std::to_string(acc.type) +
-                 ")");
+            fail(what + " must be SCALAR UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT " + "(component type " +
+                 std::to_string(ct) + ", type " + std::to_string(acc.type) + ")");
         View v = view(accIdx, what, cs);
         std::vector<uint32_t> out(v.count);
         for (size_t i = 0; i < v.count; ++i) {
@@ -422,16 +407,15 @@ private:
     {
         const auto& mesh = m_model.meshes[size_t(meshIdx)];
         const auto& prim = mesh.primitives[primIdx];
-        const std::string what = "mesh " + std::to_string(meshIdx) + " '" + mesh.name +
-                                 "' primitive " + std::to_string(primIdx);
+        const std::string what =
+            "mesh " + std::to_string(meshIdx) + " '" + mesh.name + "' primitive " + std::to_string(primIdx);
         const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
         if (mode >= TINYGLTF_MODE_POINTS && mode <= TINYGLTF_MODE_LINE_STRIP) {
             static const char* const names[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
             warn(what + " has mode " + names[mode] + "; skipped (only triangles are loaded)");
             return;
         }
-        if (mode > TINYGLTF_MODE_TRIANGLE_FAN)
-            fail(what + " has unknown mode " + std::to_string(mode));
+        if (mode > TINYGLTF_MODE_TRIANGLE_FAN) fail(what + " has unknown mode " + std::to_string(mode));
         if (prim.extensions.count("KHR_draco_mesh_compression"))
             fail(what + " is Draco-compressed, which is not supported");
         auto posIt = prim.attributes.find("POSITION");
@@ -442,8 +426,8 @@ private:
         if (nIt != prim.attributes.end()) {
             nrm = readVec3(nIt->second, what + " NORMAL");
             if (nrm.size() != pos.size())
-                fail(what + " has " + std::to_string(nrm.size()) + " normals for " +
-                     std::to_string(pos.size()) + " positions");
+                fail(what + " has " + std::to_string(nrm.size()) + " normals for " + std::to_string(pos.size()) +
+                     " positions");
         }
         std::vector<uint32_t> idx;
         if (prim.indices >= 0) {
@@ -460,8 +444,7 @@ private:
 
         uint32_t mat;
         if (prim.material >= 0) {
-            if (size_t(prim.material) >= m_model.materials.size())
-                missing(what, "material", prim.material);
+            if (size_t(prim.material) >= m_model.materials.size()) missing(what, "material", prim.material);
             mat = uint32_t(prim.material);
         } else {
             mat = defaultMaterial();
@@ -476,14 +459,12 @@ private:
         const glm::dmat3 lin(world);
         const double det = glm::determinant(lin);
         // Cofactor matrix = det * inverse-transpose; well defined even when det == 0.
-        const glm::dmat3 cof(glm::cross(lin[1], lin[2]), glm::cross(lin[2], lin[0]),
-                             glm::cross(lin[0], lin[1]));
+        const glm::dmat3 cof(glm::cross(lin[1], lin[2]), glm::cross(lin[2], lin[0]), glm::cross(lin[0], lin[1]));
         const double nSign = det < 0.0 ? -1.0 : 1.0;
         for (size_t i = 0; i < pos.size(); ++i) {
             glm::vec3 p(glm::dvec3(world * glm::dvec4(pos[i], 1.0)));
             if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-                fail(what + " vertex " + std::to_string(i) +
-                     " is not finite after the node transform");
+                fail(what + " vertex " + std::to_string(i) + " is not finite after the node transform");
             m_scene.positions.push_back(p);
             glm::dvec3 wn(0.0);
             if (!nrm.empty()) {
@@ -522,8 +503,7 @@ private:
         return len > 1e-300 && std::isfinite(len) ? d / len : glm::dvec3(0.0);
     }
 
-    void emitCamera(const tinygltf::Camera& cam, const tinygltf::Node& node,
-                    const glm::dmat4& world)
+    void emitCamera(const tinygltf::Camera& cam, const tinygltf::Node& node, const glm::dmat4& world)
     {
         const std::string name = cam.name.empty() ? node.name : cam.name;
         if (cam.type != "perspective") {
@@ -552,22 +532,24 @@ private:
     {
         Light l;
         l.name = src.name;
-        if (src.type == "point") l.type = LightType::Point;
-        else if (src.type == "spot") l.type = LightType::Spot;
-        else if (src.type == "directional") l.type = LightType::Directional;
+        if (src.type == "point")
+            l.type = LightType::Point;
+        else if (src.type == "spot")
+            l.type = LightType::Spot;
+        else if (src.type == "directional")
+            l.type = LightType::Directional;
         else {
             warn("light '" + src.name + "' has unknown type '" + src.type + "'; ignored");
             return;
         }
-        if (!finite3(glm::dvec3(world[3])))
-            fail("light '" + src.name + "': its node transform is not finite");
+        if (!finite3(glm::dvec3(world[3]))) fail("light '" + src.name + "': its node transform is not finite");
         l.position = glm::vec3(glm::dvec3(world[3]));
         glm::dvec3 dir = nodeAxis(world, glm::dvec3(0, 0, -1));
-        if (glm::length(dir) > 0.0) l.direction = glm::vec3(dir);
+        if (glm::length(dir) > 0.0)
+            l.direction = glm::vec3(dir);
         else if (l.type != LightType::Point)
             fail("light '" + src.name + "': its node transform has no direction");
-        if (src.color.size() >= 3)
-            l.color = glm::vec3(glm::dvec3(src.color[0], src.color[1], src.color[2]));
+        if (src.color.size() >= 3) l.color = glm::vec3(glm::dvec3(src.color[0], src.color[1], src.color[2]));
         l.intensity = float(src.intensity);
         l.range = float(src.range);
         l.innerCone = float(src.spot.innerConeAngle);
@@ -596,8 +578,7 @@ private:
             }
         std::string names;
         for (const auto& c : cams) names += (names.empty() ? "'" : ", '") + c.name + "'";
-        fail("no camera named '" + m_opt.cameraName + "' (cameras: " +
-             (names.empty() ? "none" : names) + ")");
+        fail("no camera named '" + m_opt.cameraName + "' (cameras: " + (names.empty() ? "none" : names) + ")");
     }
 
     const std::string& m_path;
@@ -627,8 +608,7 @@ Scene loadGltf(const std::string& path, const LoadOptions& opt)
     std::error_code ec;
     if (!fs::exists(path, ec)) throw InputError(path + ": file not found");
     if (!fs::is_regular_file(path, ec)) throw InputError(path + ": not a regular file");
-    if (fs::file_size(path, ec) == 0 || ec)
-        throw InputError(path + ": file is empty or unreadable");
+    if (fs::file_size(path, ec) == 0 || ec) throw InputError(path + ": file is empty or unreadable");
 
     FsGuard guard;
     const fs::path canon = resolve(path);
@@ -637,8 +617,7 @@ Scene loadGltf(const std::string& path, const LoadOptions& opt)
     guard.baseDir = guard.folder.string();
 
     tinygltf::TinyGLTF gltf;
-    gltf.SetFsCallbacks(
-        {&guardedFileExists, &guardedExpandPath, &guardedReadFile, nullptr, &guard});
+    gltf.SetFsCallbacks({&guardedFileExists, &guardedExpandPath, &guardedReadFile, nullptr, &guard});
     gltf.SetImageLoader(&ignoreImage, nullptr);
 
     tinygltf::Model model;
@@ -652,12 +631,10 @@ Scene loadGltf(const std::string& path, const LoadOptions& opt)
     }
     // Checked first: a refused buffer also fails the load, with a vaguer tinygltf message.
     if (!guard.refused.empty())
-        throw InputError(path + ": URI '" + guard.refused.front() +
-                         "' resolves outside the scene folder; refused");
+        throw InputError(path + ": URI '" + guard.refused.front() + "' resolves outside the scene folder; refused");
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-        throw InputError(path + ": malformed or truncated glTF file: " +
-                         (err.empty() ? "unknown error" : err));
+        throw InputError(path + ": malformed or truncated glTF file: " + (err.empty() ? "unknown error" : err));
     }
     try {
         Scene scene = Builder(path, model, opt).build();

@@ -35,9 +35,15 @@ CacheModel::Way* CacheModel::find(uint64_t line)
     return nullptr;
 }
 
-const CacheModel::Way* CacheModel::find(uint64_t line) const { return const_cast<CacheModel*>(this)->find(line); }
+const CacheModel::Way* CacheModel::find(uint64_t line) const
+{
+    return const_cast<CacheModel*>(this)->find(line);
+}
 
-bool CacheModel::contains(uint64_t addr) const { return find(lineOf(addr)) != nullptr; }
+bool CacheModel::contains(uint64_t addr) const
+{
+    return find(lineOf(addr)) != nullptr;
+}
 
 CacheModel::Way& CacheModel::install(uint64_t line)
 {
@@ -62,10 +68,18 @@ void CacheModel::count(Region r, CacheOutcome o)
 {
     for (CacheCounts* c : {&m_stats.total, &m_stats.byRegion[size_t(r)]}) {
         switch (o) {
-        case CacheOutcome::Hit: ++c->hits; break;
-        case CacheOutcome::Merge: ++c->merges; break;
-        case CacheOutcome::Miss: ++c->misses; break;
-        case CacheOutcome::Stall: ++c->mshrStalls; continue; // not yet an access
+        case CacheOutcome::Hit:
+            ++c->hits;
+            break;
+        case CacheOutcome::Merge:
+            ++c->merges;
+            break;
+        case CacheOutcome::Miss:
+            ++c->misses;
+            break;
+        case CacheOutcome::Stall:
+            ++c->mshrStalls;
+            continue; // not yet an access
         }
         ++c->accesses;
     }

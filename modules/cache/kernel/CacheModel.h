@@ -33,12 +33,13 @@ struct CacheGeometry {
     uint32_t lineBytes = 64; // a power of two
     uint32_t sets = 64;      // any count >= 1 (line index modulo sets)
     uint32_t ways = 4;
-    uint32_t mshrs = 8;      // >= 1
+    uint32_t mshrs = 8; // >= 1
     uint64_t hitPs = 2000;
 
     uint64_t capacityBytes() const { return uint64_t(lineBytes) * sets * ways; }
     // sets = bytes / (lineBytes * ways) (at least 1).
-    static CacheGeometry fromCapacity(uint64_t bytes, uint32_t lineBytes, uint32_t ways, uint32_t mshrs, uint64_t hitPs);
+    static CacheGeometry fromCapacity(uint64_t bytes, uint32_t lineBytes, uint32_t ways, uint32_t mshrs,
+                                      uint64_t hitPs);
 };
 
 struct CacheCounts {
@@ -93,8 +94,8 @@ public:
     // --- LT: calls in any order ---
     struct LtResult {
         CacheOutcome outcome = CacheOutcome::Hit; // Hit, Merge or Miss (a stall shows as startPs > tPs + hitPs)
-        uint64_t readyPs = 0; // Hit, Merge: when the data is ready
-        uint64_t startPs = 0; // Miss: when the fill may leave (an MSHR is free)
+        uint64_t readyPs = 0;                     // Hit, Merge: when the data is ready
+        uint64_t startPs = 0;                     // Miss: when the fill may leave (an MSHR is free)
     };
     // limitMshrs = false: MSHRs never stall (latencies only).
     LtResult ltAccess(uint64_t addr, Region r, uint64_t tPs, bool limitMshrs = true);
@@ -122,12 +123,12 @@ private:
 
     CacheGeometry m_g;
     uint32_t m_lineShift = 6;
-    std::vector<Way> m_ways; // sets * ways
-    uint64_t m_clock = 0;    // LRU stamps
+    std::vector<Way> m_ways;                                    // sets * ways
+    uint64_t m_clock = 0;                                       // LRU stamps
     std::unordered_map<uint64_t, std::vector<uint64_t>> m_mshr; // AT: line -> waiters
     std::vector<std::pair<uint64_t, uint64_t>> m_ltMshr;        // LT: booked [start, end)
     std::unordered_map<uint64_t, uint64_t> m_ltPending;         // LT: line -> fill arrival, not yet installed
-    uint64_t m_ltFillPs = 0, m_ltFills = 0;                      // LT: fill durations so far (their mean)
+    uint64_t m_ltFillPs = 0, m_ltFills = 0;                     // LT: fill durations so far (their mean)
     CacheStats m_stats;
 };
 

@@ -82,8 +82,7 @@ void CoreEngine::complete(Slot& s, uint64_t nowPs)
     r.bytes = s.bytes;
     ++m_stats.rays;
     m_stats.lastFinishPs = std::max(m_stats.lastFinishPs, nowPs);
-    if (m_sink)
-        m_sink->rayDone(m_coreId, uint32_t(&s - m_slots.data()), s.ray, s.rayStartPs, nowPs, r.hit.valid());
+    if (m_sink) m_sink->rayDone(m_coreId, uint32_t(&s - m_slots.data()), s.ray, s.rayStartPs, nowPs, r.hit.valid());
     m_rays.finished(s.ray, r, nowPs); // may spawn children and wake idle slots
 }
 
@@ -160,9 +159,8 @@ void CoreEngine::respond(uint32_t slot, uint64_t timePs, const uint8_t* data)
         // The record arrived: the DDA starts on the unit's DDA, the walk on the core.
         // Cell mode: the cells stepped to the group's exit; group mode: one closed-form
         // exit per group crossed (d.groupsVisited is 1 here: one record per response).
-        const uint64_t steps = m_t.ddaGroup
-                                   ? d.groupsVisited * uint64_t(m_t.ddaGroupCycles)
-                                   : (d.ddaSteps + m_t.ddaStepsPerCycle - 1) / m_t.ddaStepsPerCycle;
+        const uint64_t steps = m_t.ddaGroup ? d.groupsVisited * uint64_t(m_t.ddaGroupCycles)
+                                            : (d.ddaSteps + m_t.ddaStepsPerCycle - 1) / m_t.ddaStepsPerCycle;
         const uint64_t busy = (m_t.ddaInitCycles + steps) * period;
         s.ddaStartPs = m_ddaCal.reserve(timePs, busy);
         s.ddaEndPs = s.ddaStartPs + busy;

@@ -163,9 +163,9 @@ private:
     struct Slot {
         std::unique_ptr<Kernel> kernel;
         uint32_t ray = 0;
-        bool busy = false;     // has a ray
-        bool waiting = false;  // a request is in flight
-        uint64_t readyPs = 0;  // when its next request may issue
+        bool busy = false;    // has a ray
+        bool waiting = false; // a request is in flight
+        uint64_t readyPs = 0; // when its next request may issue
         uint64_t issuePs = 0;
         OpCounts before;
         uint64_t rayStartPs = 0;

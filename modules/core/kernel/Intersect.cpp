@@ -6,14 +6,15 @@
 
 namespace grug {
 
-bool rayIsValid(const Ray& r) { return rayFault(r) == RayFault::None; }
+bool rayIsValid(const Ray& r)
+{
+    return rayFault(r) == RayFault::None;
+}
 
 RayFault rayFault(const Ray& r)
 {
     auto nan3 = [](const glm::vec3& a) { return std::isnan(a.x) || std::isnan(a.y) || std::isnan(a.z); };
-    auto finite3 = [](const glm::vec3& a) {
-        return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
-    };
+    auto finite3 = [](const glm::vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); };
     if (nan3(r.o) || nan3(r.d) || std::isnan(r.tmin) || std::isnan(r.tmax)) return RayFault::Nan;
     if (!finite3(r.o) || !finite3(r.d)) return RayFault::Infinite;
     if (r.d.x == 0.0f && r.d.y == 0.0f && r.d.z == 0.0f) return RayFault::ZeroDirection;
@@ -27,12 +28,18 @@ RayFault rayFault(const Ray& r)
 const char* rayFaultName(RayFault f)
 {
     switch (f) {
-    case RayFault::None: return "none";
-    case RayFault::Nan: return "nan";
-    case RayFault::Infinite: return "infinite";
-    case RayFault::ZeroDirection: return "zero_direction";
-    case RayFault::NegativeTmin: return "negative_tmin";
-    case RayFault::TminAboveTmax: return "tmin_above_tmax";
+    case RayFault::None:
+        return "none";
+    case RayFault::Nan:
+        return "nan";
+    case RayFault::Infinite:
+        return "infinite";
+    case RayFault::ZeroDirection:
+        return "zero_direction";
+    case RayFault::NegativeTmin:
+        return "negative_tmin";
+    case RayFault::TminAboveTmax:
+        return "tmin_above_tmax";
     }
     return "?";
 }
@@ -78,8 +85,8 @@ inline float signedFloat(double x)
 }
 } // namespace
 
-bool intersectTriangle(const RayPre& p, const glm::vec3& v0, const glm::vec3& v1,
-                       const glm::vec3& v2, float tmin, float tmax, float& t, float& u, float& v)
+bool intersectTriangle(const RayPre& p, const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2, float tmin,
+                       float tmax, float& t, float& u, float& v)
 {
     const glm::vec3 a = v0 - p.o;
     const glm::vec3 b = v1 - p.o;
@@ -109,8 +116,7 @@ bool intersectTriangle(const RayPre& p, const glm::vec3& v0, const glm::vec3& v1
         if (n.x == 0.0 && n.y == 0.0 && n.z == 0.0) return false;
     }
 
-    if ((eu < 0.0f || ev < 0.0f || ew < 0.0f) && (eu > 0.0f || ev > 0.0f || ew > 0.0f))
-        return false;
+    if ((eu < 0.0f || ev < 0.0f || ew < 0.0f) && (eu > 0.0f || ev > 0.0f || ew > 0.0f)) return false;
     const float det = eu + ev + ew;
     if (det == 0.0f || !std::isfinite(det)) return false;
 

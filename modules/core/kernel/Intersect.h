@@ -68,7 +68,7 @@ Ray canonicalRay(const Ray& r);
 RayPre precompute(const Ray& r);
 
 // Returns true and sets t, u, v (barycentrics of v1, v2) on a hit inside [tmin, tmax].
-bool intersectTriangle(const RayPre& pre, const glm::vec3& v0, const glm::vec3& v1,
-                       const glm::vec3& v2, float tmin, float tmax, float& t, float& u, float& v);
+bool intersectTriangle(const RayPre& pre, const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2, float tmin,
+                       float tmax, float& t, float& u, float& v);
 
 } // namespace grug

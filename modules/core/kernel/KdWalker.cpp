@@ -36,8 +36,8 @@ void KdWalker::requestListChunk()
     m_chunkSize = std::min(m_leafLeft, kLeafChunk);
     m_chunkPos = 0;
     m_state = State::FetchList;
-    m_req = {m_refs.leafBase + uint64_t(m_leafOffset) * kLeafIndexBytes,
-             m_chunkSize * kLeafIndexBytes, m_refs.leafRegion};
+    m_req = {m_refs.leafBase + uint64_t(m_leafOffset) * kLeafIndexBytes, m_chunkSize * kLeafIndexBytes,
+             m_refs.leafRegion};
 }
 
 void KdWalker::requestTri(uint32_t prim)

@@ -16,7 +16,7 @@ public:
     virtual bool done() const = 0;
     virtual const MemRequest& request() const = 0; // valid while !done()
     virtual void supply(const uint8_t* data) = 0;  // the bytes of request()
-    virtual const Hit& hit() const = 0;             // valid once done()
+    virtual const Hit& hit() const = 0;            // valid once done()
     OpCounts& ops() { return m_ops; }
     const OpCounts& ops() const { return m_ops; }
 

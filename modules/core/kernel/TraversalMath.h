@@ -32,8 +32,14 @@ inline float planeT(float p, float o, float d, float invD)
     return std::isinf(invD) ? delta / d : delta * invD;
 }
 
-inline float widenDown(float t) { return t >= 0.0f ? t * (1.0f - kPlaneEps) : t * (1.0f + kPlaneEps); }
-inline float widenUp(float t) { return t >= 0.0f ? t * (1.0f + kPlaneEps) : t * (1.0f - kPlaneEps); }
+inline float widenDown(float t)
+{
+    return t >= 0.0f ? t * (1.0f - kPlaneEps) : t * (1.0f + kPlaneEps);
+}
+inline float widenUp(float t)
+{
+    return t >= 0.0f ? t * (1.0f + kPlaneEps) : t * (1.0f - kPlaneEps);
+}
 
 // Clips the ray to a closed box, widened by kPlaneEps relative and by `slack`
 // absolute (kPlaneEps * the ray's tScale, see rayTScale). The absolute part matters
@@ -42,8 +48,8 @@ inline float widenUp(float t) { return t >= 0.0f ? t * (1.0f + kPlaneEps) : t * 
 // moving away can still hit a triangle in it at t ~ 1e-42 (fuzzer finding F7).
 // Returns false on a miss. Axes with a zero direction component constrain only by the
 // origin's position.
-inline bool clipToBox(const glm::vec3& o, const glm::vec3& d, const glm::vec3& invD, const Aabb& b,
-                      float slack, float& t0, float& t1)
+inline bool clipToBox(const glm::vec3& o, const glm::vec3& d, const glm::vec3& invD, const Aabb& b, float slack,
+                      float& t0, float& t1)
 {
     for (int a = 0; a < 3; ++a) {
         if (d[a] == 0.0f) {
@@ -64,8 +70,8 @@ inline bool clipToBox(const glm::vec3& o, const glm::vec3& d, const glm::vec3& i
 inline float rayTScale(const glm::vec3& o, const glm::vec3& d, const Aabb& sceneBox)
 {
     const glm::vec3 m = glm::max(glm::abs(sceneBox.lo), glm::abs(sceneBox.hi));
-    const float coord = std::max(std::max(m.x, m.y), m.z) +
-                        std::max(std::max(std::abs(o.x), std::abs(o.y)), std::abs(o.z));
+    const float coord =
+        std::max(std::max(m.x, m.y), m.z) + std::max(std::max(std::abs(o.x), std::abs(o.y)), std::abs(o.z));
     const glm::vec3 ad = glm::abs(d);
     const float dmax = std::max(std::max(ad.x, ad.y), ad.z);
     return coord / dmax;

@@ -182,8 +182,8 @@ uint64_t DramCalendar::book(const DramAddress& a, uint64_t request, bool autoPre
 
     // Epochs closed before t can offer neither a hit nor a gap after t. PRE times
     // grow with the epoch index (the last epoch may be open: kOpen is the largest).
-    const size_t first = size_t(std::partition_point(ep.begin(), ep.end(), [&](const Epoch& e) { return e.pre < t; }) -
-                                ep.begin());
+    const size_t first =
+        size_t(std::partition_point(ep.begin(), ep.end(), [&](const Epoch& e) { return e.pre < t; }) - ep.begin());
     // (a) Row hits. Later epochs activate later, so the first one that serves is the
     // best hit.
     for (size_t k = first; k < n && !best.valid; ++k) {
@@ -260,11 +260,13 @@ uint64_t DramCalendar::book(const DramAddress& a, uint64_t request, bool autoPre
             // Never past what the next epoch's booked ACT allows (see above).
             e.pre = std::max(e.pre, e.minPre);
             if (size_t(best.k) + 1 < ep.size()) e.pre = std::min(e.pre, ep[size_t(best.k) + 1].act - m_t.tRp);
-        }
-        else if (autoPre) e.pre = e.minPre;
+        } else if (autoPre)
+            e.pre = e.minPre;
     } else {
-        if (best.miss) ++st.rowMisses, ++bc.rowMisses;
-        else ++st.rowEmpties, ++bc.rowEmpties;
+        if (best.miss)
+            ++st.rowMisses, ++bc.rowMisses;
+        else
+            ++st.rowEmpties, ++bc.rowEmpties;
         if (best.conflict) ++st.bankConflicts;
         if (best.k >= 0 && !ep[size_t(best.k)].refresh) ep[size_t(best.k)].pre = best.preK;
         bookAct(ch, group, best.act);

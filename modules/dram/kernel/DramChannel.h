@@ -55,7 +55,7 @@ public:
     const TimingChecker& checker() const { return m_checker; }
 
 private:
-    struct Burst {           // one queued burst, in age order in m_queue
+    struct Burst {            // one queued burst, in age order in m_queue
         uint64_t request = 0; // key into m_requests
         uint64_t arrivalPs = 0;
         uint64_t visiblePs = 0;
@@ -95,13 +95,13 @@ private:
     // completions without scanning m_requests.
     std::set<std::pair<uint64_t, uint64_t>> m_finishing;
     uint64_t m_nextSeq = 0;
-    uint32_t m_queuedRequests = 0;          // requests with bursts still to read
+    uint32_t m_queuedRequests = 0; // requests with bursts still to read
     uint64_t m_nowPs = 0;
     uint64_t m_nextRefreshPs = kNeverPs;
     DramStats m_stats;
     std::vector<DramBankCounts> m_bankCounts;
-    IntervalUnion m_active;              // banks open, refreshes
-    std::vector<uint64_t> m_openSince;   // per bank: its ACT, while open
+    IntervalUnion m_active;             // banks open, refreshes
+    std::vector<uint64_t> m_openSince;  // per bank: its ACT, while open
     mutable std::vector<size_t> m_pick; // findNext's per-bank choice; scratch, kept to avoid allocation
     mutable Choice m_next;
     mutable bool m_nextValid = false;

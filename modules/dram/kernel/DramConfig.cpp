@@ -13,7 +13,10 @@ namespace grug {
 
 namespace {
 
-bool isPowerOfTwo(uint64_t v) { return v != 0 && (v & (v - 1)) == 0; }
+bool isPowerOfTwo(uint64_t v)
+{
+    return v != 0 && (v & (v - 1)) == 0;
+}
 
 [[noreturn]] void bad(const std::string& key, const std::string& why)
 {
@@ -145,7 +148,10 @@ void DramConfig::validate() const
     if (model == DramModelKind::Fixed) requirePositive("fixed_bytes_per_second", fixedBytesPerSecond);
 }
 
-uint64_t DramConfig::clockPs() const { return dramPeriodPsFromMHz(clockMHz); }
+uint64_t DramConfig::clockPs() const
+{
+    return dramPeriodPsFromMHz(clockMHz);
+}
 
 DramTimingPs DramConfig::timing() const
 {

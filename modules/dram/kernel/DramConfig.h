@@ -36,20 +36,20 @@ struct DramTimingPs {
 
 // IDD currents and voltage of the energy model (DramEnergy.h), per device.
 struct DramPower {
-    double vdd = 1.2;                       // V
+    double vdd = 1.2;                         // V
     double idd0 = 60, idd2n = 35, idd3n = 45; // mA, per device
     double idd4r = 170, idd4w = 160, idd5ab = 250;
-    uint32_t devices = 4;                   // per rank (channel): bus width / device width
-    double pjPerByte = 20;                  // fixed model: energy of a byte read
+    uint32_t devices = 4;  // per rank (channel): bus width / device width
+    double pjPerByte = 20; // fixed model: energy of a byte read
 };
 
 struct DramConfig {
     DramModelKind model = DramModelKind::Banked;
-    uint32_t channels = 1;       // power of two
-    uint32_t banks = 8;          // per channel, power of two
-    uint32_t rowBytes = 2048;    // power of two, a multiple of burstBytes
-    uint32_t burstBytes = 32;    // power of two
-    double clockMHz = 1000.0;    // command clock; the period is rounded to whole ps
+    uint32_t channels = 1;    // power of two
+    uint32_t banks = 8;       // per channel, power of two
+    uint32_t rowBytes = 2048; // power of two, a multiple of burstBytes
+    uint32_t burstBytes = 32; // power of two
+    double clockMHz = 1000.0; // command clock; the period is rounded to whole ps
     uint32_t tRcd = 12;
     uint32_t tCl = 12;
     uint32_t tRp = 12;
@@ -74,7 +74,7 @@ struct DramConfig {
     bool refresh = false;
     uint32_t tRefi = 7800;
     uint32_t tRfc = 110;
-    uint32_t queueDepth = 32;    // requests per channel
+    uint32_t queueDepth = 32; // requests per channel
     DramBacklog backlog = DramBacklog::PerChannel;
     uint64_t fixedLatencyPs = 100000;
     uint64_t fixedBytesPerSecond = 64000000000ull;

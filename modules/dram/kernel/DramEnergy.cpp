@@ -4,7 +4,10 @@
 namespace grug {
 
 namespace {
-double ns(uint64_t clocks, const DramConfig& cfg) { return double(clocks) * double(cfg.clockPs()) * 1e-3; }
+double ns(uint64_t clocks, const DramConfig& cfg)
+{
+    return double(clocks) * double(cfg.clockPs()) * 1e-3;
+}
 } // namespace
 
 double dramActivatePj(const DramPower& p, const DramConfig& cfg)

@@ -16,7 +16,6 @@
 
 namespace grug {
 
-
 struct DramActivity {
     uint64_t activates = 0, readBursts = 0, refreshes = 0;
     uint64_t activePs = 0, prechargedPs = 0; // residency

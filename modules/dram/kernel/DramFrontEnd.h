@@ -65,7 +65,7 @@ private:
 
     DramModel m_model;
     bool m_perChannel;
-    std::deque<Waiting> m_backlog;                // shared
+    std::deque<Waiting> m_backlog;                 // shared
     std::vector<std::deque<DramRequest>> m_queues; // per_channel: the pieces of each channel
     size_t m_waitingPieces = 0;
     std::vector<DramBacklogStats> m_backlogStats;

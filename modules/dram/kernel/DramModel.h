@@ -58,7 +58,7 @@ private:
     std::unique_ptr<FixedDram> m_fixed;
     std::map<uint64_t, Open> m_open; // banked requests by id, until their last piece
     std::vector<DramCompletion> m_scratch;
-    DramStats m_requestStats;        // reads and latency per whole request
+    DramStats m_requestStats; // reads and latency per whole request
     std::vector<DramAddress> m_pieceScratch;
 };
 

@@ -36,11 +36,11 @@ struct DramReplayResult {
     std::vector<uint64_t> controllerPs; // per request: entry into the controller -> last beat (AT only)
     uint64_t enteredAtArrival = 0;      // AT: requests that found room and entered when they arrived
     uint64_t firstArrivalPs = 0, lastFinishPs = 0;
-    uint64_t bytes = 0;                 // moved on the data buses (whole bursts)
-    DramStats stats;                    // the whole device
+    uint64_t bytes = 0; // moved on the data buses (whole bursts)
+    DramStats stats;    // the whole device
     std::vector<DramStats> channels;
     std::vector<std::vector<DramBankCounts>> banks; // [channel][bank]
-    std::vector<uint64_t> activePs;     // per channel: a bank open or refreshing, up to lastFinishPs
+    std::vector<uint64_t> activePs;                 // per channel: a bank open or refreshing, up to lastFinishPs
 };
 
 DramReplayResult replayAt(const DramConfig& cfg, const std::vector<ReplayRequest>& reqs);

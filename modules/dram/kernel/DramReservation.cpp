@@ -26,8 +26,8 @@ uint64_t DramReservation::admission(uint32_t channel, uint64_t t) const
     // them have left: at the (in - depth)-th smallest of their exits.
     const auto live = std::upper_bound(q.byExit.begin() + long(q.exitHead), q.byExit.end(), t,
                                        [](uint64_t v, const Queued& e) { return v < e.exit; });
-    const size_t later = size_t(q.entries.end() - std::upper_bound(q.entries.begin() + long(q.entryHead),
-                                                                    q.entries.end(), t));
+    const size_t later =
+        size_t(q.entries.end() - std::upper_bound(q.entries.begin() + long(q.entryHead), q.entries.end(), t));
     const size_t in = size_t(q.byExit.end() - live) - later;
     if (in < m_cfg.queueDepth) return t;
     size_t k = in - m_cfg.queueDepth;
@@ -92,7 +92,8 @@ uint64_t DramReservation::reserveFixed(uint32_t bytes, uint64_t nowPs)
 }
 
 // Contention off: the request's own idle copy of the channel, in call order.
-uint64_t DramReservation::reserveIdleBurst(TimingChecker& ck, DramStats& st, const DramAddress& a, bool autoPre, uint64_t t)
+uint64_t DramReservation::reserveIdleBurst(TimingChecker& ck, DramStats& st, const DramAddress& a, bool autoPre,
+                                           uint64_t t)
 {
     const BankState& bank = ck.bank(a.bank);
     if (bank.hits(a.row)) {

@@ -75,7 +75,7 @@ private:
     std::vector<DramStats> m_stats;
     TimingChecker m_fresh;             // an idle, precharged channel
     std::vector<TimingChecker> m_idle; // contention off: scratch channels, reset per request
-    uint64_t m_pipeFreePs = 0; // fixed model
+    uint64_t m_pipeFreePs = 0;         // fixed model
 };
 
 } // namespace grug

@@ -14,16 +14,16 @@ struct DramBankCounts {
 };
 
 struct DramStats {
-    uint64_t reads = 0;            // requests (a request split over channels counts per channel)
+    uint64_t reads = 0; // requests (a request split over channels counts per channel)
     uint64_t bursts = 0;
-    uint64_t bytes = 0;            // moved on the data bus (whole bursts)
-    uint64_t rowHits = 0;          // per burst: the row was open
-    uint64_t rowMisses = 0;        // another row was open: PRE needed
-    uint64_t rowEmpties = 0;       // the bank was closed: ACT only
-    uint64_t bankConflicts = 0;    // a miss/empty whose PRE/ACT waited on its bank's other-row activity
+    uint64_t bytes = 0;             // moved on the data bus (whole bursts)
+    uint64_t rowHits = 0;           // per burst: the row was open
+    uint64_t rowMisses = 0;         // another row was open: PRE needed
+    uint64_t rowEmpties = 0;        // the bank was closed: ACT only
+    uint64_t bankConflicts = 0;     // a miss/empty whose PRE/ACT waited on its bank's other-row activity
     uint64_t totalQueueDelayPs = 0; // arrival -> first command for the request
     uint64_t maxQueueDelayPs = 0;
-    uint64_t totalLatencyPs = 0;   // arrival -> finish
+    uint64_t totalLatencyPs = 0; // arrival -> finish
     uint64_t maxLatencyPs = 0;
     uint64_t queueOccupancyPs = 0; // integral of queued requests over time (entries x ps)
     uint64_t dataBusBusyPs = 0;

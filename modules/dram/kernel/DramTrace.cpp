@@ -63,8 +63,8 @@ uint64_t DramTraceRecorder::lines() const
 bool joinsPrevious(const DramTraceLine& prev, const DramTraceLine& line, uint64_t burstBytes, uint64_t burstsSoFar,
                    uint64_t maxBursts)
 {
-    return line.cycle == prev.cycle && line.addr % burstBytes == 0 && line.addr / burstBytes == prev.addr / burstBytes + 1 &&
-           burstsSoFar < maxBursts;
+    return line.cycle == prev.cycle && line.addr % burstBytes == 0 &&
+           line.addr / burstBytes == prev.addr / burstBytes + 1 && burstsSoFar < maxBursts;
 }
 
 uint64_t maxBurstsOf(uint32_t maxRequestBytes, uint64_t burstBytes)
@@ -124,8 +124,9 @@ std::vector<DramTraceLine> parseDramTrace(const std::string& text, const std::st
         if (cycle.empty() || *end != '\0' || cycle[0] == '-')
             badLine(path, lineNo, "cycle is not a whole number (got '" + cycle + "')");
         if (op == "WRITE" || op == "write")
-            badLine(path, lineNo, "WRITE: the DRAM model has no write path (GrUG's traffic is read-only); "
-                                  "remove the writes or replay the reads alone");
+            badLine(path, lineNo,
+                    "WRITE: the DRAM model has no write path (GrUG's traffic is read-only); "
+                    "remove the writes or replay the reads alone");
         if (op != "READ" && op != "read") badLine(path, lineNo, "expected READ or WRITE (got '" + op + "')");
         out.push_back(l);
     }

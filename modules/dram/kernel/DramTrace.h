@@ -42,7 +42,7 @@ public:
     Output output() const;
     std::string text() const { return output().text; }
 
-    uint64_t lines() const;               // in text()
+    uint64_t lines() const; // in text()
     bool truncated() const { return m_cutCycle != kNoCut; }
     uint64_t cutCycle() const { return m_cutCycle; } // first cycle left out (truncated only)
     uint32_t maxRequestBytes() const { return m_maxRequestBytes; }

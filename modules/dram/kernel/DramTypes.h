@@ -10,18 +10,18 @@ namespace grug {
 constexpr uint64_t kNeverPs = std::numeric_limits<uint64_t>::max();
 
 struct DramRequest {
-    uint64_t id = 0;        // unique among outstanding requests
+    uint64_t id = 0; // unique among outstanding requests
     uint64_t addr = 0;
     uint32_t bytes = 0;
     uint64_t arrivalPs = 0;
-    uint32_t source = 0;    // opaque to the DRAM; returned with the completion
+    uint32_t source = 0; // opaque to the DRAM; returned with the completion
 };
 
 struct DramCompletion {
     uint64_t id = 0;
     uint32_t source = 0;
     uint64_t arrivalPs = 0;
-    uint64_t finishPs = 0;  // the last data beat of the last burst has been transferred
+    uint64_t finishPs = 0; // the last data beat of the last burst has been transferred
 };
 
 enum class DramCommand { Act, Rd, Pre, PreAll, Ref };

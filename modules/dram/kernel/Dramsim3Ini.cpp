@@ -33,7 +33,10 @@ std::string trim(const std::string& s)
     return s.substr(b, s.find_last_not_of(ws) - b + 1);
 }
 
-bool isPowerOfTwo(uint64_t v) { return v != 0 && (v & (v - 1)) == 0; }
+bool isPowerOfTwo(uint64_t v)
+{
+    return v != 0 && (v & (v - 1)) == 0;
+}
 
 // The whole text is a finite number (strtod's syntax).
 std::optional<double> parseReal(const std::string& s)
@@ -45,11 +48,17 @@ std::optional<double> parseReal(const std::string& s)
     return v;
 }
 
-const std::vector<std::string> kProtocols = {"DDR3",   "DDR4",  "GDDR5",  "GDDR5X", "GDDR6",
-                                             "LPDDR",  "LPDDR3", "LPDDR4", "HBM",    "HBM2"};
+const std::vector<std::string> kProtocols = {"DDR3",  "DDR4",   "GDDR5",  "GDDR5X", "GDDR6",
+                                             "LPDDR", "LPDDR3", "LPDDR4", "HBM",    "HBM2"};
 
-bool isGddr(const std::string& p) { return p == "GDDR5" || p == "GDDR5X" || p == "GDDR6"; }
-bool isHbm(const std::string& p) { return p == "HBM" || p == "HBM2"; }
+bool isGddr(const std::string& p)
+{
+    return p == "GDDR5" || p == "GDDR5X" || p == "GDDR6";
+}
+bool isHbm(const std::string& p)
+{
+    return p == "HBM" || p == "HBM2";
+}
 
 // Data beats per command clock in DRAMsim3's burst_cycle rule (configuration.cc).
 uint32_t beatsPerClock(const std::string& p)
@@ -123,8 +132,8 @@ struct IniEntry {
     std::string key;     // as written
     std::string value;   // trimmed, comment removed
     int line = 0;
-    bool used = false;   // translated, or given a reason
-    std::string reason;  // set: listed as unhonoured
+    bool used = false;  // translated, or given a reason
+    std::string reason; // set: listed as unhonoured
 };
 
 // `[section]`, `key = value`, comments from ';' or '#' to the end of the line.
@@ -173,7 +182,8 @@ void IniFile::add(const std::string& section, const std::string& body, int line)
     if (eq == std::string::npos || key.empty())
         fail(line, "[" + section + "]: expected 'key = value' (got '" + body + "')");
     if (const IniEntry* first = find(section, key))
-        fail(line, "[" + section + "] " + key + ": duplicate key (first set on line " + std::to_string(first->line) + ")");
+        fail(line,
+             "[" + section + "] " + key + ": duplicate key (first set on line " + std::to_string(first->line) + ")");
     entries_.push_back({section, key, trim(body.substr(eq + 1)), line, false, ""});
 }
 
@@ -227,7 +237,7 @@ private:
     IniFile& ini_;
     Device d_;
     Dramsim3Import out_;
-    std::vector<std::string> extraNotes_; // settings without a line of their own
+    std::vector<std::string> extraNotes_;                          // settings without a line of their own
     std::vector<std::pair<std::string, std::string>> powerValues_; // dram.power.* from [power]
 };
 
@@ -267,7 +277,8 @@ uint32_t Translator::count(const IniEntry& e) const
 uint32_t Translator::powerOfTwo(const IniEntry& e) const
 {
     const uint32_t v = count(e);
-    if (!isPowerOfTwo(v)) bad(e, "must be a power of two, as DRAMsim3's address mapping takes its log2 (got '" + e.value + "')");
+    if (!isPowerOfTwo(v))
+        bad(e, "must be a power of two, as DRAMsim3's address mapping takes its log2 (got '" + e.value + "')");
     return v;
 }
 
@@ -290,7 +301,8 @@ void Translator::readStructure()
 {
     IniEntry& p = need("dram_structure", "protocol");
     if (std::find(kProtocols.begin(), kProtocols.end(), p.value) == kProtocols.end())
-        bad(p, "unknown protocol '" + p.value + "' (expected DDR3, DDR4, GDDR5, GDDR5X, GDDR6, LPDDR, LPDDR3, LPDDR4, HBM or HBM2)");
+        bad(p, "unknown protocol '" + p.value +
+                   "' (expected DDR3, DDR4, GDDR5, GDDR5X, GDDR6, LPDDR, LPDDR3, LPDDR4, HBM or HBM2)");
     d_.protocol = p.value;
     d_.bankgroups = powerOfTwo(need("dram_structure", "bankgroups"));
     d_.banksPerGroup = powerOfTwo(need("dram_structure", "banks_per_group"));
@@ -307,10 +319,13 @@ void Translator::readStructure()
     if (dramsim3BurstClocks(d_.protocol, d_.bl) == 0)
         bad(bl, "DRAMsim3 times a " + d_.protocol + " burst as BL/" + std::to_string(beatsPerClock(d_.protocol)) +
                     " clocks, which BL = " + bl.value + " does not fill");
-    if (isGddr(d_.protocol)) d_.columns *= d_.bl; // a GDDR file's column is one burst
-    else if (isHbm(d_.protocol)) d_.columns *= 2; // an HBM file's column is two beats
+    if (isGddr(d_.protocol))
+        d_.columns *= d_.bl; // a GDDR file's column is one burst
+    else if (isHbm(d_.protocol))
+        d_.columns *= 2; // an HBM file's column is two beats
     if (d_.columns < d_.bl)
-        bad(columns, "fewer device columns than BL = " + bl.value + " leave no column field (got '" + columns.value + "')");
+        bad(columns,
+            "fewer device columns than BL = " + bl.value + " leave no column field (got '" + columns.value + "')");
 }
 
 void Translator::readTiming()
@@ -343,7 +358,8 @@ uint32_t Translator::readRcd()
         return count(need("timing", "tRCD"));
     }
     if (!rcdrd && !rcd)
-        throw InputError(ini_.path() + ": [timing] tRCDRD: required key missing (" + d_.protocol + " times ACT -> READ with tRCDRD)");
+        throw InputError(ini_.path() + ": [timing] tRCDRD: required key missing (" + d_.protocol +
+                         " times ACT -> READ with tRCDRD)");
     if (!rcdrd) return count(need("timing", "tRCD"));
     if (rcd) note(*rcd, "DRAMsim3 times a " + d_.protocol + " ACT -> READ with tRCDRD = " + rcdrd->value);
     return count(need("timing", "tRCDRD"));
@@ -359,9 +375,12 @@ void Translator::readSystem()
                      bus.value + "')");
     if (const IniEntry* e = get("system", "address_mapping")) d_.mapping = readMapping(*e);
     if (const IniEntry* e = get("system", "row_buf_policy")) {
-        if (e->value == "OPEN_PAGE") d_.pagePolicy = "open";
-        else if (e->value == "CLOSE_PAGE") d_.pagePolicy = "closed";
-        else bad(*e, "must be OPEN_PAGE or CLOSE_PAGE (got '" + e->value + "')");
+        if (e->value == "OPEN_PAGE")
+            d_.pagePolicy = "open";
+        else if (e->value == "CLOSE_PAGE")
+            d_.pagePolicy = "closed";
+        else
+            bad(*e, "must be OPEN_PAGE or CLOSE_PAGE (got '" + e->value + "')");
     }
     if (const IniEntry* e = get("system", "trans_queue_size")) d_.queueDepth = count(*e);
     readRefreshPolicy();
@@ -375,7 +394,8 @@ std::string Translator::readMapping(const IniEntry& e) const
     const std::string m = lower(e.value);
     std::set<std::string> seen;
     bool ok = m.size() == 12;
-    for (size_t i = 0; ok && i < m.size(); i += 2) ok = kFields.count(m.substr(i, 2)) && seen.insert(m.substr(i, 2)).second;
+    for (size_t i = 0; ok && i < m.size(); i += 2)
+        ok = kFields.count(m.substr(i, 2)) && seen.insert(m.substr(i, 2)).second;
     if (!ok)
         bad(e, "must be six distinct two-letter fields from ch, ra, bg, ba, ro, co, most significant first (got '" +
                    e.value + "')");
@@ -387,11 +407,13 @@ void Translator::readRefreshPolicy()
     IniEntry* e = get("system", "refresh_policy");
     if (!e || e->value == "RANK_LEVEL_SIMULTANEOUS") return;
     if (e->value == "RANK_LEVEL_STAGGERED")
-        note(*e, "DRAMsim3 staggers all-bank REFs across ranks, tREFI / ranks apart; the model refreshes its one rank every tREFI");
+        note(*e, "DRAMsim3 staggers all-bank REFs across ranks, tREFI / ranks apart; the model refreshes its one rank "
+                 "every tREFI");
     else if (e->value == "BANK_LEVEL_STAGGERED")
         note(*e, "per-bank refresh is not modelled; the model refreshes all banks at once every tREFI");
     else
-        bad(*e, "must be RANK_LEVEL_SIMULTANEOUS, RANK_LEVEL_STAGGERED or BANK_LEVEL_STAGGERED (got '" + e->value + "')");
+        bad(*e,
+            "must be RANK_LEVEL_SIMULTANEOUS, RANK_LEVEL_STAGGERED or BANK_LEVEL_STAGGERED (got '" + e->value + "')");
 }
 
 std::string megabytes(uint64_t bytes)
@@ -409,13 +431,17 @@ void Translator::readRanks()
     const uint64_t channelBytes = uint64_t(size ? count(*size) : 1024) << 20;
     const uint64_t ranks = channelBytes / rankBytes;
     std::string why;
-    if (ranks == 0 && size) why = "less than one rank of " + megabytes(rankBytes) + "; DRAMsim3 uses one rank, as the model does";
-    if (ranks > 1) why = std::to_string(ranks) + " ranks of " + megabytes(rankBytes) + "; the model has one rank per channel";
+    if (ranks == 0 && size)
+        why = "less than one rank of " + megabytes(rankBytes) + "; DRAMsim3 uses one rank, as the model does";
+    if (ranks > 1)
+        why = std::to_string(ranks) + " ranks of " + megabytes(rankBytes) + "; the model has one rank per channel";
     if (ranks > 0 && channelBytes % rankBytes != 0 && size)
         why += std::string(why.empty() ? "" : "; ") + "DRAMsim3 rounds it down to " + megabytes(ranks * rankBytes);
     if (why.empty()) return;
-    if (size) note(*size, why);
-    else extraNotes_.push_back("[system] channel_size absent = DRAMsim3's default 1024 (" + why + ")");
+    if (size)
+        note(*size, why);
+    else
+        extraNotes_.push_back("[system] channel_size absent = DRAMsim3's default 1024 (" + why + ")");
 }
 
 // [power]: VDD and the IDD currents the energy model uses become dram.power.* (the

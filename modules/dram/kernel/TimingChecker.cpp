@@ -26,8 +26,8 @@ uint64_t TimingChecker::earliest(DramCommand cmd, uint32_t bank, uint64_t notBef
     case DramCommand::Act: {
         // The fifth ACT waits for the window that starts at the fourth-last one.
         const uint64_t faw = m_t.tFaw && m_actCount >= 4 ? m_lastActs[m_actCount % 4] + m_t.tFaw : 0;
-        return std::max({t, m_banks[bank].nextAct(), m_refreshUntil, m_actFree,
-                         m_actGroupFree[bank / m_banksPerGroup], faw});
+        return std::max(
+            {t, m_banks[bank].nextAct(), m_refreshUntil, m_actFree, m_actGroupFree[bank / m_banksPerGroup], faw});
     }
     case DramCommand::Rd:
         return std::max({t, m_banks[bank].nextRd(), m_rdBusFree, m_rdGroupFree[bank / m_banksPerGroup]});

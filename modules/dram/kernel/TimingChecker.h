@@ -47,9 +47,9 @@ private:
     uint64_t m_refreshUntil = 0;
     uint32_t m_banksPerGroup = 1;
     // Rules between banks (each off when its time is 0; see DramTimingPs).
-    uint64_t m_actFree = 0;              // tRRD_S after the last ACT
-    std::vector<uint64_t> m_actGroupFree; // tRRD_L after the group's last ACT
-    std::vector<uint64_t> m_rdGroupFree;  // tCCD_L after the group's last RD
+    uint64_t m_actFree = 0;                // tRRD_S after the last ACT
+    std::vector<uint64_t> m_actGroupFree;  // tRRD_L after the group's last ACT
+    std::vector<uint64_t> m_rdGroupFree;   // tCCD_L after the group's last RD
     uint64_t m_lastActs[4] = {0, 0, 0, 0}; // ring of the last four ACTs (tFAW)
     uint64_t m_actCount = 0;
 };

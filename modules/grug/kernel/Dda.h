@@ -22,11 +22,11 @@ namespace grug {
 __extension__ typedef unsigned __int128 DdaWord;
 
 struct DdaExit {
-    bool leftGrid = false; // the ray left the grid: nothing follows
-    int axis = 0;          // axis of the boundary crossed
-    int64_t plane = 0;     // cell index of the boundary crossed (plane between cells plane-1 and plane)
+    bool leftGrid = false;        // the ray left the grid: nothing follows
+    int axis = 0;                 // axis of the boundary crossed
+    int64_t plane = 0;            // cell index of the boundary crossed (plane between cells plane-1 and plane)
     uint32_t cell[3] = {0, 0, 0}; // the first cell outside the group (when !leftGrid)
-    uint32_t steps = 0;    // cells stepped
+    uint32_t steps = 0;           // cells stepped
 };
 
 class IntegerDda {
@@ -65,7 +65,7 @@ class FloatDda {
 public:
     void init(const GridSpace& g, const double p[3], const float d[3]);
     const int64_t* cell() const { return m_cell; }
-    int step(); // -1 when the direction is zero
+    int step();           // -1 when the direction is zero
     double tNext() const; // parameter of the next boundary crossing
 
 private:

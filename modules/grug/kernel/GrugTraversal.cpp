@@ -179,7 +179,8 @@ void GrugTraversal::afterGroup()
             m_state = State::Done;
             return;
         }
-        const float marginT = float(m_marginWorld) / std::max(std::abs(r.d.x), std::max(std::abs(r.d.y), std::abs(r.d.z)));
+        const float marginT =
+            float(m_marginWorld) / std::max(std::abs(r.d.x), std::max(std::abs(r.d.y), std::abs(r.d.z)));
         if (certainlyBefore(m_best.t + marginT, m_tExit, m_ray.tScale)) {
             m_state = State::Done;
             return;

@@ -17,9 +17,9 @@ namespace grug {
 struct GrugKernelConfig {
     GridSpace grid;
     uint32_t marginUnits = 0;
-    TableLayout table;       // the table's encoding (ImageConstants::tableLayout())
-    uint64_t tableBase = 0;  // direct: hash_table; brick: table_bricks
-    uint64_t cellsBase = 0;  // brick: table_cells
+    TableLayout table;      // the table's encoding (ImageConstants::tableLayout())
+    uint64_t tableBase = 0; // direct: hash_table; brick: table_bricks
+    uint64_t cellsBase = 0; // brick: table_cells
     uint64_t recordBase = 0;
     KdTreeRefs refs; // the GrUG forest and the shared triangles
     Aabb sceneBox;

@@ -84,7 +84,10 @@ std::string capSource()
     return std::string("default; set ") + kCacheCapVariable + " to change it";
 }
 
-std::string plural(size_t n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
+std::string plural(size_t n, const char* word)
+{
+    return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
+}
 
 // What set the default cache folder, for messages (defaultCacheDir's order).
 std::string defaultCacheSource()
@@ -138,8 +141,8 @@ int cacheCommand(const CacheOptions& opt)
         const std::vector<CacheEntry> entries = listCache(dir);
         std::printf("memory-image cache %s (least recently used first)\n", dir.c_str());
         if (!entries.empty())
-            std::printf("  %-19s  %10s  %-24s %10s  %-28s %s\n", "last use (UTC)", "size", "scene", "triangles", "build",
-                        "key");
+            std::printf("  %-19s  %10s  %-24s %10s  %-28s %s\n", "last use (UTC)", "size", "scene", "triangles",
+                        "build", "key");
         for (const CacheEntry& e : entries) {
             const Described d = describeEntry(e);
             std::printf("  %-19s  %10s  %-24s %10s  %-28s %s\n", utc(e.lastUseNs).c_str(), formatBytes(e.bytes).c_str(),
@@ -148,7 +151,8 @@ int cacheCommand(const CacheOptions& opt)
         }
         const uint64_t total = cacheBytes(entries);
         std::printf("  %s, %s of the %s%s\n", plural(entries.size(), "image").c_str(), formatBytes(total).c_str(),
-                    capText(envCap, capSource()).c_str(), total > envCap ? "; over it: `grugsim cache prune` trims it" : "");
+                    capText(envCap, capSource()).c_str(),
+                    total > envCap ? "; over it: `grugsim cache prune` trims it" : "");
         return 0;
     }
 
@@ -160,7 +164,8 @@ int cacheCommand(const CacheOptions& opt)
         std::printf("  evicted %s  %s  %s (last used %s UTC)\n", e.key.c_str(), formatBytes(e.bytes).c_str(),
                     d.scene.c_str(), utc(e.lastUseNs).c_str());
     }
-    if (r.staleTemporaries) std::printf("  removed %s left by writers that died\n", plural(r.staleTemporaries, "temporary file").c_str());
+    if (r.staleTemporaries)
+        std::printf("  removed %s left by writers that died\n", plural(r.staleTemporaries, "temporary file").c_str());
     const std::vector<CacheEntry> left = listCache(dir);
     std::printf("memory-image cache %s: %s, %s of the %s; evicted %s (%s)\n", dir.c_str(),
                 plural(left.size(), "image").c_str(), formatBytes(cacheBytes(left)).c_str(),

@@ -8,9 +8,9 @@
 namespace grug {
 
 struct CacheOptions {
-    std::string action;   // "list" or "prune"
-    std::string cacheDir; // "" = defaultCacheDir()
-    std::string max;      // prune: "" = the cap ($GRUG_CACHE_MAX_BYTES or 4 GiB)
+    std::string action;      // "list" or "prune"
+    std::string cacheDir;    // "" = defaultCacheDir()
+    std::string max;         // prune: "" = the cap ($GRUG_CACHE_MAX_BYTES or 4 GiB)
     bool longFormat = false; // list: also each image's full build parameters
 };
 

@@ -142,15 +142,17 @@ std::vector<std::string> deviceDifferences(const nlohmann::json& side, const Dra
     return out;
 }
 
-double relError(double x, double ref) { return ref != 0 ? (x - ref) / ref : 0.0; }
+double relError(double x, double ref)
+{
+    return ref != 0 ? (x - ref) / ref : 0.0;
+}
 
 nlohmann::json ltVsAt(const nlohmann::json& lt, const nlohmann::json& at)
 {
     nlohmann::json j;
     for (const char* k : {"mean_ns", "mean_from_arrival_ns", "p50_ns", "p99_ns", "max_ns"})
         j["latency_" + std::string(k)] = relError(lt["latency"][k].get<double>(), at["latency"][k].get<double>());
-    for (const char* k : {"bandwidth_gbps", "row_hit_rate"})
-        j[k] = relError(lt[k].get<double>(), at[k].get<double>());
+    for (const char* k : {"bandwidth_gbps", "row_hit_rate"}) j[k] = relError(lt[k].get<double>(), at[k].get<double>());
     return j;
 }
 

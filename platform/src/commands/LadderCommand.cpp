@@ -169,9 +169,11 @@ std::vector<Rung> ladderRungs(const LadderOptions& opt)
     for (double q : opt.quantaNs) {
         char name[64];
         std::snprintf(name, sizeof name, "lt q=%gns", q);
-        rungs.push_back({name, {"--mode", "lt", "--set", "lt.quantum_ns=" + std::to_string(q), "--set", "lt.contention=true"}});
+        rungs.push_back(
+            {name, {"--mode", "lt", "--set", "lt.quantum_ns=" + std::to_string(q), "--set", "lt.contention=true"}});
         std::snprintf(name, sizeof name, "lt q=%gns nocont", q);
-        rungs.push_back({name, {"--mode", "lt", "--set", "lt.quantum_ns=" + std::to_string(q), "--set", "lt.contention=false"}});
+        rungs.push_back(
+            {name, {"--mode", "lt", "--set", "lt.quantum_ns=" + std::to_string(q), "--set", "lt.contention=false"}});
     }
     rungs.push_back({"at fixed-dram", {"--mode", "at", "--set", "dram.model=fixed"}});
     rungs.push_back({"at (reference)", {"--mode", "at"}});
@@ -196,8 +198,10 @@ std::vector<std::string> calibratedArgs(const RungSchemes& ref)
     char lat[32], bw[32];
     std::snprintf(lat, sizeof lat, "%.3f", count > 0 ? totalNs / count : 0.0);
     std::snprintf(bw, sizeof bw, "%.3f", peak);
-    return {"--mode", "at", "--set", "dram.model=fixed", "--set", std::string("dram.fixed_latency_ns=") + lat,
-            "--set", std::string("dram.fixed_gbps=") + bw};
+    return {"--mode", "at",
+            "--set",  "dram.model=fixed",
+            "--set",  std::string("dram.fixed_latency_ns=") + lat,
+            "--set",  std::string("dram.fixed_gbps=") + bw};
 }
 
 // `grugsim run` with the options every rung shares.
@@ -249,9 +253,9 @@ double wallSeconds(const nlohmann::json& t)
     return w;
 }
 
-const char* const kErrorKeys[] = {"total_cycles",   "rays_per_second", "bandwidth_per_channel_max", "table_wait",
-                                  "noc_wait",       "dram_latency",    "overlap",                   "dram_energy_per_ray",
-                                  "on_chip_energy_per_ray", "energy_per_ray"};
+const char* const kErrorKeys[] = {
+    "total_cycles", "rays_per_second",     "bandwidth_per_channel_max", "table_wait",    "noc_wait", "dram_latency",
+    "overlap",      "dram_energy_per_ray", "on_chip_energy_per_ray",    "energy_per_ray"};
 
 // The errors of a timed rung's figures against the reference's, for one scheme.
 nlohmann::json figureErrors(const Figures& f, const Figures& r)
@@ -280,10 +284,13 @@ struct LadderTable {
 void addRow(LadderTable& tab, const std::string& rung, const std::string& s, double w, double refWall, double rays,
             const RungSchemes& stats, const RungSchemes& refStats)
 {
-    nlohmann::json row = {{"rung", rung}, {"scheme", s}, {"wall_seconds", w},
+    nlohmann::json row = {{"rung", rung},
+                          {"scheme", s},
+                          {"wall_seconds", w},
                           {"rays_per_wall_second", w > 0 ? rays / w : 0.0},
                           {"speedup_vs_reference", w > 0 ? refWall / w : 0.0}};
-    std::string errs = "       -         -         -         -         -         -         -         -         -         -";
+    std::string errs =
+        "       -         -         -         -         -         -         -         -         -         -";
     const auto it = stats.find(s);
     if (it != stats.end() && it->second.timed) {
         const Figures f = figures(*it->second.timed, it->second.energy);
@@ -299,7 +306,8 @@ void addRow(LadderTable& tab, const std::string& rung, const std::string& s, dou
     }
     std::printf("%-22s %-5s %9.3f %11.0f %7.1fx %s\n", rung.c_str(), s.c_str(), w, w > 0 ? rays / w : 0.0,
                 w > 0 ? refWall / w : 0.0, errs.c_str());
-    tab.csv << '"' << rung << "\"," << s << "," << w << "," << (w > 0 ? rays / w : 0.0) << "," << (w > 0 ? refWall / w : 0.0);
+    tab.csv << '"' << rung << "\"," << s << "," << w << "," << (w > 0 ? rays / w : 0.0) << ","
+            << (w > 0 ? refWall / w : 0.0);
     if (row.contains("error")) {
         for (const char* k : kErrorKeys) tab.csv << "," << row["error"][k].get<double>();
     } else {
@@ -353,14 +361,16 @@ int ladderCommand(const LadderOptions& opt)
     LadderTable tab;
     tab.out = {{"scene", stats[0]["scene"]["source"]}, {"rays", rays}, {"identical_functional_figures", identical}};
     tab.csv << "rung,scheme,wall_s,rays_per_wall_s,speedup_vs_ref,err_cycles,err_rays_per_s,err_bandwidth_max_channel,"
-               "err_table_wait,err_noc_wait,err_dram_latency,err_overlap,err_dram_energy_per_ray,err_on_chip_energy_per_ray,"
+               "err_table_wait,err_noc_wait,err_dram_latency,err_overlap,err_dram_energy_per_ray,err_on_chip_energy_"
+               "per_ray,"
                "err_energy_per_ray\n";
     std::printf("%-22s %-5s %9s %11s %8s %9s %9s %9s %9s %9s %9s %9s %9s %9s %9s\n", "rung", "schem", "wall s",
-                "rays/wall-s", "speedup", "cycles", "rays/s", "bw/chan", "table", "noc", "dram lat", "overlap", "E dram",
-                "E chip", "E ray");
+                "rays/wall-s", "speedup", "cycles", "rays/s", "bw/chan", "table", "noc", "dram lat", "overlap",
+                "E dram", "E chip", "E ray");
     for (size_t i = 0; i < rungs.size(); ++i)
         for (const auto& s : schemes)
-            addRow(tab, rungs[i].name, s, wallSeconds(timing[i]), wallSeconds(timing[ref]), rays, reports[i], reports[ref]);
+            addRow(tab, rungs[i].name, s, wallSeconds(timing[i]), wallSeconds(timing[ref]), rays, reports[i],
+                   reports[ref]);
     std::printf("functional figures identical on every rung: %s\n", identical ? "yes" : "NO");
     writeFileAtomic((fs::path(opt.outDir) / "ladder.csv").string(), tab.csv.str());
     writeFileAtomic((fs::path(opt.outDir) / "ladder.json").string(), tab.out.dump(2) + "\n");

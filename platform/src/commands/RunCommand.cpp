@@ -119,8 +119,8 @@ TimedSpec timedSpecFrom(const Params& p)
 // The files `grugsim run --out DIR` owns there (and only those are ever removed).
 const std::vector<std::string>& outputNames()
 {
-    static const std::vector<std::string> names = {"config.resolved.toml", "stats.json", "timing.json", "frame.exr",
-                                                   "color.png", "reads.png", "cycles.png"};
+    static const std::vector<std::string> names = {
+        "config.resolved.toml", "stats.json", "timing.json", "frame.exr", "color.png", "reads.png", "cycles.png"};
     return names;
 }
 
@@ -194,8 +194,8 @@ void removeStaleOutputs(const std::string& outDir, const std::vector<std::string
         std::error_code ec;
         if (!fs::is_regular_file(fs::symlink_status(f, ec))) continue;
         if (!fs::remove(f, ec) && ec)
-            throw InputError("--out " + outDir + ": cannot remove stale " + f.string() + " of an earlier run: " +
-                             ec.message());
+            throw InputError("--out " + outDir + ": cannot remove stale " + f.string() +
+                             " of an earlier run: " + ec.message());
     }
 }
 
@@ -247,8 +247,8 @@ void checkMemory(const RunOptions& opt, const Params& p, size_t schemes, bool ti
     if (!shape.cameraRays && timed) shape.fileRays = raysInFile(p.workload.raysFile);
     shape.buildThreads = imageThreads();
     if (scene && shape.grug) {
-        const GridSpace g = GridSpace::fit(scene->bounds(), p.grugBuild.log2Cells, p.grugBuild.fixedBits,
-                                           p.grugBuild.gridFit);
+        const GridSpace g =
+            GridSpace::fit(scene->bounds(), p.grugBuild.log2Cells, p.grugBuild.fixedBits, p.grugBuild.gridFit);
         for (int a = 0; a < 3; ++a) shape.cells[a] = g.cells[a];
     }
     checkRunMemory(p, shape, memoryBound(p.run.maxMemoryMb, physicalMemoryBytes()));
@@ -282,7 +282,7 @@ struct RunInputs {
     const SecondaryRays* secondary = nullptr;
     bool cameraRays = true;
     Camera cam;
-    PrimaryRays* stream = nullptr;        // functional: the rays, read as they are traced
+    PrimaryRays* stream = nullptr;         // functional: the rays, read as they are traced
     std::vector<Ray>* timedRays = nullptr; // timed: every primary ray (freed once they are jobs)
     bool frame() const { return cameraRays && !opt.outDir.empty(); } // the --out images
 };
@@ -295,7 +295,7 @@ struct RunResults {
     uint64_t primaries = 0, mismatches = 0;
     bool sharedKernel = false; // timed: the schemes ran side by side in one kernel (a trace holds both)
     InvalidRays invalid;       // the primary rays by fault
-    FrameLayers frame; // camera rays with --out: colour, depth, ids, normals, reads (and cycles) per scheme
+    FrameLayers frame;         // camera rays with --out: colour, depth, ids, normals, reads (and cycles) per scheme
     std::vector<std::string> warnings; // of the simulation (a VCD stopped at its bound)
 };
 
@@ -363,8 +363,8 @@ RunResults runTimedMode(const RunInputs& in, const TimedSpec& spec)
     RunResults r;
     std::vector<RayJob> primaries = primaryJobs(*in.timedRays, in.query);
     *in.timedRays = {};
-    auto results = simulate(in.img, in.schemes, primaries, in.secondary, spec, &r.timedWall, &r.sharedKernel,
-                            &r.warnings);
+    auto results =
+        simulate(in.img, in.schemes, primaries, in.secondary, spec, &r.timedWall, &r.sharedKernel, &r.warnings);
     r.primaries = primaries.size();
     primaries = {};
     std::vector<std::vector<RayJob>> jobs;
@@ -408,7 +408,8 @@ nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResu
     j["schema_version"] = kStatsSchemaVersion;
     j["grugsim_version"] = GRUGSIM_VERSION;
     j["config"] = cfg.resolvedJson();
-    j["warnings"] = warnings; // of the run: configuration, scene range, input rays, traces (the loader's are under scene)
+    j["warnings"] =
+        warnings; // of the run: configuration, scene range, input rays, traces (the loader's are under scene)
     const Aabb sb = in.scene.bounds();
     j["scene"] = {{"source", sceneName},
                   {"name", in.scene.name},
@@ -497,7 +498,10 @@ Primaries openPrimaries(const Params& p, const Camera& cam, bool timed)
     return r;
 }
 
-std::string raySource(const Params& p) { return p.workload.raysFile.empty() ? "the camera" : p.workload.raysFile; }
+std::string raySource(const Params& p)
+{
+    return p.workload.raysFile.empty() ? "the camera" : p.workload.raysFile;
+}
 
 // The configuration of `grugsim run`, validated: --config, flags, --set.
 Params loadParams(const RunOptions& opt, Config& cfg)
@@ -525,8 +529,8 @@ int runCommand(const RunOptions& opt)
     for (const std::string& w : p.dram.warnings) warn(w);
     const std::vector<Scheme> schemes = runSchemes(p);
     const bool timed = p.run.mode != RunParams::Mode::Functional;
-    const ImageBuildParams bp = buildParamsFrom(p, p.run.scheme != RunParams::Scheme::Grug,
-                                                p.run.scheme != RunParams::Scheme::Kd);
+    const ImageBuildParams bp =
+        buildParamsFrom(p, p.run.scheme != RunParams::Scheme::Grug, p.run.scheme != RunParams::Scheme::Kd);
     rejectUnmodelled(p, cfg, timed);
     checkOutputs(opt, p, cfg);
     const std::string cacheDir = resolveCacheDir(opt.cacheDir); // before any work, like the outputs
@@ -560,10 +564,20 @@ int runCommand(const RunOptions& opt)
     const CacheResult img = buildOrLoadImage(scene, bp, cacheDir);
 
     const Query query = p.run.query;
-    const RunInputs in{opt,       p,   scene,        img.image,  schemes, query, generator.any() ? &generator : nullptr,
-                       cameraRays, cam, rays.stream.get(), &rays.timed};
+    const RunInputs in{opt,
+                       p,
+                       scene,
+                       img.image,
+                       schemes,
+                       query,
+                       generator.any() ? &generator : nullptr,
+                       cameraRays,
+                       cam,
+                       rays.stream.get(),
+                       &rays.timed};
     RunResults r = timed ? runTimedMode(in, spec) : runFunctionalMode(in);
-    if (timed) r.invalid = rays.timedInvalid;
+    if (timed)
+        r.invalid = rays.timedInvalid;
     else if (const std::string w = r.invalid.warning(raySource(p)); !w.empty())
         warn(w); // a streamed run knows its rays only once they are traced
     for (const std::string& w : r.warnings) warn(w);
@@ -576,8 +590,8 @@ int runCommand(const RunOptions& opt)
         const std::map<std::string, SchemeReport> reports = schemeReports(j);
         std::cout << rayTypeTable(reports);
         if (timed) std::cout << timedSummary(j["workload"]["mode"].get<std::string>(), reports);
-        std::cout << "  image " << (img.fromCache ? "loaded from cache" : "built") << " in " << img.buildSeconds
-                  << " s" << (opt.outDir.empty() ? "" : "; results in " + opt.outDir) << "\n";
+        std::cout << "  image " << (img.fromCache ? "loaded from cache" : "built") << " in " << img.buildSeconds << " s"
+                  << (opt.outDir.empty() ? "" : "; results in " + opt.outDir) << "\n";
     }
     if (r.mismatches) {
         std::cerr << "grugsim: " << r.mismatches << " rays got different hits from different schemes (model bug)\n";

@@ -18,7 +18,10 @@ namespace {
 
 using nlohmann::json;
 
-json vec3(const glm::vec3& v) { return json::array({v.x, v.y, v.z}); }
+json vec3(const glm::vec3& v)
+{
+    return json::array({v.x, v.y, v.z});
+}
 
 json materialList(const Scene& s, const std::vector<uint32_t>& ids)
 {
@@ -51,7 +54,10 @@ double tidy(float v)
     return std::strtod(buf, nullptr);
 }
 
-std::string pad(const std::string& s, size_t w) { return s.size() >= w ? s + " " : s + std::string(w - s.size(), ' '); }
+std::string pad(const std::string& s, size_t w)
+{
+    return s.size() >= w ? s + " " : s + std::string(w - s.size(), ' ');
+}
 
 } // namespace
 
@@ -74,8 +80,11 @@ json effectReportJson(const EffectReport& r)
 {
     json effects = json::object();
     for (const EffectReport::Effect* e : {&r.shadows, &r.reflections, &r.refractions, &r.ao})
-        effects[e->name] = {{"called_for", e->calledFor}, {"enabled", e->enabled}, {"mode", e->mode},
-                            {"triangles", e->triangles}, {"reasons", e->reasons}};
+        effects[e->name] = {{"called_for", e->calledFor},
+                            {"enabled", e->enabled},
+                            {"mode", e->mode},
+                            {"triangles", e->triangles},
+                            {"reasons", e->reasons}};
     return effects;
 }
 
@@ -96,12 +105,16 @@ json sceneInfoJson(const Scene& s, const std::string& source, const EffectPolicy
         j["bounds"] = {{"lo", vec3(b.lo)}, {"hi", vec3(b.hi)}};
     json cams = json::array();
     for (const Camera& c : s.cameras)
-        cams.push_back({{"name", c.name}, {"eye", vec3(c.eye)}, {"forward", vec3(c.forward)}, {"up", vec3(c.up)},
+        cams.push_back({{"name", c.name},
+                        {"eye", vec3(c.eye)},
+                        {"forward", vec3(c.forward)},
+                        {"up", vec3(c.up)},
                         {"yfov_deg", double(c.yfov) * 180.0 / 3.14159265358979}});
     j["cameras"] = cams;
     json lights = json::array();
     for (const Light& l : s.lights) {
-        json lj = {{"name", l.name}, {"type", lightTypeName(l.type)}, {"color", vec3(l.color)}, {"intensity", l.intensity}};
+        json lj = {
+            {"name", l.name}, {"type", lightTypeName(l.type)}, {"color", vec3(l.color)}, {"intensity", l.intensity}};
         if (l.type != LightType::Directional) lj["position"] = vec3(l.position);
         if (l.type != LightType::Point) lj["direction"] = vec3(l.direction);
         lights.push_back(lj);
@@ -145,9 +158,9 @@ std::string sceneInfoText(const json& j)
     for (size_t i = 0; i < j["cameras"].size(); ++i) {
         const json& c = j["cameras"][i];
         const std::string name = c["name"].get<std::string>();
-        os << pad(i == 0 ? "cameras" : "", w) << (name.empty() ? "#" + std::to_string(i) : "'" + name + "'")
-           << " eye " << vecText(c["eye"]) << " forward " << vecText(c["forward"]) << " yfov "
-           << g4(c["yfov_deg"].get<double>()) << " deg" << (i == 0 ? " (selected)" : "") << "\n";
+        os << pad(i == 0 ? "cameras" : "", w) << (name.empty() ? "#" + std::to_string(i) : "'" + name + "'") << " eye "
+           << vecText(c["eye"]) << " forward " << vecText(c["forward"]) << " yfov " << g4(c["yfov_deg"].get<double>())
+           << " deg" << (i == 0 ? " (selected)" : "") << "\n";
     }
     os << pad("lights", w) << j["punctual_lights"].size() << " punctual";
     for (size_t i = 0; i < j["punctual_lights"].size(); ++i)

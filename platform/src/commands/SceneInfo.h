@@ -25,8 +25,7 @@ EffectPolicy effectPolicyFrom(const EffectsParams& e);
 
 nlohmann::json effectReportJson(const EffectReport& r);
 // Everything `scene info` reports; `source` is the spec as given ("proc:default" for "").
-nlohmann::json sceneInfoJson(const Scene& s, const std::string& source, const EffectPolicy& p,
-                             const EffectReport& r);
+nlohmann::json sceneInfoJson(const Scene& s, const std::string& source, const EffectPolicy& p, const EffectReport& r);
 std::string sceneInfoText(const nlohmann::json& info);
 
 // Returns the exit code; InputError (bad file, bad key) propagates to main (exit 2).

@@ -39,11 +39,21 @@ std::string quoteToml(const std::string& s)
     std::string out = "\"";
     for (unsigned char c : s) {
         switch (c) {
-        case '"': out += "\\\""; break;
-        case '\\': out += "\\\\"; break;
-        case '\n': out += "\\n"; break;
-        case '\t': out += "\\t"; break;
-        case '\r': out += "\\r"; break;
+        case '"':
+            out += "\\\"";
+            break;
+        case '\\':
+            out += "\\\\";
+            break;
+        case '\n':
+            out += "\\n";
+            break;
+        case '\t':
+            out += "\\t";
+            break;
+        case '\r':
+            out += "\\r";
+            break;
         default:
             if (c < 0x20 || c == 0x7f) {
                 char buf[8];
@@ -156,8 +166,8 @@ bool validKey(const std::string& key)
 {
     if (key.empty() || key.front() == '.' || key.back() == '.' || key.find("..") != std::string::npos) return false;
     return std::all_of(key.begin(), key.end(), [](char c) {
-        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-               c == '-' || c == '.';
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+               c == '.';
     });
 }
 
@@ -188,19 +198,28 @@ std::string canonicalOf(const std::string& path)
     return ec ? fs::absolute(path).lexically_normal().string() : c.string();
 }
 
-std::string rangeText(const std::string& lo, const std::string& hi) { return lo + ".." + hi; }
+std::string rangeText(const std::string& lo, const std::string& hi)
+{
+    return lo + ".." + hi;
+}
 
 } // namespace
 
 std::string Config::Value::toml() const
 {
     switch (kind) {
-    case Kind::Int: return std::to_string(i);
-    case Kind::Double: return formatDouble(d);
-    case Kind::Bool: return b ? "true" : "false";
-    case Kind::String: return quoteToml(s);
-    case Kind::Other: return s;
-    case Kind::None: break;
+    case Kind::Int:
+        return std::to_string(i);
+    case Kind::Double:
+        return formatDouble(d);
+    case Kind::Bool:
+        return b ? "true" : "false";
+    case Kind::String:
+        return quoteToml(s);
+    case Kind::Other:
+        return s;
+    case Kind::None:
+        break;
     }
     return "";
 }
@@ -228,8 +247,8 @@ void Config::loadFile(const std::string& path, std::vector<std::pair<std::string
         tbl = toml::parse(text, path);
     } catch (const toml::parse_error& e) {
         throw InputError(path + ":" + std::to_string(e.source().begin.line) + ":" +
-                         std::to_string(e.source().begin.column) + ": TOML syntax error: " +
-                         std::string(e.description()));
+                         std::to_string(e.source().begin.column) +
+                         ": TOML syntax error: " + std::string(e.description()));
     }
     chain.emplace_back(canonicalOf(path), path);
     m_loadedFiles.push_back(path);
@@ -312,8 +331,7 @@ void Config::setAssignment(const std::string& keyEqualsValue)
     set(trim(keyEqualsValue.substr(0, eq)), trim(keyEqualsValue.substr(eq + 1)));
 }
 
-void Config::applyPreset(const std::string& presetKey,
-                         const std::vector<std::pair<std::string, std::string>>& values)
+void Config::applyPreset(const std::string& presetKey, const std::vector<std::pair<std::string, std::string>>& values)
 {
     auto p = m_entries.find(presetKey);
     if (p == m_entries.end()) return;
@@ -440,8 +458,7 @@ std::string Config::getEnum(const std::string& key, const std::string& def, cons
     KeyInfo& info = registerKey(key, "enum", stringValue(def), list, doc);
     const Entry* e = lookup(key);
     if (!e) return def;
-    if (e->value.kind != Value::Kind::String ||
-        std::find(choices.begin(), choices.end(), e->value.s) == choices.end())
+    if (e->value.kind != Value::Kind::String || std::find(choices.begin(), choices.end(), e->value.s) == choices.end())
         failValue(key, *e, "must be one of " + list);
     info.effective = e->value;
     return e->value.s;

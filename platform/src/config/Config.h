@@ -39,18 +39,18 @@ public:
         int64_t i = 0;
         double d = 0;
         bool b = false;
-        std::string s;    // String: the string; Other: its TOML text (arrays, dates)
+        std::string s;            // String: the string; Other: its TOML text (arrays, dates)
         std::string toml() const; // TOML text of the value, e.g. 8, 1.5, "x"
     };
 
     // One registered key: what the schema asked for and what it got.
     struct KeyInfo {
-        std::string key;        // dotted, e.g. "core.count"
-        std::string type;       // int, float, bool, string, enum
+        std::string key;  // dotted, e.g. "core.count"
+        std::string type; // int, float, bool, string, enum
         std::string defaultToml;
-        std::string range;      // "1..1024", "sah, prims", "" when unconstrained
+        std::string range; // "1..1024", "sah, prims", "" when unconstrained
         std::string doc;
-        Value effective;        // value after defaults, presets and overrides
+        Value effective; // value after defaults, presets and overrides
     };
 
     Config() = default;
@@ -69,8 +69,7 @@ public:
 
     // Expands a preset: when presetKey is present, each (key, TOML value text) in
     // values replaces that key unless it was written in the preset's layer or above.
-    void applyPreset(const std::string& presetKey,
-                     const std::vector<std::pair<std::string, std::string>>& values);
+    void applyPreset(const std::string& presetKey, const std::vector<std::pair<std::string, std::string>>& values);
 
     // Typed getters. Each marks the key as read, registers it for documentation and
     // throws InputError "origin: key: message (got VALUE)" when the value is invalid.
@@ -78,8 +77,8 @@ public:
     double getDouble(const std::string& key, double def, double min, double max, const char* doc);
     bool getBool(const std::string& key, bool def, const char* doc);
     std::string getString(const std::string& key, const std::string& def, const char* doc);
-    std::string getEnum(const std::string& key, const std::string& def,
-                        const std::vector<std::string>& choices, const char* doc);
+    std::string getEnum(const std::string& key, const std::string& def, const std::vector<std::string>& choices,
+                        const char* doc);
     uint64_t getPow2(const std::string& key, uint64_t def, uint64_t min, uint64_t max, const char* doc);
     // getEnum returning the index of the choice, for `enum class` fields whose
     // enumerators are declared in the same order as the choices.
@@ -122,8 +121,8 @@ private:
     void loadFile(const std::string& path, std::vector<std::pair<std::string, std::string>>& chain);
     void put(const std::string& key, Entry e);
     const Entry* lookup(const std::string& key);
-    KeyInfo& registerKey(const std::string& key, const std::string& type, const Value& def,
-                         const std::string& range, const char* doc);
+    KeyInfo& registerKey(const std::string& key, const std::string& type, const Value& def, const std::string& range,
+                         const char* doc);
     [[noreturn]] void failValue(const std::string& key, const Entry& e, const std::string& message) const;
 
     std::map<std::string, Entry> m_entries;

@@ -38,8 +38,8 @@ std::string leafOf(const std::string& key)
 
 // Registered keys grouped by table, tables in order of their first key, so each
 // TOML header appears once; top-level keys (table "") come first as TOML demands.
-std::vector<std::pair<std::string, std::vector<const Config::KeyInfo*>>> byTable(
-    const std::vector<Config::KeyInfo>& keys)
+std::vector<std::pair<std::string, std::vector<const Config::KeyInfo*>>>
+byTable(const std::vector<Config::KeyInfo>& keys)
 {
     std::vector<std::pair<std::string, std::vector<const Config::KeyInfo*>>> groups;
     for (const Config::KeyInfo& k : keys) {
@@ -58,12 +58,17 @@ std::vector<std::pair<std::string, std::vector<const Config::KeyInfo*>>> byTable
 nlohmann::json jsonOf(const Config::Value& v)
 {
     switch (v.kind) {
-    case Config::Value::Kind::Int: return v.i;
-    case Config::Value::Kind::Double: return v.d;
-    case Config::Value::Kind::Bool: return v.b;
+    case Config::Value::Kind::Int:
+        return v.i;
+    case Config::Value::Kind::Double:
+        return v.d;
+    case Config::Value::Kind::Bool:
+        return v.b;
     case Config::Value::Kind::String:
-    case Config::Value::Kind::Other: return v.s;
-    case Config::Value::Kind::None: break;
+    case Config::Value::Kind::Other:
+        return v.s;
+    case Config::Value::Kind::None:
+        break;
     }
     return nullptr;
 }

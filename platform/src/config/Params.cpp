@@ -58,9 +58,12 @@ bool parseXyz(const std::string& text, float out[3])
 const char* modeName(RunParams::Mode m)
 {
     switch (m) {
-    case RunParams::Mode::Functional: return "functional";
-    case RunParams::Mode::Lt: return "lt";
-    case RunParams::Mode::At: return "at";
+    case RunParams::Mode::Functional:
+        return "functional";
+    case RunParams::Mode::Lt:
+        return "lt";
+    case RunParams::Mode::At:
+        return "at";
     }
     return "?";
 }
@@ -68,48 +71,64 @@ const char* modeName(RunParams::Mode m)
 const char* schemeName(RunParams::Scheme s)
 {
     switch (s) {
-    case RunParams::Scheme::Kd: return "kd";
-    case RunParams::Scheme::Grug: return "grug";
-    case RunParams::Scheme::Both: return "both";
+    case RunParams::Scheme::Kd:
+        return "kd";
+    case RunParams::Scheme::Grug:
+        return "grug";
+    case RunParams::Scheme::Both:
+        return "both";
     }
     return "?";
 }
 
-const char* queryName(RunParams::Query q) { return q == RunParams::Query::Closest ? "closest" : "any"; }
+const char* queryName(RunParams::Query q)
+{
+    return q == RunParams::Query::Closest ? "closest" : "any";
+}
 
 RunParams RunParams::fromConfig(Config& c)
 {
     RunParams p;
-    p.mode = choice<Mode>(c, "run.mode", "functional", {"functional", "lt", "at"},
-                          "Simulation mode: functional (no timing), lt (loosely timed, quantum), at (approximately timed).");
-    p.scheme = choice<Scheme>(c, "run.scheme", "both", {"kd", "grug", "both"},
-                              "Acceleration scheme(s) to run: the stack kd-tree baseline, GrUG, or both on the same rays.");
+    p.mode =
+        choice<Mode>(c, "run.mode", "functional", {"functional", "lt", "at"},
+                     "Simulation mode: functional (no timing), lt (loosely timed, quantum), at (approximately timed).");
+    p.scheme =
+        choice<Scheme>(c, "run.scheme", "both", {"kd", "grug", "both"},
+                       "Acceleration scheme(s) to run: the stack kd-tree baseline, GrUG, or both on the same rays.");
     p.query = choice<Query>(c, "run.query", "closest", {"closest", "any"},
                             "Ray query: closest hit, or any hit (occlusion, ends at the first hit found).");
-    p.seed = uint64_t(c.getInt("run.seed", 1, 0, INT64_MAX, "Seed of every random choice in the run (ray sampling, effects)."));
+    p.seed = uint64_t(
+        c.getInt("run.seed", 1, 0, INT64_MAX, "Seed of every random choice in the run (ray sampling, effects)."));
     p.maxMemoryMb = c.getInt("run.max_memory_mb", 0, 0, int64_t(1) << 40,
                              "Refuse a run whose estimated memory (frame, rays a timed run holds, GrUG table) "
                              "exceeds this many MB (10^6 bytes); 0 = auto, 3/4 of physical memory.");
-    p.progressIntervalS = c.getDouble("run.progress_interval_s", 10, 0, 86400,
-                                      "Seconds between progress lines (rays done/total, rate, ETA) when stderr is not a "
-                                      "terminal (pipes, batch logs); 0 = none. A terminal gets a bar redrawn in place; "
-                                      "--quiet silences both.");
+    p.progressIntervalS =
+        c.getDouble("run.progress_interval_s", 10, 0, 86400,
+                    "Seconds between progress lines (rays done/total, rate, ETA) when stderr is not a "
+                    "terminal (pipes, batch logs); 0 = none. A terminal gets a bar redrawn in place; "
+                    "--quiet silences both.");
     return p;
 }
 
 WorkloadParams WorkloadParams::fromConfig(Config& c)
 {
     WorkloadParams p;
-    p.scene = c.getString("workload.scene", "", "Scene: a .glb/.gltf file, a proc: spec, or \"\" for the embedded default scene.");
+    p.scene = c.getString("workload.scene", "",
+                          "Scene: a .glb/.gltf file, a proc: spec, or \"\" for the embedded default scene.");
     p.preset = c.getEnum("workload.preset", "", {"", "paper-1080p"},
                          "Workload preset: paper-1080p sets width = 1920 and height = 1080 (the paper's frames).");
-    if (p.preset == "paper-1080p") c.applyPreset("workload.preset", {{"workload.width", "1920"}, {"workload.height", "1080"}});
+    if (p.preset == "paper-1080p")
+        c.applyPreset("workload.preset", {{"workload.width", "1920"}, {"workload.height", "1080"}});
     p.width = int(c.getInt("workload.width", 256, 1, 16384, "Frame width in pixels (one primary ray per pixel)."));
     p.height = int(c.getInt("workload.height", 256, 1, 16384, "Frame height in pixels."));
-    p.camera = c.getString("workload.camera", "", "Camera name in the scene; \"\" = the first camera, or auto-framed when there is none.");
-    p.raysFile = c.getString("workload.rays_file", "", "RAYS.csv file to trace instead of camera rays; \"\" = camera rays.");
-    p.eye = c.getString("workload.eye", "", "Explicit camera position \"x,y,z\" (world units); \"\" = the scene's or auto camera.");
-    p.lookAt = c.getString("workload.look_at", "", "Point the explicit camera looks at, \"x,y,z\"; needs workload.eye.");
+    p.camera = c.getString("workload.camera", "",
+                           "Camera name in the scene; \"\" = the first camera, or auto-framed when there is none.");
+    p.raysFile =
+        c.getString("workload.rays_file", "", "RAYS.csv file to trace instead of camera rays; \"\" = camera rays.");
+    p.eye = c.getString("workload.eye", "",
+                        "Explicit camera position \"x,y,z\" (world units); \"\" = the scene's or auto camera.");
+    p.lookAt =
+        c.getString("workload.look_at", "", "Point the explicit camera looks at, \"x,y,z\"; needs workload.eye.");
     p.fovDeg = c.getDouble("workload.fov_deg", 45.8, 1, 179, "Vertical field of view of the explicit camera, degrees.");
     if (p.eye.empty() != p.lookAt.empty())
         c.fail(p.eye.empty() ? "workload.eye" : "workload.look_at", "workload.eye and workload.look_at go together");
@@ -118,7 +137,8 @@ WorkloadParams WorkloadParams::fromConfig(Config& c)
     };
     parse3("workload.eye", p.eye, p.eyeXyz);
     parse3("workload.look_at", p.lookAt, p.lookAtXyz);
-    if (!p.eye.empty() && p.eyeXyz[0] == p.lookAtXyz[0] && p.eyeXyz[1] == p.lookAtXyz[1] && p.eyeXyz[2] == p.lookAtXyz[2])
+    if (!p.eye.empty() && p.eyeXyz[0] == p.lookAtXyz[0] && p.eyeXyz[1] == p.lookAtXyz[1] &&
+        p.eyeXyz[2] == p.lookAtXyz[2])
         c.fail("workload.look_at", "must differ from workload.eye");
     return p;
 }
@@ -137,13 +157,16 @@ KdBuildParams KdBuildCfg::buildParams() const
 KdBuildCfg KdBuildCfg::fromConfig(Config& c)
 {
     KdBuildCfg p;
-    p.traversalCost = c.getDouble("build.kd.traversal_cost", 15, 0.001, 1e6, "SAH cost of one traversal step, K_T (Wald & Havran 2006).");
+    p.traversalCost = c.getDouble("build.kd.traversal_cost", 15, 0.001, 1e6,
+                                  "SAH cost of one traversal step, K_T (Wald & Havran 2006).");
     p.intersectCost = c.getDouble("build.kd.intersect_cost", 20, 0.001, 1e6, "SAH cost of one triangle test, K_I.");
-    p.emptyBonus = c.getDouble("build.kd.empty_bonus", 0.2, 0, 1, "SAH discount for splits with one empty side: cost factor 1 - empty_bonus.");
+    p.emptyBonus = c.getDouble("build.kd.empty_bonus", 0.2, 0, 1,
+                               "SAH discount for splits with one empty side: cost factor 1 - empty_bonus.");
     p.maxDepth = int(c.getInt("build.kd.max_depth", 0, 0, kMaxKdDepth,
                               "Maximum tree depth; 0 = auto, min(round(8 + 1.3 log2 N), 60)."));
-    p.maxLeafPrims = uint32_t(c.getInt("build.kd.max_leaf_prims", 0, 0, 1 << 30,
-                                       "Force a split attempt above this many triangles per leaf; 0 = SAH alone decides."));
+    p.maxLeafPrims =
+        uint32_t(c.getInt("build.kd.max_leaf_prims", 0, 0, 1 << 30,
+                          "Force a split attempt above this many triangles per leaf; 0 = SAH alone decides."));
     return p;
 }
 
@@ -167,41 +190,47 @@ GrugBuildCfg GrugBuildCfg::fromConfig(Config& c)
 {
     GrugBuildCfg p;
     p.gridCells = uint32_t(c.getPow2("build.grug.grid_cells", 64, 1, uint64_t(1) << kMaxGridLog2,
-                                     "Grid cells per axis (the hash table has grid_cells^3 entries; fewer with grid_fit = \"bounds\"); the paper uses 512."));
+                                     "Grid cells per axis (the hash table has grid_cells^3 entries; fewer with "
+                                     "grid_fit = \"bounds\"); the paper uses 512."));
     p.log2Cells = log2Exact(p.gridCells);
-    p.fixedBits = int(c.getInt("build.grug.fixed_bits", 24, kMinFixedBits, kMaxFixedBits,
-                               "Fixed-point bits N per axis of the integer grid space and the DDA; at least log2(grid_cells)."));
+    p.fixedBits =
+        int(c.getInt("build.grug.fixed_bits", 24, kMinFixedBits, kMaxFixedBits,
+                     "Fixed-point bits N per axis of the integer grid space and the DDA; at least log2(grid_cells)."));
     if (p.fixedBits < p.log2Cells) {
         if (c.later("build.grug.fixed_bits", "build.grug.grid_cells") == "build.grug.grid_cells")
             c.fail("build.grug.grid_cells", "log2 of it (" + std::to_string(p.log2Cells) +
                                                 ") exceeds build.grug.fixed_bits = " + std::to_string(p.fixedBits) +
                                                 " (" + c.origin("build.grug.fixed_bits") + ")");
-        c.fail("build.grug.fixed_bits", "must be at least log2(build.grug.grid_cells) = " + std::to_string(p.log2Cells) +
-                                            " (build.grug.grid_cells = " + std::to_string(p.gridCells) + ", " +
-                                            c.origin("build.grug.grid_cells") + ")");
+        c.fail("build.grug.fixed_bits",
+               "must be at least log2(build.grug.grid_cells) = " + std::to_string(p.log2Cells) +
+                   " (build.grug.grid_cells = " + std::to_string(p.gridCells) + ", " +
+                   c.origin("build.grug.grid_cells") + ")");
     }
     p.gridFit = choice<GridFit>(c, "build.grug.grid_fit", "pow2", {"pow2", "bounds"},
                                 "Grid fit: pow2 = grid_cells per axis over power-of-two extents; bounds = the same "
                                 "cells, only those covering the scene's min..max (docs/GRUG.md).");
     p.threshold = choice<Threshold>(c, "build.grug.threshold", "sah", {"sah", "prims", "cells", "depth"},
                                     "Where grid-aligned splitting stops (see workloads/accel/GrugBuilder.h).");
-    p.thresholdValue = uint32_t(c.getInt("build.grug.threshold_value", 8, 0, 1 << 30,
-                                         "Parameter of the threshold: triangles (sah, prims), cells (cells) or depth (depth)."));
+    p.thresholdValue =
+        uint32_t(c.getInt("build.grug.threshold_value", 8, 0, 1 << 30,
+                          "Parameter of the threshold: triangles (sah, prims), cells (cells) or depth (depth)."));
     p.marginUnits = uint32_t(c.getInt("build.grug.margin_units", 0, 0, 1 << 20,
                                       "Group triangle-list margin in integer grid units; 0 = default (8)."));
     p.maxTableMib = uint64_t(c.getInt("build.grug.max_table_mib", 2048, 1, 1 << 20,
-                                      "Refuse to build a hash table larger than this many MiB (every table region of its encoding; direct: 4 bytes per cell)."));
-    p.table = choice<TableEncoding>(c, "build.grug.table", "direct", {"direct", "brick", "brick_kd"},
-                                    "Hash-table encoding: direct = one 4-byte record index per cell (the paper's, "
-                                    "table region hash_table); brick = a 4-byte entry per brick of table_brick^3 cells "
-                                    "holding a uniform brick's record (one read) or pointing to the brick's block of "
-                                    "per-cell entries (a second, dependent read), regions table_bricks and table_cells; "
-                                    "brick_kd = the same with a 16-byte entry that holds the brick's groups inline as "
-                                    "a small kd tree when it fits (one read), else the block pointer (docs/GRUG.md).");
-    p.tableBrick = uint32_t(c.getPow2("build.grug.table_brick", 8, uint64_t(1) << kMinBrickLog2,
-                                      uint64_t(1) << kMaxBrickLog2,
-                                      "build.grug.table = \"brick\" or \"brick_kd\": cells per brick edge (a brick is table_brick^3 "
-                                      "cells; at the grid's max faces partial)."));
+                                      "Refuse to build a hash table larger than this many MiB (every table region of "
+                                      "its encoding; direct: 4 bytes per cell)."));
+    p.table =
+        choice<TableEncoding>(c, "build.grug.table", "direct", {"direct", "brick", "brick_kd"},
+                              "Hash-table encoding: direct = one 4-byte record index per cell (the paper's, "
+                              "table region hash_table); brick = a 4-byte entry per brick of table_brick^3 cells "
+                              "holding a uniform brick's record (one read) or pointing to the brick's block of "
+                              "per-cell entries (a second, dependent read), regions table_bricks and table_cells; "
+                              "brick_kd = the same with a 16-byte entry that holds the brick's groups inline as "
+                              "a small kd tree when it fits (one read), else the block pointer (docs/GRUG.md).");
+    p.tableBrick = uint32_t(
+        c.getPow2("build.grug.table_brick", 8, uint64_t(1) << kMinBrickLog2, uint64_t(1) << kMaxBrickLog2,
+                  "build.grug.table = \"brick\" or \"brick_kd\": cells per brick edge (a brick is table_brick^3 "
+                  "cells; at the grid's max faces partial)."));
     return p;
 }
 
@@ -210,20 +239,23 @@ CoreParams CoreParams::fromConfig(Config& c)
     CoreParams p;
     p.count = int(c.getInt("core.count", 4, 1, 1024, "Number of ray-traversal cores; each has its own GrUG unit."));
     p.clockMhz = c.getDouble("core.clock_mhz", 1000, 1, 100000, "Core (and GrUG unit) clock in MHz.");
-    p.raysInFlight = int(c.getInt("core.rays_in_flight", 8, 1, 4096, "Rays each core keeps in flight to hide memory latency."));
+    p.raysInFlight =
+        int(c.getInt("core.rays_in_flight", 8, 1, 4096, "Rays each core keeps in flight to hide memory latency."));
     p.cyclesNode = cycles(c, "core.cycles_node", 2, "Cycles to decode one interior kd node and pick children.");
     p.cyclesLeaf = cycles(c, "core.cycles_leaf", 1, "Cycles to start a leaf (read its triangle list header).");
     p.cyclesTriangle = cycles(c, "core.cycles_triangle", 12, "Cycles of one watertight ray/triangle test.");
     p.cyclesPush = cycles(c, "core.cycles_push", 1, "Cycles of one traversal-stack push.");
     p.cyclesPop = cycles(c, "core.cycles_pop", 1, "Cycles of one traversal-stack pop.");
-    p.cyclesRaySetup = cycles(c, "core.cycles_ray_setup", 4, "Cycles to set up a ray (reciprocal direction, clip to the scene box).");
+    p.cyclesRaySetup =
+        cycles(c, "core.cycles_ray_setup", 4, "Cycles to set up a ray (reciprocal direction, clip to the scene box).");
     return p;
 }
 
 GrugUnitParams GrugUnitParams::fromConfig(Config& c)
 {
     GrugUnitParams p;
-    p.hashInitCycles = cycles(c, "grug_unit.hash_init_cycles", 2, "Cycles to quantise a ray origin and form its first cell hash.");
+    p.hashInitCycles =
+        cycles(c, "grug_unit.hash_init_cycles", 2, "Cycles to quantise a ray origin and form its first cell hash.");
     p.hashCycles = cycles(c, "grug_unit.hash_cycles", 1, "Cycles to issue one hash-table lookup.");
     p.ddaInitCycles = cycles(c, "grug_unit.dda_init_cycles", 4, "Cycles to set up the integer DDA for a ray.");
     p.dda = choice<Dda>(c, "grug_unit.dda", "cell", {"cell", "group"},
@@ -234,8 +266,10 @@ GrugUnitParams GrugUnitParams::fromConfig(Config& c)
     p.ddaGroupCycles = cycles(c, "grug_unit.dda_group_cycles", 8,
                               "Cycles the DDA is busy per group crossed with grug_unit.dda = \"group\": three "
                               "products, a minimum and two divisions (docs/GRUG.md).");
-    p.doneBufferCapacity = int(c.getInt("grug_unit.done_buffer_capacity", 16, 1, 4096,
-                                        "Entries of the done buffer, one per GrUG ray in the unit from its first hash to its retirement: a core traces at most min(core.rays_in_flight, this) GrUG rays at once."));
+    p.doneBufferCapacity =
+        int(c.getInt("grug_unit.done_buffer_capacity", 16, 1, 4096,
+                     "Entries of the done buffer, one per GrUG ray in the unit from its first hash to its retirement: "
+                     "a core traces at most min(core.rays_in_flight, this) GrUG rays at once."));
     p.doneCycles = cycles(c, "grug_unit.done_cycles", 1, "Cycles to check and update the done buffer.");
     p.rehashCycles = cycles(c, "grug_unit.rehash_cycles", 1, "Cycles to re-hash at a group exit point.");
     return p;
@@ -246,36 +280,47 @@ TableMemoryParams TableMemoryParams::fromConfig(Config& c)
     TableMemoryParams p;
     p.inDram = 1 == c.getChoice("table_memory.organisation", "sram", {"sram", "dram"},
                                 "Where the GrUG hash table lives: on-chip banked SRAM, or in DRAM.");
-    p.banks = uint32_t(c.getPow2("table_memory.banks", 8, 1, 256, "SRAM banks (table entries interleaved across banks)."));
-    p.ports = uint32_t(c.getInt("table_memory.ports", 2, 1, 64, "Read ports of the SRAM table, shared by its banks: an access takes its bank and any free port for one cycle."));
+    p.banks =
+        uint32_t(c.getPow2("table_memory.banks", 8, 1, 256, "SRAM banks (table entries interleaved across banks)."));
+    p.ports = uint32_t(c.getInt("table_memory.ports", 2, 1, 64,
+                                "Read ports of the SRAM table, shared by its banks: an access takes its bank and any "
+                                "free port for one cycle."));
     p.latencyCycles = uint32_t(cycles(c, "table_memory.latency_cycles", 2, "SRAM access latency in core cycles."));
     p.cacheKib = int(c.getInt("table_memory.cache_kib", 0, 0, 1 << 20,
                               "organisation = dram: KiB of table cache in front of DRAM; 0 = no table cache."));
-    p.cacheLineBytes = uint32_t(c.getPow2("table_memory.cache_line_bytes", 64, 4, 4096, "Line size of the table cache in bytes."));
-    p.cacheWays = int(c.getInt("table_memory.cache_ways", 4, 1, 64, "Associativity of the table cache (ways per set)."));
+    p.cacheLineBytes =
+        uint32_t(c.getPow2("table_memory.cache_line_bytes", 64, 4, 4096, "Line size of the table cache in bytes."));
+    p.cacheWays =
+        int(c.getInt("table_memory.cache_ways", 4, 1, 64, "Associativity of the table cache (ways per set)."));
     p.cacheHitCycles = cycles(c, "table_memory.cache_hit_cycles", 2, "Table cache hit latency in core cycles.");
-    p.cacheMshrs = int(c.getInt("table_memory.cache_mshrs", 8, 1, 4096,
-                                "Outstanding line misses of the table cache (MSHRs); a miss to an outstanding line merges, "
-                                "one more waits for a free MSHR."));
+    p.cacheMshrs =
+        int(c.getInt("table_memory.cache_mshrs", 8, 1, 4096,
+                     "Outstanding line misses of the table cache (MSHRs); a miss to an outstanding line merges, "
+                     "one more waits for a free MSHR."));
     if (p.cacheKib > 0 && !p.inDram)
         c.fail("table_memory.cache_kib", "a table cache needs table_memory.organisation = \"dram\"");
     if (p.cacheKib > 0 && uint64_t(p.cacheKib) * 1024 < p.cacheLineBytes)
         c.fail("table_memory.cache_kib", "smaller than one table_memory.cache_line_bytes line");
     const uint64_t setBytes = uint64_t(p.cacheLineBytes) * uint64_t(p.cacheWays);
     if (p.cacheKib > 0 && (uint64_t(p.cacheKib) * 1024) % setBytes != 0)
-        c.fail("table_memory.cache_kib", "must be a multiple of cache_line_bytes * cache_ways = " + std::to_string(setBytes) +
-                                             " bytes (cache_line_bytes = " + std::to_string(p.cacheLineBytes) +
-                                             ", cache_ways = " + std::to_string(p.cacheWays) + ")");
+        c.fail("table_memory.cache_kib",
+               "must be a multiple of cache_line_bytes * cache_ways = " + std::to_string(setBytes) +
+                   " bytes (cache_line_bytes = " + std::to_string(p.cacheLineBytes) +
+                   ", cache_ways = " + std::to_string(p.cacheWays) + ")");
     return p;
 }
 
 InterconnectParams InterconnectParams::fromConfig(Config& c)
 {
     InterconnectParams p;
-    p.bytesPerCycle = uint32_t(c.getInt("interconnect.bytes_per_cycle", 64, 1, 65536, "Interconnect bandwidth in bytes per core cycle."));
-    p.latencyCycles = uint32_t(cycles(c, "interconnect.latency_cycles", 4, "Interconnect traversal latency in core cycles."));
+    p.bytesPerCycle = uint32_t(
+        c.getInt("interconnect.bytes_per_cycle", 64, 1, 65536, "Interconnect bandwidth in bytes per core cycle."));
+    p.latencyCycles =
+        uint32_t(cycles(c, "interconnect.latency_cycles", 4, "Interconnect traversal latency in core cycles."));
     p.roundRobin = 0 == c.getChoice("interconnect.arbitration", "round_robin", {"round_robin", "fixed_priority"},
-                                        "Arbitration between cores in AT: round robin, or fixed priority (lower core index first). LT has no arbiter: each request books the earliest free slot of the request and response calendars in call order, so LT refuses fixed_priority.");
+                                    "Arbitration between cores in AT: round robin, or fixed priority (lower core index "
+                                    "first). LT has no arbiter: each request books the earliest free slot of the "
+                                    "request and response calendars in call order, so LT refuses fixed_priority.");
     return p;
 }
 
@@ -284,13 +329,15 @@ CacheParams CacheParams::fromConfig(Config& c, const std::string& level)
     const bool l1 = level == "l1";
     const std::string t = "cache." + level + ".";
     CacheParams p;
-    p.enabled = c.getBool(t + "enabled", false, l1 ? "Private L1 data cache per core." : "Shared L2 cache in front of DRAM.");
+    p.enabled =
+        c.getBool(t + "enabled", false, l1 ? "Private L1 data cache per core." : "Shared L2 cache in front of DRAM.");
     p.sizeKib = int(c.getInt(t + "size_kib", l1 ? 16 : 512, 1, 1 << 20, "Capacity in KiB."));
     p.lineBytes = uint32_t(c.getPow2(t + "line_bytes", 64, 16, 4096, "Line size in bytes."));
     p.ways = int(c.getInt(t + "ways", l1 ? 4 : 16, 1, 64, "Associativity (ways per set)."));
     p.hitCycles = cycles(c, t + "hit_cycles", l1 ? 2 : 12, "Hit latency in core cycles.");
-    p.mshrs = int(c.getInt(t + "mshrs", l1 ? 8 : 32, 1, 4096,
-                           "Outstanding line misses (MSHRs); a miss to an outstanding line merges, one more waits for a free MSHR."));
+    p.mshrs = int(c.getInt(
+        t + "mshrs", l1 ? 8 : 32, 1, 4096,
+        "Outstanding line misses (MSHRs); a miss to an outstanding line merges, one more waits for a free MSHR."));
     const uint64_t bytes = uint64_t(p.sizeKib) * 1024, setBytes = uint64_t(p.lineBytes) * uint64_t(p.ways);
     const uint64_t sets = bytes / setBytes;
     if (bytes % setBytes != 0 || sets == 0 || (sets & (sets - 1)) != 0)
@@ -302,8 +349,10 @@ CacheParams CacheParams::fromConfig(Config& c, const std::string& level)
 LtParams LtParams::fromConfig(Config& c)
 {
     LtParams p;
-    p.quantumNs = c.getDouble("lt.quantum_ns", 100, 0.001, 1e6, "Loosely-timed global quantum in ns (how far a core may run ahead).");
-    p.contention = c.getBool("lt.contention", true, "Model contention in lt mode (shared-resource occupancy); false = latencies only.");
+    p.quantumNs = c.getDouble("lt.quantum_ns", 100, 0.001, 1e6,
+                              "Loosely-timed global quantum in ns (how far a core may run ahead).");
+    p.contention = c.getBool("lt.contention", true,
+                             "Model contention in lt mode (shared-resource occupancy); false = latencies only.");
     return p;
 }
 
@@ -321,9 +370,11 @@ TraceParams TraceParams::fromConfig(Config& c)
                              "Bound on the VCD file, MB (10^6 bytes); there the VCD stops (a warning says when) "
                              "and the run goes on.");
     p.rayBegin = uint64_t(c.getInt("trace.ray_begin", 0, 0, kMaxCount, "First ray index traced."));
-    p.rayEnd = uint64_t(c.getInt("trace.ray_end", 0, 0, kMaxCount, "Ray index after the last one traced; 0 = ray_begin + 1000."));
+    p.rayEnd = uint64_t(
+        c.getInt("trace.ray_end", 0, 0, kMaxCount, "Ray index after the last one traced; 0 = ray_begin + 1000."));
     p.timeBeginNs = c.getDouble("trace.time_begin_ns", 0, 0, 1e15, "Simulated time (ns) at which tracing starts.");
-    p.timeEndNs = c.getDouble("trace.time_end_ns", 0, 0, 1e15, "Simulated time (ns) at which tracing stops; 0 = unbounded.");
+    p.timeEndNs =
+        c.getDouble("trace.time_end_ns", 0, 0, 1e15, "Simulated time (ns) at which tracing stops; 0 = unbounded.");
     if (p.rayEnd != 0 && p.rayEnd <= p.rayBegin) {
         if (c.later("trace.ray_end", "trace.ray_begin") == "trace.ray_begin")
             c.fail("trace.ray_begin", "must be less than trace.ray_end = " + std::to_string(p.rayEnd));
@@ -340,7 +391,8 @@ TraceParams TraceParams::fromConfig(Config& c)
 StatsParams StatsParams::fromConfig(Config& c)
 {
     StatsParams p;
-    p.windowNs = c.getDouble("stats.window_ns", 1000, 0.001, 1e12, "Length in ns of the windows of time-series statistics.");
+    p.windowNs =
+        c.getDouble("stats.window_ns", 1000, 0.001, 1e12, "Length in ns of the windows of time-series statistics.");
     p.maxWindows = c.getInt("stats.max_windows", 1000000, 1, 100000000,
                             "Most windows a time series may hold; a timed run that would simulate beyond "
                             "max_windows * window_ns stops with an error (raise window_ns or this).");
@@ -351,16 +403,22 @@ EffectsParams EffectsParams::fromConfig(Config& c)
 {
     const std::vector<std::string> modes = {"auto", "off", "on"};
     EffectsParams p;
-    p.shadows = choice<Mode>(c, "effects.shadows", "auto", modes, "Shadow rays to the lights; auto = when the scene has lights.");
-    p.reflections = choice<Mode>(c, "effects.reflections", "auto", modes, "Reflection rays; auto = when the scene has mirror (smooth metallic) materials.");
-    p.refractions = choice<Mode>(c, "effects.refractions", "auto", modes, "Refraction rays; auto = when the scene has transmissive materials.");
-    p.ao = choice<Mode>(c, "effects.ao", "off", modes, "Ambient-occlusion rays; a scene never calls for them, so auto = off; on runs them.");
+    p.shadows = choice<Mode>(c, "effects.shadows", "auto", modes,
+                             "Shadow rays to the lights; auto = when the scene has lights.");
+    p.reflections = choice<Mode>(c, "effects.reflections", "auto", modes,
+                                 "Reflection rays; auto = when the scene has mirror (smooth metallic) materials.");
+    p.refractions = choice<Mode>(c, "effects.refractions", "auto", modes,
+                                 "Refraction rays; auto = when the scene has transmissive materials.");
+    p.ao = choice<Mode>(c, "effects.ao", "off", modes,
+                        "Ambient-occlusion rays; a scene never calls for them, so auto = off; on runs them.");
     p.aoRays = int(c.getInt("effects.ao_rays", 4, 1, 1024, "Ambient-occlusion rays per primary hit."));
-    p.metallicThreshold = c.getDouble("effects.metallic_threshold", 0.5, 0, 1,
-                                      "A material at least this metallic, and smooth (mirror_max_roughness), spawns reflection rays.");
-    p.mirrorMaxRoughness = c.getDouble("effects.mirror_max_roughness", 0.1, 0, 1,
-                                       "A metal is a mirror (one reflection ray per hit) only up to this roughness; a rougher "
-                                       "metal spawns none (glossy reflection is not modelled, docs/EFFECTS.md).");
+    p.metallicThreshold =
+        c.getDouble("effects.metallic_threshold", 0.5, 0, 1,
+                    "A material at least this metallic, and smooth (mirror_max_roughness), spawns reflection rays.");
+    p.mirrorMaxRoughness =
+        c.getDouble("effects.mirror_max_roughness", 0.1, 0, 1,
+                    "A metal is a mirror (one reflection ray per hit) only up to this roughness; a rougher "
+                    "metal spawns none (glossy reflection is not modelled, docs/EFFECTS.md).");
     p.maxDepth = int(c.getInt("effects.max_depth", 2, 0, 14, "Maximum bounces of reflection/refraction rays."));
     p.areaLightSamples = int(c.getInt("effects.area_light_samples", 1, 1, 1024, "Shadow rays per area light per hit."));
     return p;
@@ -386,7 +444,8 @@ Params Params::fromConfig(Config& c)
     p.effects = EffectsParams::fromConfig(c);
     p.energy = EnergyParams::fromConfig(c);
     // What the interconnect and the table memory take from other tables.
-    const uint64_t periodPs = uint64_t(1e6 / p.core.clockMhz + 0.5), windowPs = uint64_t(p.stats.windowNs * 1000.0 + 0.5);
+    const uint64_t periodPs = uint64_t(1e6 / p.core.clockMhz + 0.5),
+                   windowPs = uint64_t(p.stats.windowNs * 1000.0 + 0.5);
     p.noc.periodPs = p.table.periodPs = periodPs;
     p.noc.windowPs = p.table.windowPs = windowPs;
     p.noc.ltContention = p.lt.contention;

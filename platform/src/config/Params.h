@@ -30,7 +30,7 @@ struct RunParams {
     Scheme scheme = Scheme::Both;
     Query query = Query::Closest;
     uint64_t seed = 1;
-    int64_t maxMemoryMb = 0; // bound on the memory a run may need (MemoryBudget.h); 0 = auto
+    int64_t maxMemoryMb = 0;         // bound on the memory a run may need (MemoryBudget.h); 0 = auto
     double progressIntervalS = 10.0; // progress lines on a non-terminal stderr; 0 = none
 
     static RunParams fromConfig(Config& c);
@@ -40,11 +40,11 @@ const char* schemeName(RunParams::Scheme s); // "kd", "grug", "both"
 const char* queryName(RunParams::Query q);
 
 struct WorkloadParams {
-    std::string scene;    // file, proc: spec, or "" for the embedded default
+    std::string scene; // file, proc: spec, or "" for the embedded default
     int width = 256, height = 256;
-    std::string camera;   // "" = first camera, or auto-framed
-    std::string raysFile; // RAYS.csv instead of camera rays
-    std::string preset;   // "" or "paper-1080p"
+    std::string camera;      // "" = first camera, or auto-framed
+    std::string raysFile;    // RAYS.csv instead of camera rays
+    std::string preset;      // "" or "paper-1080p"
     std::string eye, lookAt; // explicit camera, "x,y,z"; "" = none
     float eyeXyz[3] = {0, 0, 0}, lookAtXyz[3] = {0, 0, 0};
     double fovDeg = 45.8;
@@ -134,8 +134,8 @@ struct CacheParams {
 // modules/dram/kernel/DramConfig.h), filled and checked here with each value's origin,
 // plus what only the config knows (the preset's name, the import and its warnings).
 struct DramParams : DramConfig {
-    std::string preset; // "", gddr3, gddr6, ddr4: sets the defaults of the keys below
-    std::string importPath, importProtocol;   // dram.import: a DRAMsim3 .ini read as a preset
+    std::string preset;                        // "", gddr3, gddr6, ddr4: sets the defaults of the keys below
+    std::string importPath, importProtocol;    // dram.import: a DRAMsim3 .ini read as a preset
     std::map<std::string, double> importPower; // its [power] section, as read
     std::vector<std::string> warnings;         // settings of the import the model does not honour
 
@@ -154,10 +154,10 @@ struct LtParams {
 };
 
 struct TraceParams {
-    std::string vcd, chrome, dram; // output paths; "" = off
-    double maxMb = 512;            // bound on the DRAM trace
-    double vcdMaxMb = 256;         // bound on the VCD trace (VcdBound.h)
-    uint64_t rayBegin = 0, rayEnd = 0; // rays [rayBegin, rayEnd); rayEnd 0 = rayBegin + 1000
+    std::string vcd, chrome, dram;         // output paths; "" = off
+    double maxMb = 512;                    // bound on the DRAM trace
+    double vcdMaxMb = 256;                 // bound on the VCD trace (VcdBound.h)
+    uint64_t rayBegin = 0, rayEnd = 0;     // rays [rayBegin, rayEnd); rayEnd 0 = rayBegin + 1000
     double timeBeginNs = 0, timeEndNs = 0; // timeEndNs 0 = unbounded
 
     uint64_t effectiveRayEnd() const { return rayEnd != 0 ? rayEnd : rayBegin + 1000; }
@@ -188,7 +188,7 @@ struct EnergyParams {
     std::string technology = "45nm"; // a label for the figures below; it rescales nothing
     // SRAM capacity rule: pJ per access = refPj x sqrt(KiB / refKib) x (1 + portFactor (ports - 1)).
     double sramRefPj = 10.0, sramRefKib = 8.0, sramPortEnergyFactor = 0.3;
-    double tablePjPerRead = 0;    // 0 = the rule at the table's size
+    double tablePjPerRead = 0;        // 0 = the rule at the table's size
     double doneBufferPjPerAccess = 0; // 0 = the rule at the buffer's size
     uint32_t doneBufferEntryBytes = 16;
     // Core operations, pJ each.

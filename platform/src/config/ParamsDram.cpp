@@ -35,16 +35,26 @@ Preset presetValues(const std::string& name)
     const DramConfig d = DramConfig::preset(name);
     const DramPower& w = d.power;
     return {
-        {"dram.clock_mhz", number(d.clockMHz)},      {"dram.channels", std::to_string(d.channels)},
-        {"dram.banks", std::to_string(d.banks)},     {"dram.row_bytes", std::to_string(d.rowBytes)},
-        {"dram.burst_bytes", std::to_string(d.burstBytes)}, {"dram.t_rcd", std::to_string(d.tRcd)},
-        {"dram.t_cl", std::to_string(d.tCl)},        {"dram.t_rp", std::to_string(d.tRp)},
-        {"dram.t_ras", std::to_string(d.tRas)},      {"dram.t_burst", std::to_string(d.tBurst)},
-        {"dram.t_refi", std::to_string(d.tRefi)},    {"dram.t_rfc", std::to_string(d.tRfc)},
-        {"dram.power.vdd", number(w.vdd)},           {"dram.power.idd0", number(w.idd0)},
-        {"dram.power.idd2n", number(w.idd2n)},       {"dram.power.idd3n", number(w.idd3n)},
-        {"dram.power.idd4r", number(w.idd4r)},       {"dram.power.idd4w", number(w.idd4w)},
-        {"dram.power.idd5ab", number(w.idd5ab)},     {"dram.power.devices", std::to_string(w.devices)},
+        {"dram.clock_mhz", number(d.clockMHz)},
+        {"dram.channels", std::to_string(d.channels)},
+        {"dram.banks", std::to_string(d.banks)},
+        {"dram.row_bytes", std::to_string(d.rowBytes)},
+        {"dram.burst_bytes", std::to_string(d.burstBytes)},
+        {"dram.t_rcd", std::to_string(d.tRcd)},
+        {"dram.t_cl", std::to_string(d.tCl)},
+        {"dram.t_rp", std::to_string(d.tRp)},
+        {"dram.t_ras", std::to_string(d.tRas)},
+        {"dram.t_burst", std::to_string(d.tBurst)},
+        {"dram.t_refi", std::to_string(d.tRefi)},
+        {"dram.t_rfc", std::to_string(d.tRfc)},
+        {"dram.power.vdd", number(w.vdd)},
+        {"dram.power.idd0", number(w.idd0)},
+        {"dram.power.idd2n", number(w.idd2n)},
+        {"dram.power.idd3n", number(w.idd3n)},
+        {"dram.power.idd4r", number(w.idd4r)},
+        {"dram.power.idd4w", number(w.idd4w)},
+        {"dram.power.idd5ab", number(w.idd5ab)},
+        {"dram.power.devices", std::to_string(w.devices)},
     };
 }
 
@@ -110,11 +120,11 @@ void readDramPower(Config& c, DramPower& w)
     w.idd2n = c.getDouble("dram.power.idd2n", 35, 0, 1e5, "IDD2N (mA per device): precharged standby current.");
     w.idd3n = c.getDouble("dram.power.idd3n", 45, 0, 1e5, "IDD3N (mA per device): active standby current.");
     w.idd4r = c.getDouble("dram.power.idd4r", 170, 0, 1e5, "IDD4R (mA per device): burst read current.");
-    w.idd4w = c.getDouble("dram.power.idd4w", 160, 0, 1e5, "IDD4W (mA per device): burst write current (no writes yet).");
+    w.idd4w =
+        c.getDouble("dram.power.idd4w", 160, 0, 1e5, "IDD4W (mA per device): burst write current (no writes yet).");
     w.idd5ab = c.getDouble("dram.power.idd5ab", 250, 0, 1e5, "IDD5AB (mA per device): all-bank refresh current.");
     w.devices = uint32_t(c.getInt("dram.power.devices", 4, 1, 256, "Devices per channel (bus width / device width)."));
     w.pjPerByte = c.getDouble("dram.power.pj_per_byte", 20, 0, 1e6, "model = fixed: DRAM energy per byte read (pJ).");
-
 }
 
 // The rules between DRAM keys.
@@ -165,37 +175,45 @@ DramParams DramParams::fromConfig(Config& c)
 {
     DramParams p;
     applyImport(c, p);
-    p.model = DramModelKind(c.getChoice("dram.model", "banked", {"banked", "fixed"},
-                                "DRAM model: banked (channels, banks, row buffers, timing) or fixed (latency + bandwidth)."));
+    p.model = DramModelKind(
+        c.getChoice("dram.model", "banked", {"banked", "fixed"},
+                    "DRAM model: banked (channels, banks, row buffers, timing) or fixed (latency + bandwidth)."));
     p.preset = c.getEnum("dram.preset", "", {"", "gddr3", "gddr6", "ddr4"},
                          "Device preset: sets the defaults of clock_mhz, channels, banks, row_bytes, burst_bytes and "
                          "the t_* keys; keys written beside it or later override it.");
     c.applyPreset("dram.preset", presetValues(p.preset));
-    p.channels = uint32_t(c.getPow2("dram.channels", 4, 1, 64, "Independent channels (addresses interleaved across them)."));
+    p.channels =
+        uint32_t(c.getPow2("dram.channels", 4, 1, 64, "Independent channels (addresses interleaved across them)."));
     p.banks = uint32_t(c.getPow2("dram.banks", 8, 1, 256, "Banks per channel, each with one row buffer."));
     p.rowBytes = uint32_t(c.getPow2("dram.row_bytes", 2048, 64, 1 << 20, "Row (page) size in bytes per channel."));
-    p.burstBytes = uint32_t(c.getPow2("dram.burst_bytes", 32, 4, 4096, "Bytes moved by one burst: the access granularity."));
-    p.clockMHz = c.getDouble("dram.clock_mhz", 1000, 1, 100000, "DRAM command clock in MHz; every t_* key counts these cycles.");
+    p.burstBytes =
+        uint32_t(c.getPow2("dram.burst_bytes", 32, 4, 4096, "Bytes moved by one burst: the access granularity."));
+    p.clockMHz =
+        c.getDouble("dram.clock_mhz", 1000, 1, 100000, "DRAM command clock in MHz; every t_* key counts these cycles.");
     readDramTimings(c, p);
     p.addressMapping = c.getString("dram.address_mapping", "rarocobgbach",
                                    "Address split, DRAMsim3-style: six fields of ch ra bg ba ro co, most significant "
                                    "first (the default is row:column:bank:channel).");
-    p.rows = uint64_t(c.getInt("dram.rows", 0, 0, int64_t(1) << 40,
-                               "Rows per bank, a power of two; 0 = unbounded (then no field with bits may lie above ro in address_mapping)."));
+    p.rows = uint64_t(c.getInt(
+        "dram.rows", 0, 0, int64_t(1) << 40,
+        "Rows per bank, a power of two; 0 = unbounded (then no field with bits may lie above ro in address_mapping)."));
     p.scheduler = DramScheduler(c.getChoice("dram.scheduler", "frfcfs", {"frfcfs", "fcfs"},
-                                        "Request scheduler: first-ready FCFS (row hits first) or plain FCFS."));
+                                            "Request scheduler: first-ready FCFS (row hits first) or plain FCFS."));
     p.pagePolicy = DramPagePolicy(c.getChoice("dram.page_policy", "open", {"open", "closed"},
-                                          "Row buffer policy: keep rows open, or precharge after every access."));
+                                              "Row buffer policy: keep rows open, or precharge after every access."));
     p.refresh = c.getBool("dram.refresh", false, "Model refresh (all-bank REF every t_refi, blocking for t_rfc).");
     p.tRefi = clocks(c, "dram.t_refi", 7800, 1, "Refresh interval (tREFI), DRAM cycles.");
     p.tRfc = clocks(c, "dram.t_rfc", 160, 1, "Refresh cycle time (tRFC), DRAM cycles.");
     p.queueDepth = uint32_t(c.getInt("dram.queue_depth", 32, 1, 65536, "Request queue entries per channel."));
-    p.backlog = DramBacklog(c.getChoice("dram.backlog", "per_channel", {"per_channel", "shared"},
-                                    "AT: requests waiting for full channel queues: per_channel (each channel admits in "
-                                    "arrival order; a request waits only behind earlier ones for its channels) or shared "
-                                    "(one FIFO for all channels, head of line, as DRAMsim3's trace reader)."));
-    const double latencyNs = c.getDouble("dram.fixed_latency_ns", 100, 0, 1e6, "model = fixed: latency of every access in ns.");
-    const double gbps = c.getDouble("dram.fixed_gbps", 64, 0.001, 1e6, "model = fixed: total bandwidth in GB/s (1e9 bytes/s).");
+    p.backlog =
+        DramBacklog(c.getChoice("dram.backlog", "per_channel", {"per_channel", "shared"},
+                                "AT: requests waiting for full channel queues: per_channel (each channel admits in "
+                                "arrival order; a request waits only behind earlier ones for its channels) or shared "
+                                "(one FIFO for all channels, head of line, as DRAMsim3's trace reader)."));
+    const double latencyNs =
+        c.getDouble("dram.fixed_latency_ns", 100, 0, 1e6, "model = fixed: latency of every access in ns.");
+    const double gbps =
+        c.getDouble("dram.fixed_gbps", 64, 0.001, 1e6, "model = fixed: total bandwidth in GB/s (1e9 bytes/s).");
     p.fixedLatencyPs = uint64_t(latencyNs * 1000.0 + 0.5);
     p.fixedBytesPerSecond = uint64_t(gbps * 1e9);
     readDramPower(c, p.power);

@@ -69,24 +69,38 @@ TomlScreen Screen::run()
         switch (m_state) {
         case State::Outside:
             if (nonAscii()) return refuse("a non-ASCII character outside a string or comment");
-            if (c == '#') m_state = State::Comment;
-            else if (at("\"\"\"")) { step(3); m_state = State::MlBasic; continue; }
-            else if (c == '"') m_state = State::Basic;
-            else if (at("'''")) { step(3); m_state = State::MlLiteral; continue; }
-            else if (c == '\'') m_state = State::Literal;
+            if (c == '#')
+                m_state = State::Comment;
+            else if (at("\"\"\"")) {
+                step(3);
+                m_state = State::MlBasic;
+                continue;
+            } else if (c == '"')
+                m_state = State::Basic;
+            else if (at("'''")) {
+                step(3);
+                m_state = State::MlLiteral;
+                continue;
+            } else if (c == '\'')
+                m_state = State::Literal;
             break;
         case State::Comment:
             if (c == '\n') m_state = State::Outside;
             break;
         case State::Basic:
-            if (c == '\\') step(); // the escaped byte is the string's
-            else if (c == '"' || c == '\n') m_state = State::Outside;
+            if (c == '\\')
+                step(); // the escaped byte is the string's
+            else if (c == '"' || c == '\n')
+                m_state = State::Outside;
             break;
         case State::Literal:
             if (c == '\'' || c == '\n') m_state = State::Outside;
             break;
         case State::MlBasic:
-            if (at("\"\"\"")) { closeMulti('"'); continue; }
+            if (at("\"\"\"")) {
+                closeMulti('"');
+                continue;
+            }
             if (c == '\\') {
                 if (!escapeInMultiLine())
                     return refuse("a non-ASCII character after a backslash in a multi-line string "
@@ -95,7 +109,10 @@ TomlScreen Screen::run()
             }
             break;
         case State::MlLiteral:
-            if (at("'''")) { closeMulti('\''); continue; }
+            if (at("'''")) {
+                closeMulti('\'');
+                continue;
+            }
             break;
         }
         step();
@@ -105,7 +122,10 @@ TomlScreen Screen::run()
 
 } // namespace
 
-TomlScreen screenTomlText(std::string_view text) { return Screen(text).run(); }
+TomlScreen screenTomlText(std::string_view text)
+{
+    return Screen(text).run();
+}
 
 std::string readTomlFile(const std::string& path, const std::string& what)
 {

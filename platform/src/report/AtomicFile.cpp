@@ -225,11 +225,10 @@ void checkFileWritable(const std::string& path, const std::string& what)
     if (fs::is_directory(st)) failCheck(what, path, "is a folder, not a file");
     if (fs::exists(st) && !fs::is_regular_file(st)) return; // device or pipe: written in place
     const std::string dir = parentDir(path);
-    if (!fs::is_directory(dir, ec))
-        failCheck(what, path, "cannot be written: folder " + dir + " does not exist");
+    if (!fs::is_directory(dir, ec)) failCheck(what, path, "cannot be written: folder " + dir + " does not exist");
     if (const int err = probeCreate(tempPathFor(path) + ".probe"))
-        failCheck(what, path, std::string("cannot be written: cannot create a file in ") + dir + ": " +
-                                  std::strerror(err));
+        failCheck(what, path,
+                  std::string("cannot be written: cannot create a file in ") + dir + ": " + std::strerror(err));
 }
 
 void checkFolderWritable(const std::string& dir, const std::string& what)
@@ -240,12 +239,11 @@ void checkFolderWritable(const std::string& dir, const std::string& what)
     fs::path p = fs::absolute(dir, ec).lexically_normal();
     if (ec) failCheck(what, dir, ec.message());
     while (!fs::exists(p, ec) && p.has_parent_path() && p != p.parent_path()) p = p.parent_path();
-    if (!fs::is_directory(p, ec))
-        failCheck(what, dir, "cannot be created: " + p.string() + " is not a folder");
+    if (!fs::is_directory(p, ec)) failCheck(what, dir, "cannot be created: " + p.string() + " is not a folder");
     const std::string probe = (p / (".grugsim-probe." + std::to_string(static_cast<long>(::getpid())))).string();
     if (const int err = probeCreate(probe))
-        failCheck(what, dir, std::string("cannot be written: cannot create a file in ") + p.string() + ": " +
-                                 std::strerror(err));
+        failCheck(what, dir,
+                  std::string("cannot be written: cannot create a file in ") + p.string() + ": " + std::strerror(err));
 }
 
 } // namespace grug

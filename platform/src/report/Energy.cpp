@@ -23,17 +23,21 @@ EnergyParams EnergyParams::fromConfig(Config& c)
     e.sramRefKib = c.getDouble("energy.sram.ref_kib", 8, 0.001, 1e9, "SRAM capacity rule: the reference array's KiB.");
     e.sramPortEnergyFactor = c.getDouble("energy.sram.port_factor", 0.3, 0, 100,
                                          "SRAM access energy grows by this fraction per port beyond the first.");
-    e.tablePjPerRead = pj("energy.table_memory.pj_per_read", 0,
-                          "pJ per table-memory (SRAM) read; 0 = the energy.sram rule at the hash table's size and ports.");
+    e.tablePjPerRead =
+        pj("energy.table_memory.pj_per_read", 0,
+           "pJ per table-memory (SRAM) read; 0 = the energy.sram rule at the hash table's size and ports.");
     e.doneBufferPjPerAccess = pj("energy.done_buffer.pj_per_access", 0,
                                  "pJ per done-buffer access (one per group decision); 0 = the energy.sram rule at "
                                  "its size (capacity x entry_bytes, one port).");
-    e.doneBufferEntryBytes = uint32_t(c.getInt("energy.done_buffer.entry_bytes", 16, 1, 4096,
-                                               "Bytes of one done-buffer entry (ray, group, hit and exit parameters)."));
+    e.doneBufferEntryBytes =
+        uint32_t(c.getInt("energy.done_buffer.entry_bytes", 16, 1, 4096,
+                          "Bytes of one done-buffer entry (ray, group, hit and exit parameters)."));
     e.pjRaySetup = pj("energy.core.pj_ray_setup", 80, "pJ to set up a ray (3 reciprocals, clip to the scene box).");
-    e.pjNode = pj("energy.core.pj_node", 6.4, "pJ per node step (a kd or subtree node decoded: split distance, compares).");
+    e.pjNode =
+        pj("energy.core.pj_node", 6.4, "pJ per node step (a kd or subtree node decoded: split distance, compares).");
     e.pjLeaf = pj("energy.core.pj_leaf", 0.5, "pJ per leaf step, beyond its node step (the triangle-list header).");
-    e.pjTriangle = pj("energy.core.pj_triangle", 92, "pJ per watertight ray/triangle test (about 18 float mul, 28 add).");
+    e.pjTriangle =
+        pj("energy.core.pj_triangle", 92, "pJ per watertight ray/triangle test (about 18 float mul, 28 add).");
     e.pjPush = pj("energy.core.pj_push", 1, "pJ per traversal-stack push (a small register-file write).");
     e.pjPop = pj("energy.core.pj_pop", 1, "pJ per traversal-stack pop (a small register-file read).");
     e.pjHash = pj("energy.grug_unit.pj_hash", 0.5, "pJ per hash (cell index to table address), any N.");
@@ -44,19 +48,24 @@ EnergyParams EnergyParams::fromConfig(Config& c)
     e.pjDdaGroup = pj("energy.grug_unit.pj_dda_group", 10,
                       "pJ per group crossed with grug_unit.dda = \"group\" (the closed-form exit's multipliers and "
                       "dividers) at reference_bits; scales with N.");
-    e.pjDoneCheck = pj("energy.grug_unit.pj_done_check", 1, "pJ per done-buffer decision (hit parameter against the exit).");
+    e.pjDoneCheck =
+        pj("energy.grug_unit.pj_done_check", 1, "pJ per done-buffer decision (hit parameter against the exit).");
     e.referenceBits = int(c.getInt("energy.grug_unit.reference_bits", 24, 1, 64,
                                    "Fixed-point width N at which pj_dda_init and pj_dda_step are given."));
     e.sramUm2PerBit = c.getDouble("area.sram.um2_per_bit", 0.6, 0, 1e6,
                                   "SRAM area per bit (cell and array periphery), um^2, one port; CACTI-class.");
     e.sramPortAreaFactor = c.getDouble("area.sram.port_factor", 0.5, 0, 100,
                                        "SRAM area grows by this fraction per port beyond the first.");
-    e.sramBankUm2 = c.getDouble("area.sram.bank_um2", 20000, 0, 1e12, "Area per SRAM bank (decoders, sense amps, muxes), um^2.");
-    e.tableAreaMm2 = c.getDouble("area.table_memory.mm2", 0, 0, 1e6,
-                                 "Table-memory (SRAM) area, mm^2; 0 = the area.sram rule at its size, ports and banks.");
-    e.flipFlopUm2 = c.getDouble("area.logic.flip_flop_um2", 4.52, 0, 1e6, "Area of one flip-flop (register bit), um^2.");
-    e.fullAdderUm2 = c.getDouble("area.logic.full_adder_um2", 4.26, 0, 1e6,
-                                 "Area of one full-adder cell (adders, comparators, multiplier and divider arrays), um^2.");
+    e.sramBankUm2 =
+        c.getDouble("area.sram.bank_um2", 20000, 0, 1e12, "Area per SRAM bank (decoders, sense amps, muxes), um^2.");
+    e.tableAreaMm2 =
+        c.getDouble("area.table_memory.mm2", 0, 0, 1e6,
+                    "Table-memory (SRAM) area, mm^2; 0 = the area.sram rule at its size, ports and banks.");
+    e.flipFlopUm2 =
+        c.getDouble("area.logic.flip_flop_um2", 4.52, 0, 1e6, "Area of one flip-flop (register bit), um^2.");
+    e.fullAdderUm2 =
+        c.getDouble("area.logic.full_adder_um2", 4.26, 0, 1e6,
+                    "Area of one full-adder cell (adders, comparators, multiplier and divider arrays), um^2.");
     e.logicOverhead = c.getDouble("area.logic.overhead", 2.0, 1, 100,
                                   "Factor on cell area for placement density, wiring and control.");
     return e;
@@ -97,7 +106,10 @@ double OnChipEnergy::totalPj() const
 
 namespace {
 
-bool tableInSram(const Params& p) { return !p.table.inDram; }
+bool tableInSram(const Params& p)
+{
+    return !p.table.inDram;
+}
 
 uint64_t doneBufferBytes(const Params& p)
 {
@@ -112,7 +124,8 @@ double tableReadPj(const Params& p, uint64_t tableBytes)
 
 double doneBufferPj(const Params& p)
 {
-    return p.energy.doneBufferPjPerAccess > 0 ? p.energy.doneBufferPjPerAccess : sramAccessPj(p.energy, doneBufferBytes(p), 1);
+    return p.energy.doneBufferPjPerAccess > 0 ? p.energy.doneBufferPjPerAccess
+                                              : sramAccessPj(p.energy, doneBufferBytes(p), 1);
 }
 
 } // namespace
@@ -123,8 +136,9 @@ OnChipEnergy onChipEnergy(const Params& p, const SchemeStats& st, uint64_t table
     const OpCounts& o = st.ops;
     const double n = double(p.grugBuild.fixedBits) / double(e.referenceBits);
     OnChipEnergy r;
-    r.core = {{"ray_setup", st.rays, e.pjRaySetup}, {"node", o.nodeVisits, e.pjNode}, {"leaf", o.leafVisits, e.pjLeaf},
-              {"triangle", o.triTests, e.pjTriangle},  {"push", o.pushes, e.pjPush},     {"pop", o.pops, e.pjPop}};
+    r.core = {{"ray_setup", st.rays, e.pjRaySetup}, {"node", o.nodeVisits, e.pjNode},
+              {"leaf", o.leafVisits, e.pjLeaf},     {"triangle", o.triTests, e.pjTriangle},
+              {"push", o.pushes, e.pjPush},         {"pop", o.pops, e.pjPop}};
     // The DDA is set up once per group; it then steps cell by cell (grug_unit.dda =
     // "cell") or finds the exit in closed form once per group ("group"). The done
     // buffer decides once per group.
@@ -175,7 +189,10 @@ EnergyOpsReport opsReport(const std::vector<EnergyRow>& rows, double total)
     return r;
 }
 
-EnergyAccessReport accessReport(const EnergyRow& r) { return {r.count, r.pjEach, r.pj(), std::nullopt, std::nullopt}; }
+EnergyAccessReport accessReport(const EnergyRow& r)
+{
+    return {r.count, r.pjEach, r.pj(), std::nullopt, std::nullopt};
+}
 
 // What a functional run's counts support: read bursts (banked) or bytes (fixed), of
 // the regions that live in DRAM.
@@ -267,13 +284,19 @@ EnergyReport energyReport(const Params& p, const SchemeStats& st, uint64_t table
              "(leakage) power is not modelled";
     r.onChipPj = onChip;
     r.totalPj = total;
-    r.perRayPj = {e.corePj() * perRay,        e.grugUnitPj() * perRay, e.tableMemory.pj() * perRay,
-                  e.doneBuffer.pj() * perRay, cachePj * perRay,        dramPj * perRay,
-                  onChip * perRay,            total * perRay};
+    r.perRayPj = {e.corePj() * perRay,
+                  e.grugUnitPj() * perRay,
+                  e.tableMemory.pj() * perRay,
+                  e.doneBuffer.pj() * perRay,
+                  cachePj * perRay,
+                  dramPj * perRay,
+                  onChip * perRay,
+                  total * perRay};
     r.mraysPerJoule = total > 0 ? double(st.rays) / total * 1e6 : 0.0;
     if (timed) {
         const double ns = timed->simulatedNs; // pJ / ns = mW
-        r.averagePowerMw = PowerReport{ns > 0 ? onChip / ns : 0.0, ns > 0 ? dramPj / ns : 0.0, ns > 0 ? total / ns : 0.0};
+        r.averagePowerMw =
+            PowerReport{ns > 0 ? onChip / ns : 0.0, ns > 0 ? dramPj / ns : 0.0, ns > 0 ? total / ns : 0.0};
     } else {
         r.powerNote = "functional mode has no simulated time: no average power";
     }
@@ -296,8 +319,7 @@ AreaReport areaReport(const Params& p, const SchemeStats& st, uint64_t tableByte
         grugUnitArea(e, p.grugBuild.fixedBits, p.grugUnit.ddaStepsPerCycle, p.grugBuild.log2Cells, groupDda);
     const double unitMm2 = grug ? u.um2 * mm2 : 0.0;
     // The done buffer is a small register file: flip-flops.
-    const double doneMm2 =
-        grug ? double(doneBufferBytes(p)) * 8.0 * e.flipFlopUm2 * e.logicOverhead * mm2 : 0.0;
+    const double doneMm2 = grug ? double(doneBufferBytes(p)) * 8.0 * e.flipFlopUm2 * e.logicOverhead * mm2 : 0.0;
     double tableMm2 = 0;
     if (grug && tableInSram(p))
         tableMm2 = e.tableAreaMm2 > 0 ? e.tableAreaMm2 : sramAreaUm2(e, tableBytes, p.table.ports, p.table.banks) * mm2;

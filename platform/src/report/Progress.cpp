@@ -15,21 +15,26 @@ Progress::Progress(uint64_t total, const std::string& label, bool quiet, double 
 
 Progress::Progress(uint64_t total, const std::string& label, bool quiet, double intervalSeconds, bool terminal,
                    std::FILE* out)
-    : m_total(total), m_label(label), m_terminal(terminal),
-      m_enabled(!quiet && (terminal || intervalSeconds > 0.0)), m_interval(intervalSeconds), m_out(out),
-      m_start(std::chrono::steady_clock::now()), m_last(m_start)
+    : m_total(total), m_label(label), m_terminal(terminal), m_enabled(!quiet && (terminal || intervalSeconds > 0.0)),
+      m_interval(intervalSeconds), m_out(out), m_start(std::chrono::steady_clock::now()), m_last(m_start)
 {
 }
 
-Progress::~Progress() { finish(); }
+Progress::~Progress()
+{
+    finish();
+}
 
 std::string Progress::duration(double s)
 {
     char b[32];
     if (!(s >= 0.0)) s = 0.0;
-    if (s >= 3600) std::snprintf(b, sizeof b, "%dh%02dm", int(s / 3600), int(s / 60) % 60);
-    else if (s >= 60) std::snprintf(b, sizeof b, "%dm%02ds", int(s / 60), int(s) % 60);
-    else std::snprintf(b, sizeof b, "%ds", int(s));
+    if (s >= 3600)
+        std::snprintf(b, sizeof b, "%dh%02dm", int(s / 3600), int(s / 60) % 60);
+    else if (s >= 60)
+        std::snprintf(b, sizeof b, "%dm%02ds", int(s / 60), int(s) % 60);
+    else
+        std::snprintf(b, sizeof b, "%ds", int(s));
     return b;
 }
 
@@ -55,8 +60,8 @@ void Progress::drawBar(uint64_t total, double secs)
     const int fill = int(frac * 30.0);
     for (int i = 0; i < 30; ++i) bar[i] = i < fill ? '=' : (i == fill ? '>' : ' ');
     bar[30] = '\0';
-    std::fprintf(m_out, "\r%s [%s] %5.1f%% %llu/%llu rays  %.3g rays/s  ETA %.0fs ", m_label.c_str(), bar,
-                 100.0 * frac, (unsigned long long)m_done, (unsigned long long)total, rate, eta);
+    std::fprintf(m_out, "\r%s [%s] %5.1f%% %llu/%llu rays  %.3g rays/s  ETA %.0fs ", m_label.c_str(), bar, 100.0 * frac,
+                 (unsigned long long)m_done, (unsigned long long)total, rate, eta);
 }
 
 void Progress::maybeDraw()
@@ -67,8 +72,10 @@ void Progress::maybeDraw()
     if (m_terminal ? (sinceLast < 0.2 && m_done < all) : sinceLast < m_interval) return;
     m_last = now;
     const double secs = std::chrono::duration<double>(now - m_start).count();
-    if (m_terminal) drawBar(all, secs);
-    else std::fprintf(m_out, "%s\n", line(m_label, m_done, all, secs).c_str());
+    if (m_terminal)
+        drawBar(all, secs);
+    else
+        std::fprintf(m_out, "%s\n", line(m_label, m_done, all, secs).c_str());
     std::fflush(m_out);
     m_drawn = true;
 }

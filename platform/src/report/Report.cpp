@@ -41,7 +41,10 @@ Distribution distribution(const CountHistogram& h)
     return d;
 }
 
-static DistributionReport distReport(const Distribution& d) { return {d.mean, d.p50, d.p90, d.p99, d.max}; }
+static DistributionReport distReport(const Distribution& d)
+{
+    return {d.mean, d.p50, d.p90, d.p99, d.max};
+}
 
 static std::map<std::string, RayTypeReport> rayTypeReports(const SchemeStats& st)
 {
@@ -136,8 +139,10 @@ std::string rayTypeTable(const std::map<std::string, SchemeReport>& schemes)
         for (const auto& [type, t] : sch.byRayType) {
             const double cyc = t.cyclesPerRay;
             char cycles[32];
-            if (sch.timed) std::snprintf(cycles, sizeof cycles, "%.0f", cyc);
-            else std::snprintf(cycles, sizeof cycles, "-");
+            if (sch.timed)
+                std::snprintf(cycles, sizeof cycles, "%.0f", cyc);
+            else
+                std::snprintf(cycles, sizeof cycles, "-");
             std::snprintf(buf, sizeof buf, "  %-6s %-11s %10llu %10llu %14.2f %12s\n", name.c_str(), type.c_str(),
                           (unsigned long long)t.rays, (unsigned long long)t.hits, t.traversalReadsPerRay, cycles);
             os << buf;
@@ -166,8 +171,8 @@ std::string timedSummary(const std::string& mode, const std::map<std::string, Sc
     std::ostringstream os;
     char buf[512];
     os << "  timed (" << mode << "):\n";
-    std::snprintf(buf, sizeof buf, "  %-6s %12s %9s %14s %14s %8s %9s %9s %9s %8s %8s\n", "scheme", "cycles",
-                  "cyc/ray", "modelled", "DRAM GB/s", "row hit", "noc wait", "dram lat", "table", "DDA hid", "DDA exp");
+    std::snprintf(buf, sizeof buf, "  %-6s %12s %9s %14s %14s %8s %9s %9s %9s %8s %8s\n", "scheme", "cycles", "cyc/ray",
+                  "modelled", "DRAM GB/s", "row hit", "noc wait", "dram lat", "table", "DDA hid", "DDA exp");
     os << buf;
     for (const auto& [name, sch] : schemes) {
         if (!sch.timed) continue;
@@ -203,23 +208,21 @@ std::string summaryTable(const nlohmann::json& j, const std::vector<SchemeStats>
 {
     std::ostringstream os;
     char buf[256];
-    os << "grugsim run: " << j["scene"]["source"].get<std::string>() << "  ("
-       << j["scene"]["triangles"].get<uint64_t>() << " triangles, " << j["workload"]["rays"].get<uint64_t>()
-       << " rays, mode " << j["workload"]["mode"].get<std::string>() << ")\n";
+    os << "grugsim run: " << j["scene"]["source"].get<std::string>() << "  (" << j["scene"]["triangles"].get<uint64_t>()
+       << " triangles, " << j["workload"]["rays"].get<uint64_t>() << " rays, mode "
+       << j["workload"]["mode"].get<std::string>() << ")\n";
     os << "  image " << j["image"]["content_hash"].get<std::string>() << ", "
        << j["image"]["total_bytes"].get<uint64_t>() << " bytes\n";
-    std::snprintf(buf, sizeof buf, "  %-6s %9s %12s %11s %9s %7s %7s %7s %7s %14s\n", "scheme", "hits",
-                  "trav.reads", "tri reads", "reads/ray", "p99", "tri/ray", "grp/ray", "dda/ray", "wall");
+    std::snprintf(buf, sizeof buf, "  %-6s %9s %12s %11s %9s %7s %7s %7s %7s %14s\n", "scheme", "hits", "trav.reads",
+                  "tri reads", "reads/ray", "p99", "tri/ray", "grp/ray", "dda/ray", "wall");
     os << buf;
     for (const auto& st : schemes) {
         const Distribution d = distribution(st.traversalReadsHist);
         const double n = st.rays ? double(st.rays) : 1.0;
         std::snprintf(buf, sizeof buf, "  %-6s %9llu %12llu %11llu %9.2f %7u %7.2f %7.2f %7.2f %14s\n",
-                      schemeName(st.scheme), (unsigned long long)st.hits,
-                      (unsigned long long)st.traversalReads(),
-                      (unsigned long long)st.reads[int(Region::Triangles)], d.mean, d.p99,
-                      double(st.ops.triTests) / n, double(st.ops.groupsVisited) / n,
-                      double(st.ops.ddaSteps) / n,
+                      schemeName(st.scheme), (unsigned long long)st.hits, (unsigned long long)st.traversalReads(),
+                      (unsigned long long)st.reads[int(Region::Triangles)], d.mean, d.p99, double(st.ops.triTests) / n,
+                      double(st.ops.groupsVisited) / n, double(st.ops.ddaSteps) / n,
                       st.wallSeconds > 0 ? rateText(double(st.rays) / st.wallSeconds).c_str() : "-");
         os << buf;
     }

@@ -18,8 +18,7 @@ std::string event(const std::string& name, const std::string& pid, uint32_t tid,
     char buf[512];
     std::snprintf(buf, sizeof buf,
                   "{\"name\":\"%s\",\"ph\":\"X\",\"pid\":\"%s\",\"tid\":%u,\"ts\":%.6f,\"dur\":%.6f,\"args\":{%s}}",
-                  name.c_str(), pid.c_str(), tid, double(startPs) * 1e-6, double(endPs - startPs) * 1e-6,
-                  args.c_str());
+                  name.c_str(), pid.c_str(), tid, double(startPs) * 1e-6, double(endPs - startPs) * 1e-6, args.c_str());
     return buf;
 }
 } // namespace

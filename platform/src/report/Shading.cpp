@@ -16,8 +16,7 @@ struct Children {
 
 // What the children of job k found: they are named (pixel, path * 16 + slot).
 Children childrenOf(const RayJob& job, const std::vector<RayJob>& jobs, const std::vector<Hit>& hits,
-                    const std::vector<glm::vec3>& colour,
-                    const std::unordered_map<RayName, size_t, RayNameHash>& byKey)
+                    const std::vector<glm::vec3>& colour, const std::unordered_map<RayName, size_t, RayNameHash>& byKey)
 {
     Children c;
     for (uint64_t slot = 0; slot < 16; ++slot) {

@@ -9,7 +9,10 @@
 
 namespace grug {
 
-const char* schemeName(Scheme s) { return s == Scheme::Kd ? "kd" : "grug"; }
+const char* schemeName(Scheme s)
+{
+    return s == Scheme::Kd ? "kd" : "grug";
+}
 
 std::unique_ptr<Kernel> makeKernel(Scheme s, const MemoryImage& img)
 {

@@ -66,8 +66,8 @@ struct SchemeStats {
     std::array<uint64_t, kRegionCount> bursts{};
     uint32_t burstBytes = 0; // a power of two
     OpCounts ops;
-    std::vector<uint32_t> traversalReadsPerRay; // excludes triangle reads, as the paper counts (not in streamed runs)
-    std::vector<uint32_t> readsPerRay;          // every read (not in streamed runs)
+    std::vector<uint32_t> traversalReadsPerRay;   // excludes triangle reads, as the paper counts (not in streamed runs)
+    std::vector<uint32_t> readsPerRay;            // every read (not in streamed runs)
     CountHistogram traversalReadsHist, readsHist; // the same counts, of every run: stats.json's distributions
     std::array<TypeStats, kRayTypeCount> byType{};
     double wallSeconds = 0.0;

@@ -120,7 +120,8 @@ StreamOutcome runFunctionalStream(const MemoryImage& img, PrimaryRays& rays, con
     } finish{opt.progress};
     while (rays.next(chunk, opt.chunkRays)) {
         if (out.primaries + chunk.size() > UINT32_MAX)
-            throw InputError("more than " + std::to_string(UINT32_MAX) + " primary rays: rays are named by a 32-bit index");
+            throw InputError("more than " + std::to_string(UINT32_MAX) +
+                             " primary rays: rays are named by a 32-bit index");
         c.firstRay = out.primaries;
         c.primaries = chunk.size();
         for (size_t s = 0; s < schemes; ++s) {

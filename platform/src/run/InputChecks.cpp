@@ -24,8 +24,7 @@ std::string InvalidRays::text() const
 {
     std::string s;
     for (size_t f = 1; f < byFault.size(); ++f)
-        if (byFault[f])
-            s += (s.empty() ? "" : ", ") + std::to_string(byFault[f]) + " " + rayFaultName(RayFault(f));
+        if (byFault[f]) s += (s.empty() ? "" : ", ") + std::to_string(byFault[f]) + " " + rayFaultName(RayFault(f));
     return s;
 }
 

@@ -110,8 +110,7 @@ uint64_t cacheTagBytes(const Params& p, int schemes)
     uint64_t lines = 0;
     if (p.l1.enabled) lines += uint64_t(p.l1.sizeKib) * 1024 / p.l1.lineBytes * uint64_t(p.core.count);
     if (p.l2.enabled) lines += uint64_t(p.l2.sizeKib) * 1024 / p.l2.lineBytes;
-    if (p.table.inDram && p.table.cacheKib > 0)
-        lines += uint64_t(p.table.cacheKib) * 1024 / p.table.cacheLineBytes;
+    if (p.table.inDram && p.table.cacheKib > 0) lines += uint64_t(p.table.cacheKib) * 1024 / p.table.cacheLineBytes;
     return lines * kCacheTagBytesPerLine * uint64_t(schemes);
 }
 
@@ -129,7 +128,8 @@ void checkRunMemory(const Params& p, const RunShape& s, const MemoryBound& bound
     std::string fix;
     const uint64_t rays = e.frameBytes + e.rayBytes;
     if (e.cacheBytes >= rays && e.cacheBytes >= e.tableBytes && e.cacheBytes >= e.bufferBytes) {
-        m << "the cache tags take " << bytesText(e.cacheBytes) << " (cache.l1.size_kib x core.count, cache.l2.size_kib, "
+        m << "the cache tags take " << bytesText(e.cacheBytes)
+          << " (cache.l1.size_kib x core.count, cache.l2.size_kib, "
           << "table_memory.cache_kib; " << kCacheTagBytesPerLine << " B a line)";
         fix = "smaller caches";
     } else if (rays >= e.tableBytes && rays >= e.bufferBytes && s.cameraRays) {
@@ -138,8 +138,8 @@ void checkRunMemory(const Params& p, const RunShape& s, const MemoryBound& bound
           << (s.timed ? " (a timed run holds every ray)" : "");
         fix = "a smaller workload.width and workload.height";
     } else if (rays >= e.tableBytes && rays >= e.bufferBytes) {
-        m << "workload.rays_file " << p.workload.raysFile << " holds " << s.fileRays << " rays, at "
-          << e.bytesPerRay << " B each in a timed run (run.mode = " << modeName(p.run.mode)
+        m << "workload.rays_file " << p.workload.raysFile << " holds " << s.fileRays << " rays, at " << e.bytesPerRay
+          << " B each in a timed run (run.mode = " << modeName(p.run.mode)
           << " holds every ray for the whole simulation)";
         fix = "fewer rays, or run.mode = \"functional\" (which streams the rays file)";
     } else if (e.tableBytes >= e.bufferBytes) {
@@ -162,10 +162,14 @@ std::string bytesText(uint64_t bytes)
 {
     char buf[32];
     const double b = double(bytes);
-    if (b >= 1e9) std::snprintf(buf, sizeof buf, "%.2f GB", b / 1e9);
-    else if (b >= 1e6) std::snprintf(buf, sizeof buf, "%.1f MB", b / 1e6);
-    else if (b >= 1e3) std::snprintf(buf, sizeof buf, "%.0f kB", b / 1e3);
-    else std::snprintf(buf, sizeof buf, "%llu B", static_cast<unsigned long long>(bytes));
+    if (b >= 1e9)
+        std::snprintf(buf, sizeof buf, "%.2f GB", b / 1e9);
+    else if (b >= 1e6)
+        std::snprintf(buf, sizeof buf, "%.1f MB", b / 1e6);
+    else if (b >= 1e3)
+        std::snprintf(buf, sizeof buf, "%.0f kB", b / 1e3);
+    else
+        std::snprintf(buf, sizeof buf, "%llu B", static_cast<unsigned long long>(bytes));
     return buf;
 }
 

@@ -46,15 +46,15 @@ MemoryBound memoryBound(int64_t maxMemoryMb, uint64_t physicalBytes);
 struct RunShape {
     bool timed = false;
     int schemes = 1;
-    bool grug = false;          // the hash table is built and held
+    bool grug = false; // the hash table is built and held
     bool cameraRays = true;
-    uint64_t pixels = 0;        // camera rays: width * height
-    uint64_t fileRays = 0;      // a timed run from a rays file: rays in it
+    uint64_t pixels = 0;   // camera rays: width * height
+    uint64_t fileRays = 0; // a timed run from a rays file: rays in it
     // The grid's cells per axis when known: always for the pow2 fit (grid_cells each,
     // filled by checkRunMemory when 0), for the bounds fit once the scene is loaded
     // (GridSpace::fit); {0, 0, 0} for a bounds grid before that: no table counted yet.
     uint32_t cells[3] = {0, 0, 0};
-    int buildThreads = 1;       // image build threads (the brick encoder's slabs)
+    int buildThreads = 1; // image build threads (the brick encoder's slabs)
 };
 
 struct MemoryEstimate {

@@ -9,8 +9,8 @@
 namespace grug {
 
 struct SceneSource {
-    std::string spec;       // as given; empty for the default
-    std::string resolved;   // "proc:default", a spec, or the file path
+    std::string spec;     // as given; empty for the default
+    std::string resolved; // "proc:default", a spec, or the file path
 };
 
 Scene loadSceneSpec(const std::string& spec, const std::string& cameraName = "");

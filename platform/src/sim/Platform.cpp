@@ -8,8 +8,8 @@ namespace grug {
 
 using namespace sc_core;
 
-SchemeMachine::SchemeMachine(const sc_module_name& name, Scheme scheme, const TimedSpec& spec,
-                             const MemoryImage& img, std::vector<RayJob> jobs, const SecondaryRays* secondary)
+SchemeMachine::SchemeMachine(const sc_module_name& name, Scheme scheme, const TimedSpec& spec, const MemoryImage& img,
+                             std::vector<RayJob> jobs, const SecondaryRays* secondary)
     : sc_module(name), m_scheme(scheme), m_spec(spec), m_source(std::move(jobs), secondary)
 {
     const bool grug = scheme == Scheme::Grug;

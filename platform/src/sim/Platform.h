@@ -41,13 +41,13 @@ struct TimedSpec {
     CacheSpec l1, l2, tableCache; // per-core L1, shared L2, table cache (table in DRAM only)
     DramConfig dram;
     uint64_t windowPs = 1000000;
-    uint64_t maxWindows = 0;    // 0 = unbounded; else the run stops (InputError) past maxWindows * windowPs
+    uint64_t maxWindows = 0; // 0 = unbounded; else the run stops (InputError) past maxWindows * windowPs
     // Traces and progress.
-    TraceWindowSpec trace;      // Chrome trace-event JSON
-    std::string vcdPath;        // "" = no VCD
+    TraceWindowSpec trace;             // Chrome trace-event JSON
+    std::string vcdPath;               // "" = no VCD
     uint64_t vcdMaxBytes = UINT64_MAX; // the VCD stops there (VcdBound)
-    double vcdMaxMb = 0;        // the same, as configured (for the warning)
-    std::string dramTracePath;  // trace.dram; "" = off (see dramTracePathFor)
+    double vcdMaxMb = 0;               // the same, as configured (for the warning)
+    std::string dramTracePath;         // trace.dram; "" = off (see dramTracePathFor)
     uint64_t dramTraceMaxBytes = 0;
     bool quiet = false;
     double progressIntervalS = 10.0; // progress lines on a non-terminal stderr; 0 = none

@@ -33,9 +33,8 @@ nlohmann::json dramTraceSidecar(const DramTraceRecorder& rec, const std::vector<
     nlohmann::json regions = nlohmann::json::array();
     for (int r = 0; r < kRegionCount; ++r)
         if (img.size(Region(r)))
-            regions.push_back({{"region", regionName(Region(r))},
-                               {"base", img.base(Region(r))},
-                               {"bytes", img.size(Region(r))}});
+            regions.push_back(
+                {{"region", regionName(Region(r))}, {"base", img.base(Region(r))}, {"bytes", img.size(Region(r))}});
     nlohmann::json j = {
         {"format", "DRAMsim3 trace: 0x<hex byte address> READ <cycle>, one line per burst, sorted by cycle"},
         {"cycle", "arrival at the DRAM, rounded up to the next DRAM clock edge"},
@@ -67,7 +66,8 @@ void writeDramTraces(const std::vector<std::unique_ptr<DramTraceRecorder>>& recs
         const std::string path = dramTracePathFor(spec.dramTracePath, schemes[i], schemes.size());
         const DramTraceRecorder::Output out = recs[i]->output();
         writeFileAtomic(path, out.text);
-        writeFileAtomic(path + ".json", dramTraceSidecar(*recs[i], out.splitLines, spec, img, schemes[i]).dump(2) + "\n");
+        writeFileAtomic(path + ".json",
+                        dramTraceSidecar(*recs[i], out.splitLines, spec, img, schemes[i]).dump(2) + "\n");
         if (recs[i]->truncated())
             std::fprintf(stderr,
                          "grugsim: warning: trace.dram %s stops at DRAM cycle %llu (%.1f ns): trace.max_mb = %.6g "
@@ -155,8 +155,8 @@ bool simulate(const TimedSpec& spec, const Machines& machines, uint64_t& limitPs
 [[noreturn]] void failWindows(const TimedSpec& spec, uint64_t limitPs)
 {
     std::ostringstream msg;
-    msg << "stats.max_windows = " << spec.maxWindows << ": the run simulated past " << double(limitPs) * 1e-3
-        << " ns (" << spec.maxWindows << " windows of stats.window_ns = " << double(spec.windowPs) * 1e-3
+    msg << "stats.max_windows = " << spec.maxWindows << ": the run simulated past " << double(limitPs) * 1e-3 << " ns ("
+        << spec.maxWindows << " windows of stats.window_ns = " << double(spec.windowPs) * 1e-3
         << ") with rays still running; set a larger stats.window_ns (or raise stats.max_windows)";
     throw InputError(msg.str());
 }
@@ -196,7 +196,8 @@ std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vecto
     sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
     sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
     Machines machines;
-    for (Scheme s : schemes) machines.push_back(std::make_unique<SchemeMachine>(schemeName(s), s, spec, img, jobs, secondary));
+    for (Scheme s : schemes)
+        machines.push_back(std::make_unique<SchemeMachine>(schemeName(s), s, spec, img, jobs, secondary));
     std::vector<std::unique_ptr<DramTraceRecorder>> dramTraces;
     if (!spec.dramTracePath.empty())
         for (auto& m : machines) {

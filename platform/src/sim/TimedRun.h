@@ -16,11 +16,11 @@ namespace grug {
 std::string dramTracePathFor(const std::string& path, Scheme s, size_t schemeCount);
 
 struct TimedSchemeResult {
-    SchemeStats functional;              // same figures the functional mode reports
-    std::vector<RayJob> jobs;            // every ray traced, primaries first, in completion order after
-    std::vector<Hit> hits;               // per job
-    std::vector<uint32_t> cyclesPerRay;  // for the EXR layer
-    TimedReport report;                  // bandwidth, contention, overlap, ...
+    SchemeStats functional;             // same figures the functional mode reports
+    std::vector<RayJob> jobs;           // every ray traced, primaries first, in completion order after
+    std::vector<Hit> hits;              // per job
+    std::vector<uint32_t> cyclesPerRay; // for the EXR layer
+    TimedReport report;                 // bandwidth, contention, overlap, ...
 };
 
 // `warnings` (optional) receives what the run had to say (a VCD stopped at its bound).

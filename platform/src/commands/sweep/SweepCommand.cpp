@@ -67,8 +67,8 @@ int localSweep(const SweepOptions& opt, const SweepSpec& spec, const std::vector
         const double el = std::chrono::duration<double>(now - start).count();
         const size_t left = total - done - failed;
         std::string eta = ranNow ? fmtSeconds(el / double(ranNow) * double(left) / double(std::max(1, opt.jobs))) : "?";
-        std::fprintf(stderr, "%ssweep: %zu done, %zu failed, %zu total, ETA %s%s", tty ? "\r" : "", done, failed,
-                     total, eta.c_str(), tty ? "   " : "\n");
+        std::fprintf(stderr, "%ssweep: %zu done, %zu failed, %zu total, ETA %s%s", tty ? "\r" : "", done, failed, total,
+                     eta.c_str(), tty ? "   " : "\n");
         std::fflush(stderr);
     };
 
@@ -194,7 +194,8 @@ int sweepCommand(const SweepOptions& opt)
             throw InputError(std::string("sweep: --backend slurm needs the Slurm command `") + tool +
                              "`, which is not on PATH");
     if (slurm && opt.outDir.find('%') != std::string::npos)
-        throw InputError("sweep: --out " + opt.outDir + ": '%' in the folder name would be expanded by Slurm in the "
+        throw InputError("sweep: --out " + opt.outDir +
+                         ": '%' in the folder name would be expanded by Slurm in the "
                          "task log paths; choose another name");
     const Layout L(opt.outDir);
     fs::create_directories(L.points);

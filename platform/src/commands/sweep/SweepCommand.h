@@ -12,21 +12,21 @@
 namespace grug {
 
 struct SweepOptions {
-    std::string self;     // this executable, for the child runs
+    std::string self; // this executable, for the child runs
     std::string specFile;
     std::string outDir;
     int jobs = 1;
     bool jobsSet = false; // -j given (slurm: throttles the array to %N)
     bool dryRun = false;
-    std::string backend = "local"; // local | slurm
-    std::string slurmPartition;    // sbatch --partition
-    std::string slurmTime;         // sbatch --time
+    std::string backend = "local";       // local | slurm
+    std::string slurmPartition;          // sbatch --partition
+    std::string slurmTime;               // sbatch --time
     std::vector<std::string> sbatchArgs; // passed to sbatch as they are, after grugsim's own
-    bool noWait = false;           // slurm: submit, print the job id, exit 0
-    double slurmPollSeconds = 5;   // slurm: squeue polling interval
-    size_t slurmMaxArray = 1000;   // slurm: tasks per job array (MaxArraySize is 1001 by default)
-    bool slurmMaxArraySet = false; // given on the command line
-    std::string runPoint;          // hidden: run this one point (a Slurm array task)
+    bool noWait = false;                 // slurm: submit, print the job id, exit 0
+    double slurmPollSeconds = 5;         // slurm: squeue polling interval
+    size_t slurmMaxArray = 1000;         // slurm: tasks per job array (MaxArraySize is 1001 by default)
+    bool slurmMaxArraySet = false;       // given on the command line
+    std::string runPoint;                // hidden: run this one point (a Slurm array task)
 };
 
 // Returns the process exit code: 0 all points finished, 1 some failed (or, with

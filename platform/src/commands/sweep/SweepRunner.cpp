@@ -44,7 +44,10 @@ std::string tail(const fs::path& p, size_t maxBytes)
     return s.size() > maxBytes ? s.substr(s.size() - maxBytes) : s;
 }
 
-std::string fmtSeconds(double s) { return Progress::duration(s); }
+std::string fmtSeconds(double s)
+{
+    return Progress::duration(s);
+}
 
 // --- One point: the code path every backend runs a point through ------------
 
@@ -93,7 +96,6 @@ std::pair<std::vector<size_t>, std::vector<size_t>> imageWaves(const std::vector
     for (size_t i : pending) (leaders.insert(points[i].buildKey).second ? first : rest).push_back(i);
     return {first, rest};
 }
-
 
 // Starts `grugsim run` for one point in its temp folder: stdout discarded,
 // stderr kept in the folder for the failure record. The run dies with the
@@ -200,7 +202,6 @@ std::string recordedFailure(const fs::path& failedFile)
     }
 }
 
-
 // The points without a finished result, in expansion order.
 std::vector<size_t> pendingPoints(const std::vector<SweepPoint>& points, const fs::path& pointsDir)
 {
@@ -224,7 +225,6 @@ bool onPath(const std::string& name)
     }
     return false;
 }
-
 
 // Runs a command found on PATH and returns its exit code, stdout and stderr.
 Captured capture(const std::vector<std::string>& args)
@@ -319,8 +319,10 @@ Tally tally(const std::vector<SweepPoint>& points, const fs::path& pointsDir)
     Tally t;
     t.total = points.size();
     for (const SweepPoint& p : points) {
-        if (pointFinished(pointsDir, p.id)) ++t.done;
-        else if (fs::exists(pointsDir / (p.id + ".failed"))) ++t.failed;
+        if (pointFinished(pointsDir, p.id))
+            ++t.done;
+        else if (fs::exists(pointsDir / (p.id + ".failed")))
+            ++t.failed;
     }
     return t;
 }

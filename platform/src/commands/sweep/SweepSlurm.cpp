@@ -86,8 +86,10 @@ void waitForSlurmJob(const SweepOptions& opt, const std::string& job, const std:
         size_t done = 0, failed = 0;
         for (const SweepPoint& p : points) {
             if (!ids.count(p.id)) continue;
-            if (pointFinished(L.points, p.id)) ++done;
-            else if (fs::exists(L.points / (p.id + ".failed"))) ++failed;
+            if (pointFinished(L.points, p.id))
+                ++done;
+            else if (fs::exists(L.points / (p.id + ".failed")))
+                ++failed;
         }
         const double el = std::chrono::duration<double>(now - start).count();
         char line[160];
@@ -123,8 +125,8 @@ std::string liveSlurmJob(const Layout& L, bool strict)
     std::string why;
     const JobState s = querySlurmJob(job, &why);
     if (s == JobState::Unknown) {
-        const std::string msg = "sweep: cannot ask Slurm about job " + job + " (recorded in " +
-                                (L.slurm / "job").string() + "): " + why;
+        const std::string msg =
+            "sweep: cannot ask Slurm about job " + job + " (recorded in " + (L.slurm / "job").string() + "): " + why;
         if (strict) throw std::runtime_error(msg);
         throw InputError(msg + advice);
     }
@@ -152,18 +154,17 @@ void waitAndSettle(const SweepOptions& opt, const std::string& job, const std::v
 std::string sbatchScript(const SweepOptions& opt, const Layout& L, const fs::path& listFile)
 {
     const std::string self = selfPath(opt.self);
-    return
-        "#!/bin/bash\n"
-        "# Written by `grugsim sweep --backend slurm`: array task N runs the point on line N+1 of\n"
-        "# points.txt through `grugsim sweep --run-point`, which writes DIR/points/<id>/ atomically.\n"
-        "set -eu\n"
-        "id=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
-        shellQuote(fs::absolute(listFile).string()) +
-        ")\n"
-        "if [ -z \"$id\" ]; then echo \"no point for array index $SLURM_ARRAY_TASK_ID\" >&2; exit 2; fi\n"
-        "exec " +
-        shellQuote(self) + " sweep " + shellQuote(fs::absolute(opt.specFile).string()) + " --out " +
-        shellQuote(fs::absolute(L.dir).string()) + " --run-point \"$id\"\n";
+    return "#!/bin/bash\n"
+           "# Written by `grugsim sweep --backend slurm`: array task N runs the point on line N+1 of\n"
+           "# points.txt through `grugsim sweep --run-point`, which writes DIR/points/<id>/ atomically.\n"
+           "set -eu\n"
+           "id=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
+           shellQuote(fs::absolute(listFile).string()) +
+           ")\n"
+           "if [ -z \"$id\" ]; then echo \"no point for array index $SLURM_ARRAY_TASK_ID\" >&2; exit 2; fi\n"
+           "exec " +
+           shellQuote(self) + " sweep " + shellQuote(fs::absolute(opt.specFile).string()) + " --out " +
+           shellQuote(fs::absolute(L.dir).string()) + " --run-point \"$id\"\n";
 }
 
 // Submits one job array of `tasks` tasks; returns its job id.
@@ -193,7 +194,8 @@ int reportSlurmEnd(const std::vector<SweepPoint>& points, const std::set<std::st
     for (const SweepPoint& p : points)
         if (ids.count(p.id) && !pointFinished(L.points, p.id) && fs::exists(L.points / (p.id + ".failed")))
             std::fprintf(stderr, "sweep: point %s failed (%s); see %s\n", p.id.c_str(),
-                         recordedFailure(L.points / (p.id + ".failed")).c_str(), (L.points / (p.id + ".failed")).c_str());
+                         recordedFailure(L.points / (p.id + ".failed")).c_str(),
+                         (L.points / (p.id + ".failed")).c_str());
     if (missing)
         std::fprintf(stderr,
                      "sweep: %s did not finish (cancelled, timed out or lost; see %s); re-run the same command "
@@ -222,8 +224,8 @@ int slurmSweep(const SweepOptions& opt, const SweepSpec& spec, const std::vector
         std::ifstream f(listFile);
         for (std::string id; std::getline(f, id);)
             if (!trim(id).empty()) earlier.insert(trim(id));
-        std::printf("sweep: Slurm job %s from an earlier submission is still queued or running (%s); %s\n",
-                    job.c_str(), nPoints(earlier.size()).c_str(), opt.noWait ? "not waiting" : "waiting for it");
+        std::printf("sweep: Slurm job %s from an earlier submission is still queued or running (%s); %s\n", job.c_str(),
+                    nPoints(earlier.size()).c_str(), opt.noWait ? "not waiting" : "waiting for it");
         if (opt.noWait) return 0;
         std::fflush(stdout);
         waitFor(job, earlier);

@@ -156,9 +156,11 @@ SweepAxis parseAxis(const toml::table& t, const toml::node& self, const Where& w
         a.display.push_back(s);
     };
     if (scale == "pow2") {
-        if (r->get("step")) throw InputError(w.at(*r->get("step")) + ": axis " + a.key + ": range.step: only for linear");
+        if (r->get("step"))
+            throw InputError(w.at(*r->get("step")) + ": axis " + a.key + ": range.step: only for linear");
         if (!from->as_integer() || !to->as_integer() || f < 1 || (int64_t(f) & (int64_t(f) - 1)) != 0)
-            throw InputError(w.at(*from) + ": axis " + a.key + ": range.from: pow2 needs an integer power of two and an integer to");
+            throw InputError(w.at(*from) + ": axis " + a.key +
+                             ": range.from: pow2 needs an integer power of two and an integer to");
         for (int64_t v = int64_t(f); double(v) <= e; v *= 2) {
             push(double(v), true);
             if (a.toml.size() > 62 || v > std::numeric_limits<int64_t>::max() / 2) break; // 2^62 is the largest
@@ -184,14 +186,15 @@ std::string noPointLeft(const std::string& file, size_t total, const std::vector
     std::string msg = file + ": constraints.require removes every one of the " + std::to_string(total) +
                       " points of the axes; nothing would run:";
     for (size_t i = 0; i < constraints.size(); ++i)
-        msg += "\n  " + file + ":" + std::to_string(constraints[i].line) + ": '" + constraints[i].text +
-               "' removes " + std::to_string(removedBy[i]) + " of " + std::to_string(total);
+        msg += "\n  " + file + ":" + std::to_string(constraints[i].line) + ": '" + constraints[i].text + "' removes " +
+               std::to_string(removedBy[i]) + " of " + std::to_string(total);
     return msg + "\nloosen or remove a constraint (grugsim sweep SPEC --dry-run lists the points)";
 }
 
 SweepConstraint parseConstraint(const std::string& text, const std::string& where)
 {
-    static const std::string operand = R"((log2\(\s*([A-Za-z_][A-Za-z0-9_.]*|[-+]?[0-9.eE+-]+)\s*\)|[A-Za-z_][A-Za-z0-9_.]*|[-+]?[0-9][0-9.eE+-]*))";
+    static const std::string operand =
+        R"((log2\(\s*([A-Za-z_][A-Za-z0-9_.]*|[-+]?[0-9.eE+-]+)\s*\)|[A-Za-z_][A-Za-z0-9_.]*|[-+]?[0-9][0-9.eE+-]*))";
     static const std::regex re("^\\s*" + operand + "\\s*(<=|>=|==|!=|<|>)\\s*" + operand + "\\s*$");
     std::smatch m;
     if (!std::regex_match(text, m, re))
@@ -276,8 +279,9 @@ void parseAxes(const toml::table& tbl, SweepSpec& s, const Where& w, std::set<st
     if (s.combine == SweepSpec::Combine::Zip)
         for (const SweepAxis& a : s.axes)
             if (a.toml.size() != s.axes[0].toml.size())
-                throw InputError(s.file + ":" + std::to_string(a.line) + ": axis " + a.key + ": combine = \"zip\" needs " +
-                                 "axes of equal length (" + std::to_string(a.toml.size()) + " values, first axis has " +
+                throw InputError(s.file + ":" + std::to_string(a.line) + ": axis " + a.key +
+                                 ": combine = \"zip\" needs " + "axes of equal length (" +
+                                 std::to_string(a.toml.size()) + " values, first axis has " +
                                  std::to_string(s.axes[0].toml.size()) + ")");
 }
 
@@ -312,7 +316,8 @@ void parseSets(const toml::table& tbl, SweepSpec& s, const Where& w, const std::
         const std::string key(k.str());
         std::string tt, d;
         if (!scalarText(node, tt, d))
-            throw InputError(w.at(node) + ": set." + key + ": must be a number, bool or string (quote dotted keys: \"run.mode\" = ...)");
+            throw InputError(w.at(node) + ": set." + key +
+                             ": must be a number, bool or string (quote dotted keys: \"run.mode\" = ...)");
         if (axisKeys.count(key)) throw InputError(w.at(node) + ": set." + key + ": the key is also an axis");
         s.sets.push_back({key, tt});
         s.setLines.push_back(int(node.source().begin.line));
@@ -331,7 +336,8 @@ SweepSpec SweepSpec::fromFile(const std::string& path)
         tbl = toml::parse(text, path);
     } catch (const toml::parse_error& e) {
         throw InputError(path + ":" + std::to_string(e.source().begin.line) + ":" +
-                         std::to_string(e.source().begin.column) + ": TOML syntax error: " + std::string(e.description()));
+                         std::to_string(e.source().begin.column) +
+                         ": TOML syntax error: " + std::string(e.description()));
     }
     SweepSpec s;
     s.file = path;

@@ -39,7 +39,7 @@ struct SweepPoint {
     // Axis values in axis order (TOML text), then the [set] overrides.
     std::vector<std::pair<std::string, std::string>> overrides;
     std::vector<std::string> axisDisplay; // one per axis, for listings and CSV
-    std::string buildKey; // scene + build.* values: points sharing it share a memory image
+    std::string buildKey;                 // scene + build.* values: points sharing it share a memory image
 };
 
 struct SweepSpec {
@@ -51,7 +51,7 @@ struct SweepSpec {
     std::vector<SweepAxis> axes;
     std::vector<SweepConstraint> constraints;
     std::vector<std::pair<std::string, std::string>> sets; // [set]: key, TOML text
-    std::vector<int> setLines;                               // line of each [set] entry
+    std::vector<int> setLines;                             // line of each [set] entry
 
     // Parses and checks the spec; InputError "file:line: key: message".
     static SweepSpec fromFile(const std::string& path);
