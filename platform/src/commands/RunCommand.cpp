@@ -514,6 +514,27 @@ Params loadParams(const RunOptions& opt, Config& cfg)
     return p;
 }
 
+// The --out folder, made before the image is built (its outputs come later).
+void makeOutDir(const RunOptions& opt)
+{
+    if (opt.outDir.empty()) return;
+    std::error_code ec;
+    fs::create_directories(opt.outDir, ec);
+    if (ec) throw InputError("--out " + opt.outDir + ": cannot create folder: " + ec.message());
+}
+
+// The summary on stdout: the schemes, the ray types and, timed, the machine's figures.
+void printSummary(const RunOptions& opt, const nlohmann::json& j, const RunResults& r, const CacheResult& img,
+                  bool timed)
+{
+    std::cout << summaryTable(j, r.stats, r.sharedKernel);
+    const std::map<std::string, SchemeReport> reports = schemeReports(j);
+    std::cout << rayTypeTable(reports);
+    if (timed) std::cout << timedSummary(j["workload"]["mode"].get<std::string>(), reports);
+    std::cout << "  image " << (img.fromCache ? "loaded from cache" : "built") << " in " << img.buildSeconds << " s"
+              << (opt.outDir.empty() ? "" : "; results in " + opt.outDir) << "\n";
+}
+
 } // namespace
 
 int runCommand(const RunOptions& opt)
@@ -556,11 +577,7 @@ int runCommand(const RunOptions& opt)
     const EffectReport fx = analyseEffects(scene, policy);
     const SecondaryRays generator(scene, fx, policy, p.run.seed);
 
-    if (!opt.outDir.empty()) {
-        std::error_code ec;
-        fs::create_directories(opt.outDir, ec);
-        if (ec) throw InputError("--out " + opt.outDir + ": cannot create folder: " + ec.message());
-    }
+    makeOutDir(opt);
     const CacheResult img = buildOrLoadImage(scene, bp, cacheDir);
 
     const Query query = p.run.query;
@@ -585,14 +602,7 @@ int runCommand(const RunOptions& opt)
     const nlohmann::json j = statsJson(in, cfg, img, r, fx, warnings, timing);
     if (!opt.outDir.empty()) writeOutputs(in, cfg, j, timing, r);
 
-    if (!opt.quiet) {
-        std::cout << summaryTable(j, r.stats, r.sharedKernel);
-        const std::map<std::string, SchemeReport> reports = schemeReports(j);
-        std::cout << rayTypeTable(reports);
-        if (timed) std::cout << timedSummary(j["workload"]["mode"].get<std::string>(), reports);
-        std::cout << "  image " << (img.fromCache ? "loaded from cache" : "built") << " in " << img.buildSeconds << " s"
-                  << (opt.outDir.empty() ? "" : "; results in " + opt.outDir) << "\n";
-    }
+    if (!opt.quiet) printSummary(opt, j, r, img, timed);
     if (r.mismatches) {
         std::cerr << "grugsim: " << r.mismatches << " rays got different hits from different schemes (model bug)\n";
         return 3;
