@@ -239,17 +239,7 @@ void Config::load(const std::string& path)
 
 void Config::loadFile(const std::string& path, std::vector<std::pair<std::string, std::string>>& chain)
 {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) throw InputError(path + ": cannot open config file");
-    const std::string text = readTomlFile(path, "config file");
-    toml::table tbl;
-    try {
-        tbl = toml::parse(text, path);
-    } catch (const toml::parse_error& e) {
-        throw InputError(path + ":" + std::to_string(e.source().begin.line) + ":" +
-                         std::to_string(e.source().begin.column) +
-                         ": TOML syntax error: " + std::string(e.description()));
-    }
+    const toml::table tbl = parseTomlFile(path, "config file");
     chain.emplace_back(canonicalOf(path), path);
     m_loadedFiles.push_back(path);
 
@@ -270,6 +260,7 @@ void Config::loadFile(const std::string& path, std::vector<std::pair<std::string
         }
         for (const std::string& name : names) {
             const std::string resolved = (fs::path(path).parent_path() / name).lexically_normal().string();
+            std::error_code ec;
             if (!fs::is_regular_file(resolved, ec))
                 throw InputError(where + ": include '" + name + "': file not found (looked for " + resolved + ")");
             const std::string canon = canonicalOf(resolved);

@@ -1,5 +1,6 @@
 #include "TomlText.h"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -138,6 +139,20 @@ std::string readTomlFile(const std::string& path, const std::string& what)
         throw InputError(path + ":" + std::to_string(sc.line) + ":" + std::to_string(sc.column) +
                          ": TOML syntax error: " + sc.message);
     return s.str();
+}
+
+toml::table parseTomlFile(const std::string& path, const std::string& what)
+{
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": cannot open " + what);
+    const std::string text = readTomlFile(path, what);
+    try {
+        return toml::parse(text, path);
+    } catch (const toml::parse_error& e) {
+        throw InputError(path + ":" + std::to_string(e.source().begin.line) + ":" +
+                         std::to_string(e.source().begin.column) +
+                         ": TOML syntax error: " + std::string(e.description()));
+    }
 }
 
 } // namespace grug

@@ -12,6 +12,8 @@
 #include <string>
 #include <string_view>
 
+#include <toml++/toml.h>
+
 namespace grug {
 
 struct TomlScreen {
@@ -26,5 +28,10 @@ TomlScreen screenTomlText(std::string_view text);
 // The text of a TOML file, screened; throws InputError "path: cannot open ..." or
 // "path:line:column: TOML syntax error: ..." (the form of toml++'s own errors).
 std::string readTomlFile(const std::string& path, const std::string& what);
+
+// A TOML file (`what`: "config file", "sweep spec"), read, screened and parsed; throws
+// InputError "path: cannot open WHAT" (also for a folder) or
+// "path:line:column: TOML syntax error: ...".
+toml::table parseTomlFile(const std::string& path, const std::string& what);
 
 } // namespace grug

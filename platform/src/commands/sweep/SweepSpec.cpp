@@ -328,17 +328,7 @@ void parseSets(const toml::table& tbl, SweepSpec& s, const Where& w, const std::
 
 SweepSpec SweepSpec::fromFile(const std::string& path)
 {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) throw InputError(path + ": cannot open sweep spec");
-    const std::string text = readTomlFile(path, "sweep spec");
-    toml::table tbl;
-    try {
-        tbl = toml::parse(text, path);
-    } catch (const toml::parse_error& e) {
-        throw InputError(path + ":" + std::to_string(e.source().begin.line) + ":" +
-                         std::to_string(e.source().begin.column) +
-                         ": TOML syntax error: " + std::string(e.description()));
-    }
+    const toml::table tbl = parseTomlFile(path, "sweep spec");
     SweepSpec s;
     s.file = path;
     const Where w{s.file};
@@ -347,6 +337,7 @@ SweepSpec SweepSpec::fromFile(const std::string& path)
     const toml::node* base = tbl.get("base");
     if (!base || !base->as_string()) throw InputError(path + ":1: base: a base config path (string) is required");
     s.baseFile = (fs::path(path).parent_path() / base->as_string()->get()).lexically_normal().string();
+    std::error_code ec;
     if (s.baseFile.empty() || !fs::is_regular_file(s.baseFile, ec))
         throw InputError(w.at(*base) + ": base: file not found (looked for " + s.baseFile + ")");
     {
