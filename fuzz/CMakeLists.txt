@@ -61,6 +61,7 @@ add_library(fuzz_config_lib STATIC ${GRUG_ROOT}/platform/src/config/Config.cpp $
             ${GRUG_ROOT}/platform/src/commands/sweep/SweepSpec.cpp ${GRUG_ROOT}/platform/src/config/TomlText.cpp ${_dram})
 target_include_directories(fuzz_config_lib PUBLIC ${GRUG_ROOT}/modules/dram/kernel ${GRUG_ROOT}/platform/src/config
                            ${GRUG_ROOT}/modules/interconnect/kernel ${GRUG_ROOT}/modules/tablemem/kernel ${GRUG_ROOT}/modules/common
+                           ${GRUG_ROOT}/modules/core/engine ${GRUG_ROOT}/modules/grug/kernel
                            ${GRUG_ROOT}/platform/src/commands/sweep)
 target_compile_definitions(fuzz_config_lib PUBLIC TOML_HEADER_ONLY=1)
 target_link_libraries(fuzz_config_lib PUBLIC fuzz_grug)

@@ -11,4 +11,4 @@ add_library(grug_core_engine STATIC engine/CoreEngine.cpp)
 add_library(grug::core_engine ALIAS grug_core_engine)
 target_include_directories(grug_core_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/../common) # Calendar.h (no SystemC)
-target_link_libraries(grug_core_engine PUBLIC grug::core_kernel PRIVATE grug_warnings)
+target_link_libraries(grug_core_engine PUBLIC grug::core_kernel grug::grug_kernel PRIVATE grug_warnings) # GrugUnitConfig.h

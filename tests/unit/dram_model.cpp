@@ -596,8 +596,7 @@ TEST(DramConfig, NonsenseIsAnInputError)
     rejects([](DramConfig& c) { c.tRas = 1; }, "dram.t_ras");
     rejects([](DramConfig& c) { c.queueDepth = 0; }, "dram.queue_depth");
     rejects([](DramConfig& c) { c.tRefi = c.tRfc; }, "dram.t_refi");
-    rejects([](DramConfig& c) { c.model = DramModelKind::Fixed, c.fixedBytesPerSecond = 0; },
-            "dram.fixed_bytes_per_second");
+    rejects([](DramConfig& c) { c.model = DramModelKind::Fixed, c.fixedBytesPerSecond = 0; }, "dram.fixed_gbps");
     DramConfig bad = DramConfig::preset("gddr3");
     bad.banks = 3;
     EXPECT_THROW(DramModel{bad}, InputError);

@@ -29,24 +29,18 @@
 #include <vector>
 
 #include "Calendar.h"
+#include "CoreConfig.h"
+#include "GrugUnitConfig.h"
 #include "Kernel.h"
 #include "rays/RayJobs.h"
 
 namespace grug {
 
-struct CoreTiming {
+// The core's timing and its GrUG unit's ([core] and [grug_unit], each declared
+// once in its own struct), on the core's clock.
+struct CoreTiming : CoreConfig, GrugUnitConfig {
     uint64_t corePeriodPs = 1000;
-    uint32_t raysInFlight = 8;
-    uint32_t cyclesNode = 2, cyclesLeaf = 1, cyclesTriangle = 12, cyclesPush = 1, cyclesPop = 1;
-    uint32_t cyclesRaySetup = 4;
-    // GrUG unit (same clock as the core).
-    bool grug = false;
-    uint32_t hashInitCycles = 2, hashCycles = 1, ddaInitCycles = 4, ddaStepsPerCycle = 1;
-    // false: the DDA steps cell by cell, ddaStepsPerCycle per cycle; true: it computes
-    // a group's exit in closed form in ddaGroupCycles, whatever the cells crossed.
-    bool ddaGroup = false;
-    uint32_t ddaGroupCycles = 8;
-    uint32_t doneBufferCapacity = 16, doneCycles = 1, rehashCycles = 1;
+    bool grug = false; // the core traces GrUG rays (its unit is used)
 };
 
 struct RayResult {

@@ -23,19 +23,57 @@ bool isPowerOfTwo(uint64_t v)
     throw InputError("dram." + key + ": " + why);
 }
 
-void requirePowerOfTwo(const std::string& key, uint64_t v)
-{
-    if (!isPowerOfTwo(v)) {
-        std::ostringstream os;
-        os << "must be a power of two greater than zero (got " << v << ")";
-        bad(key, os.str());
+// Checks every field against the range its describe() declares (the same
+// declaration the config schema reads), so a DramConfig built in code obeys the
+// config's rules too.
+class RangeCheck {
+public:
+    explicit RangeCheck(std::string prefix = "") : m_prefix(std::move(prefix)) {}
+    template <class T> void count(const char* key, const T& v, int64_t min, int64_t max, const char*) const
+    {
+        if (int64_t(v) < min || int64_t(v) > max) fail(key, v, "must be in " + range(min, max));
     }
-}
+    template <class T> void pow2(const char* key, const T& v, uint64_t min, uint64_t max, const char*) const
+    {
+        if (!isPowerOfTwo(v) || v < min || v > max) fail(key, v, "must be a power of two in " + range(min, max));
+    }
+    void real(const char* key, double v, double min, double max, const char*) const
+    {
+        if (!(v >= min && v <= max)) fail(key, v, "must be in " + range(min, max));
+    }
+    void scaled(const char* key, uint64_t v, double scale, double min, double max, const char* doc) const
+    {
+        real(key, double(v) / scale, min, max, doc);
+    }
+    void flag(const char*, bool, const char*) const {}
+    void text(const char*, const std::string&, const char*) const {}
+    template <class T> void choice(const char* key, const T& v, Choices<T> options, const char*) const
+    {
+        for (const auto& o : options)
+            if (o.second == v) return;
+        bad(m_prefix + key, "is not one of its choices");
+    }
+    template <class S> void table(const char* name, S& sub) const
+    {
+        RangeCheck inner(m_prefix + name + ".");
+        sub.describe(inner);
+    }
 
-void requirePositive(const std::string& key, uint64_t v)
-{
-    if (v == 0) bad(key, "must be at least 1");
-}
+private:
+    template <class A, class B> static std::string range(A min, B max)
+    {
+        std::ostringstream os;
+        os << min << ".." << max;
+        return os.str();
+    }
+    template <class T> [[noreturn]] void fail(const char* key, const T& v, const std::string& why) const
+    {
+        std::ostringstream os;
+        os << why << " (got " << v << ")";
+        bad(m_prefix + key, os.str());
+    }
+    std::string m_prefix;
+};
 
 // The fixed model's defaults stand in for the banked device: an unloaded access
 // (ACT + RD) and the whole device's peak bandwidth.
@@ -125,27 +163,17 @@ DramConfig DramConfig::preset(const std::string& name)
 
 void DramConfig::validate() const
 {
-    requirePowerOfTwo("channels", channels);
-    requirePowerOfTwo("banks", banks);
-    requirePowerOfTwo("burst_bytes", burstBytes);
-    requirePowerOfTwo("row_bytes", rowBytes);
+    RangeCheck check;
+    DramConfig self = *this; // describe() is the visitors' one entry; a RangeCheck only reads
+    self.describe(check);
+    // The rules between fields (Params checks the same with each key's origin).
     if (rowBytes < burstBytes) bad("row_bytes", "must be at least burst_bytes");
     (void)dramPeriodPsFromMHz(clockMHz);
-    requirePositive("t_rcd", tRcd);
-    requirePositive("t_cl", tCl);
-    requirePositive("t_rp", tRp);
-    requirePositive("t_burst", tBurst);
     if (tRas < tRcd) bad("t_ras", "must be at least t_rcd");
-    requirePositive("queue_depth", queueDepth);
-    requirePowerOfTwo("bank_groups", bankGroups);
     if (bankGroups > banks) bad("bank_groups", "must not exceed banks");
-    if (rows != 0) requirePowerOfTwo("rows", rows);
+    if (rows != 0 && !isPowerOfTwo(rows)) bad("rows", "must be 0 or a power of two");
     validateAddressMapping(*this);
-    if (refresh) {
-        requirePositive("t_rfc", tRfc);
-        if (tRefi <= tRfc + tRp) bad("t_refi", "must exceed t_rfc + t_rp");
-    }
-    if (model == DramModelKind::Fixed) requirePositive("fixed_bytes_per_second", fixedBytesPerSecond);
+    if (refresh && tRefi <= tRfc + tRp) bad("t_refi", "must exceed t_rfc + t_rp");
 }
 
 uint64_t DramConfig::clockPs() const

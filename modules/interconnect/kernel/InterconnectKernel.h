@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "Calendar.h"
+#include "ConfigSchema.h"
 #include "InterconnectReport.h"
 #include "WaitStats.h"
 
@@ -32,6 +33,18 @@ struct InterconnectConfig {
     bool roundRobin = true;
     bool ltContention = true;
     uint64_t windowPs = 1000000;
+
+    // [interconnect] (ConfigSchema.h); the period, the window and ltContention come
+    // from [core], [stats] and [lt].
+    template <class V> void describe(V& v)
+    {
+        v.count("bytes_per_cycle", bytesPerCycle, 1, 65536, "Interconnect bandwidth in bytes per core cycle.");
+        v.count("latency_cycles", latencyCycles, 0, kMaxConfigCycles, "Interconnect traversal latency in core cycles.");
+        v.choice("arbitration", roundRobin, Choices<bool>{{"round_robin", true}, {"fixed_priority", false}},
+                 "Arbitration between cores in AT: round robin, or fixed priority (lower core index "
+                 "first). LT has no arbiter: each request books the earliest free slot of the "
+                 "request and response calendars in call order, so LT refuses fixed_priority.");
+    }
 };
 
 class InterconnectKernel {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "Calendar.h"
+#include "ConfigSchema.h"
 #include "TableMemoryReport.h"
 #include "WaitStats.h"
 
@@ -30,6 +31,18 @@ struct TableMemoryConfig {
     uint32_t ports = 2;
     uint32_t latencyCycles = 2;
     uint64_t windowPs = 1000000;
+
+    // [table_memory] (ConfigSchema.h); the period and the window come from [core] and [stats].
+    template <class V> void describe(V& v)
+    {
+        v.choice("organisation", inDram, Choices<bool>{{"sram", false}, {"dram", true}},
+                 "Where the GrUG hash table lives: on-chip banked SRAM, or in DRAM.");
+        v.pow2("banks", banks, 1, 256, "SRAM banks (table entries interleaved across banks).");
+        v.count("ports", ports, 1, 64,
+                "Read ports of the SRAM table, shared by its banks: an access takes its bank and any "
+                "free port for one cycle.");
+        v.count("latency_cycles", latencyCycles, 0, kMaxConfigCycles, "SRAM access latency in core cycles.");
+    }
 };
 
 class TableKernel {

@@ -69,24 +69,9 @@ TimedSpec timedSpecFrom(const Params& p)
     const uint64_t period = uint64_t(1e6 / p.core.clockMhz + 0.5);
     t.windowPs = uint64_t(p.stats.windowNs * 1000.0 + 0.5);
     t.maxWindows = uint64_t(p.stats.maxWindows);
-    CoreTiming& c = t.timing;
-    c.corePeriodPs = period;
-    c.raysInFlight = uint32_t(p.core.raysInFlight);
-    c.cyclesNode = uint32_t(p.core.cyclesNode);
-    c.cyclesLeaf = uint32_t(p.core.cyclesLeaf);
-    c.cyclesTriangle = uint32_t(p.core.cyclesTriangle);
-    c.cyclesPush = uint32_t(p.core.cyclesPush);
-    c.cyclesPop = uint32_t(p.core.cyclesPop);
-    c.cyclesRaySetup = uint32_t(p.core.cyclesRaySetup);
-    c.hashInitCycles = uint32_t(p.grugUnit.hashInitCycles);
-    c.hashCycles = uint32_t(p.grugUnit.hashCycles);
-    c.ddaInitCycles = uint32_t(p.grugUnit.ddaInitCycles);
-    c.ddaStepsPerCycle = uint32_t(p.grugUnit.ddaStepsPerCycle);
-    c.ddaGroup = p.grugUnit.dda == GrugUnitParams::Dda::Group;
-    c.ddaGroupCycles = uint32_t(p.grugUnit.ddaGroupCycles);
-    c.doneBufferCapacity = uint32_t(p.grugUnit.doneBufferCapacity);
-    c.doneCycles = uint32_t(p.grugUnit.doneCycles);
-    c.rehashCycles = uint32_t(p.grugUnit.rehashCycles);
+    static_cast<CoreConfig&>(t.timing) = p.core; // the core's and its GrUG unit's own configs
+    static_cast<GrugUnitConfig&>(t.timing) = p.grugUnit;
+    t.timing.corePeriodPs = period;
     t.noc = p.noc;     // the interconnect's and the table memory's own configs,
     t.table = p.table; // clock and window included (Params::fromConfig)
     const auto cache = [period](const CacheParams& cp) {

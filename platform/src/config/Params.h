@@ -9,7 +9,9 @@
 #include <map>
 #include <string>
 
+#include "CoreConfig.h"
 #include "DramConfig.h"
+#include "GrugUnitConfig.h"
 #include "InterconnectKernel.h"
 #include "TableKernel.h"
 #include "accel/GrugBuilder.h"
@@ -80,24 +82,14 @@ struct GrugBuildCfg {
     static GrugBuildCfg fromConfig(Config& c);
 };
 
-struct CoreParams {
+// [core]: the core's own CoreConfig (modules/core/engine), plus how many cores
+// there are and their clock (which the GrUG units, the interconnect and the table
+// memory share).
+struct CoreParams : CoreConfig {
     int count = 4;
     double clockMhz = 1000;
-    int raysInFlight = 8;
-    int cyclesNode = 2, cyclesLeaf = 1, cyclesTriangle = 12, cyclesPush = 1, cyclesPop = 1, cyclesRaySetup = 4;
 
     static CoreParams fromConfig(Config& c);
-};
-
-struct GrugUnitParams {
-    // cell: the DDA steps cell by cell (dda_steps_per_cycle); group: it computes a
-    // group's exit in closed form, dda_group_cycles per group crossed (docs/GRUG.md).
-    enum class Dda { Cell, Group };
-    Dda dda = Dda::Cell;
-    int hashInitCycles = 2, hashCycles = 1, ddaInitCycles = 4, ddaStepsPerCycle = 1, ddaGroupCycles = 8;
-    int doneBufferCapacity = 16, doneCycles = 1, rehashCycles = 1;
-
-    static GrugUnitParams fromConfig(Config& c);
 };
 
 // [table_memory]: the table memory's own TableMemoryConfig (modules/tablemem/kernel),
@@ -126,6 +118,13 @@ struct CacheParams {
     int hitCycles = 2;
     int mshrs = 8;
 
+    // The L2's defaults (the initialisers above are the L1's).
+    static CacheParams l2()
+    {
+        CacheParams p;
+        p.sizeKib = 512, p.ways = 16, p.hitCycles = 12, p.mshrs = 32;
+        return p;
+    }
     // level: "l1" or "l2" (table cache.<level>; the defaults differ per level).
     static CacheParams fromConfig(Config& c, const std::string& level);
 };
@@ -194,7 +193,7 @@ struct EnergyParams {
     // Core operations, pJ each.
     double pjRaySetup = 80, pjNode = 6.4, pjLeaf = 0.5, pjTriangle = 92, pjPush = 1, pjPop = 1;
     // GrUG-unit operations, pJ each at referenceBits (DDA step scales with N, DDA init with N^2).
-    double pjHash = 0.5, pjDdaInit = 16, pjDdaStep = 0.8, pjDdaGroup = 0, pjDoneCheck = 1;
+    double pjHash = 0.5, pjDdaInit = 16, pjDdaStep = 0.8, pjDdaGroup = 10, pjDoneCheck = 1;
     int referenceBits = 24;
     // Area.
     double sramUm2PerBit = 0.6, sramPortAreaFactor = 0.5, sramBankUm2 = 20000;
@@ -210,7 +209,7 @@ struct Params {
     KdBuildCfg kd;
     GrugBuildCfg grugBuild;
     CoreParams core;
-    GrugUnitParams grugUnit;
+    GrugUnitConfig grugUnit; // [grug_unit], declared in modules/grug/kernel
     TableMemoryParams table;
     InterconnectParams noc;
     CacheParams l1, l2;

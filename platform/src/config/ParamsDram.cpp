@@ -10,6 +10,7 @@
 #include "DramConfig.h"
 #include "Dramsim3Ini.h"
 #include "Config.h"
+#include "SchemaReader.h"
 #include "geometry/Error.h"
 
 namespace grug {
@@ -58,17 +59,12 @@ Preset presetValues(const std::string& name)
     };
 }
 
-uint32_t clocks(Config& c, const std::string& key, int def, int64_t min, const char* doc)
-{
-    return uint32_t(c.getInt(key, def, min, 1000000, doc));
-}
-
 // dram.import: a DRAMsim3 device file read as a preset written where the key is. A
 // relative path resolves against the config file that names it (the working folder
 // for --set).
 void applyImport(Config& c, DramParams& p)
 {
-    p.importPath = c.getString("dram.import", "",
+    p.importPath = c.getString("dram.import", p.importPath,
                                "DRAMsim3 device file (.ini) read as a preset written here: keys written beside it "
                                "or later override it; \"\" = none. Relative to the file naming it.");
     if (p.importPath.empty()) return;
@@ -92,39 +88,6 @@ void applyImport(Config& c, DramParams& p)
         for (size_t i = 0; i < imp.unhonoured.size(); ++i) w += (i ? "; " : "") + imp.unhonoured[i];
         p.warnings.push_back(w);
     }
-}
-
-// The t_* keys of the core timing (in DRAM command clocks).
-void readDramTimings(Config& c, DramParams& p)
-{
-    p.tRcd = clocks(c, "dram.t_rcd", 12, 1, "ACT to READ delay (tRCD), DRAM cycles.");
-    p.tCl = clocks(c, "dram.t_cl", 12, 1, "READ to first data (CAS latency, tCL), DRAM cycles.");
-    p.tRp = clocks(c, "dram.t_rp", 12, 1, "PRECHARGE to ACT delay (tRP), DRAM cycles.");
-    p.tRas = clocks(c, "dram.t_ras", 28, 1, "ACT to PRECHARGE minimum (tRAS), DRAM cycles.");
-    p.tBurst = clocks(c, "dram.t_burst", 4, 1, "Data-bus cycles of one burst_bytes burst, DRAM cycles.");
-    p.bankGroups = uint32_t(c.getPow2("dram.bank_groups", 1, 1, 64,
-                                      "Bank groups per channel (DDR4/GDDR5); banks split evenly among them."));
-    p.tCcdS = clocks(c, "dram.t_ccd_s", 0, 0, "READ to READ, any bank (tCCD_S), DRAM cycles; 0 = the burst (t_burst).");
-    p.tCcdL = clocks(c, "dram.t_ccd_l", 0, 0, "READ to READ within a bank group (tCCD_L), DRAM cycles; 0 = off.");
-    p.tRrdS = clocks(c, "dram.t_rrd_s", 0, 0, "ACT to ACT, any bank (tRRD_S), DRAM cycles; 0 = off.");
-    p.tRrdL = clocks(c, "dram.t_rrd_l", 0, 0, "ACT to ACT within a bank group (tRRD_L), DRAM cycles; 0 = off.");
-    p.tFaw = clocks(c, "dram.t_faw", 0, 0, "Four-activate window (tFAW): at most 4 ACTs per channel in it; 0 = off.");
-    p.tRtp = clocks(c, "dram.t_rtp", 0, 0, "READ to PRECHARGE, same bank (tRTP), DRAM cycles; 0 = the burst.");
-}
-
-// dram.power.*: the energy model's currents and voltage.
-void readDramPower(Config& c, DramPower& w)
-{
-    w.vdd = c.getDouble("dram.power.vdd", 1.2, 0.1, 10, "Supply voltage VDD (V) of the energy model (docs/ENERGY.md).");
-    w.idd0 = c.getDouble("dram.power.idd0", 60, 0, 1e5, "IDD0 (mA per device): one-bank ACT-PRE current.");
-    w.idd2n = c.getDouble("dram.power.idd2n", 35, 0, 1e5, "IDD2N (mA per device): precharged standby current.");
-    w.idd3n = c.getDouble("dram.power.idd3n", 45, 0, 1e5, "IDD3N (mA per device): active standby current.");
-    w.idd4r = c.getDouble("dram.power.idd4r", 170, 0, 1e5, "IDD4R (mA per device): burst read current.");
-    w.idd4w =
-        c.getDouble("dram.power.idd4w", 160, 0, 1e5, "IDD4W (mA per device): burst write current (no writes yet).");
-    w.idd5ab = c.getDouble("dram.power.idd5ab", 250, 0, 1e5, "IDD5AB (mA per device): all-bank refresh current.");
-    w.devices = uint32_t(c.getInt("dram.power.devices", 4, 1, 256, "Devices per channel (bus width / device width)."));
-    w.pjPerByte = c.getDouble("dram.power.pj_per_byte", 20, 0, 1e6, "model = fixed: DRAM energy per byte read (pJ).");
 }
 
 // The rules between DRAM keys.
@@ -175,48 +138,11 @@ DramParams DramParams::fromConfig(Config& c)
 {
     DramParams p;
     applyImport(c, p);
-    p.model = DramModelKind(
-        c.getChoice("dram.model", "banked", {"banked", "fixed"},
-                    "DRAM model: banked (channels, banks, row buffers, timing) or fixed (latency + bandwidth)."));
-    p.preset = c.getEnum("dram.preset", "", {"", "gddr3", "gddr6", "ddr4"},
+    p.preset = c.getEnum("dram.preset", p.preset, {"", "gddr3", "gddr6", "ddr4"},
                          "Device preset: sets the defaults of clock_mhz, channels, banks, row_bytes, burst_bytes and "
                          "the t_* keys; keys written beside it or later override it.");
     c.applyPreset("dram.preset", presetValues(p.preset));
-    p.channels =
-        uint32_t(c.getPow2("dram.channels", 4, 1, 64, "Independent channels (addresses interleaved across them)."));
-    p.banks = uint32_t(c.getPow2("dram.banks", 8, 1, 256, "Banks per channel, each with one row buffer."));
-    p.rowBytes = uint32_t(c.getPow2("dram.row_bytes", 2048, 64, 1 << 20, "Row (page) size in bytes per channel."));
-    p.burstBytes =
-        uint32_t(c.getPow2("dram.burst_bytes", 32, 4, 4096, "Bytes moved by one burst: the access granularity."));
-    p.clockMHz =
-        c.getDouble("dram.clock_mhz", 1000, 1, 100000, "DRAM command clock in MHz; every t_* key counts these cycles.");
-    readDramTimings(c, p);
-    p.addressMapping = c.getString("dram.address_mapping", "rarocobgbach",
-                                   "Address split, DRAMsim3-style: six fields of ch ra bg ba ro co, most significant "
-                                   "first (the default is row:column:bank:channel).");
-    p.rows = uint64_t(c.getInt(
-        "dram.rows", 0, 0, int64_t(1) << 40,
-        "Rows per bank, a power of two; 0 = unbounded (then no field with bits may lie above ro in address_mapping)."));
-    p.scheduler = DramScheduler(c.getChoice("dram.scheduler", "frfcfs", {"frfcfs", "fcfs"},
-                                            "Request scheduler: first-ready FCFS (row hits first) or plain FCFS."));
-    p.pagePolicy = DramPagePolicy(c.getChoice("dram.page_policy", "open", {"open", "closed"},
-                                              "Row buffer policy: keep rows open, or precharge after every access."));
-    p.refresh = c.getBool("dram.refresh", false, "Model refresh (all-bank REF every t_refi, blocking for t_rfc).");
-    p.tRefi = clocks(c, "dram.t_refi", 7800, 1, "Refresh interval (tREFI), DRAM cycles.");
-    p.tRfc = clocks(c, "dram.t_rfc", 160, 1, "Refresh cycle time (tRFC), DRAM cycles.");
-    p.queueDepth = uint32_t(c.getInt("dram.queue_depth", 32, 1, 65536, "Request queue entries per channel."));
-    p.backlog =
-        DramBacklog(c.getChoice("dram.backlog", "per_channel", {"per_channel", "shared"},
-                                "AT: requests waiting for full channel queues: per_channel (each channel admits in "
-                                "arrival order; a request waits only behind earlier ones for its channels) or shared "
-                                "(one FIFO for all channels, head of line, as DRAMsim3's trace reader)."));
-    const double latencyNs =
-        c.getDouble("dram.fixed_latency_ns", 100, 0, 1e6, "model = fixed: latency of every access in ns.");
-    const double gbps =
-        c.getDouble("dram.fixed_gbps", 64, 0.001, 1e6, "model = fixed: total bandwidth in GB/s (1e9 bytes/s).");
-    p.fixedLatencyPs = uint64_t(latencyNs * 1000.0 + 0.5);
-    p.fixedBytesPerSecond = uint64_t(gbps * 1e9);
-    readDramPower(c, p.power);
+    readTable(c, "dram", static_cast<DramConfig&>(p)); // the model's own keys (DramConfig.h)
     checkDram(c, p);
     return p;
 }

@@ -14,59 +14,62 @@ EnergyParams EnergyParams::fromConfig(Config& c)
 {
     EnergyParams e;
     auto pj = [&c](const std::string& key, double def, const char* doc) { return c.getDouble(key, def, 0, 1e9, doc); };
-    e.technology = c.getString("energy.technology", "45nm",
+    e.technology = c.getString("energy.technology", e.technology,
                                "Label of the process node the energy.* and area.* figures are for (reported in "
                                "stats.json); it rescales nothing: replace the figures with the node.");
     if (e.technology.empty()) c.fail("energy.technology", "must not be empty");
-    e.sramRefPj = pj("energy.sram.ref_pj_per_access", 10,
+    e.sramRefPj = pj("energy.sram.ref_pj_per_access", e.sramRefPj,
                      "SRAM capacity rule: pJ per access of an array of ref_kib KiB (one port); CACTI-class.");
-    e.sramRefKib = c.getDouble("energy.sram.ref_kib", 8, 0.001, 1e9, "SRAM capacity rule: the reference array's KiB.");
-    e.sramPortEnergyFactor = c.getDouble("energy.sram.port_factor", 0.3, 0, 100,
+    e.sramRefKib =
+        c.getDouble("energy.sram.ref_kib", e.sramRefKib, 0.001, 1e9, "SRAM capacity rule: the reference array's KiB.");
+    e.sramPortEnergyFactor = c.getDouble("energy.sram.port_factor", e.sramPortEnergyFactor, 0, 100,
                                          "SRAM access energy grows by this fraction per port beyond the first.");
     e.tablePjPerRead =
-        pj("energy.table_memory.pj_per_read", 0,
+        pj("energy.table_memory.pj_per_read", e.tablePjPerRead,
            "pJ per table-memory (SRAM) read; 0 = the energy.sram rule at the hash table's size and ports.");
-    e.doneBufferPjPerAccess = pj("energy.done_buffer.pj_per_access", 0,
+    e.doneBufferPjPerAccess = pj("energy.done_buffer.pj_per_access", e.doneBufferPjPerAccess,
                                  "pJ per done-buffer access (one per group decision); 0 = the energy.sram rule at "
                                  "its size (capacity x entry_bytes, one port).");
     e.doneBufferEntryBytes =
-        uint32_t(c.getInt("energy.done_buffer.entry_bytes", 16, 1, 4096,
+        uint32_t(c.getInt("energy.done_buffer.entry_bytes", e.doneBufferEntryBytes, 1, 4096,
                           "Bytes of one done-buffer entry (ray, group, hit and exit parameters)."));
-    e.pjRaySetup = pj("energy.core.pj_ray_setup", 80, "pJ to set up a ray (3 reciprocals, clip to the scene box).");
-    e.pjNode =
-        pj("energy.core.pj_node", 6.4, "pJ per node step (a kd or subtree node decoded: split distance, compares).");
-    e.pjLeaf = pj("energy.core.pj_leaf", 0.5, "pJ per leaf step, beyond its node step (the triangle-list header).");
-    e.pjTriangle =
-        pj("energy.core.pj_triangle", 92, "pJ per watertight ray/triangle test (about 18 float mul, 28 add).");
-    e.pjPush = pj("energy.core.pj_push", 1, "pJ per traversal-stack push (a small register-file write).");
-    e.pjPop = pj("energy.core.pj_pop", 1, "pJ per traversal-stack pop (a small register-file read).");
-    e.pjHash = pj("energy.grug_unit.pj_hash", 0.5, "pJ per hash (cell index to table address), any N.");
-    e.pjDdaInit = pj("energy.grug_unit.pj_dda_init", 16,
+    e.pjRaySetup =
+        pj("energy.core.pj_ray_setup", e.pjRaySetup, "pJ to set up a ray (3 reciprocals, clip to the scene box).");
+    e.pjNode = pj("energy.core.pj_node", e.pjNode,
+                  "pJ per node step (a kd or subtree node decoded: split distance, compares).");
+    e.pjLeaf =
+        pj("energy.core.pj_leaf", e.pjLeaf, "pJ per leaf step, beyond its node step (the triangle-list header).");
+    e.pjTriangle = pj("energy.core.pj_triangle", e.pjTriangle,
+                      "pJ per watertight ray/triangle test (about 18 float mul, 28 add).");
+    e.pjPush = pj("energy.core.pj_push", e.pjPush, "pJ per traversal-stack push (a small register-file write).");
+    e.pjPop = pj("energy.core.pj_pop", e.pjPop, "pJ per traversal-stack pop (a small register-file read).");
+    e.pjHash = pj("energy.grug_unit.pj_hash", e.pjHash, "pJ per hash (cell index to table address), any N.");
+    e.pjDdaInit = pj("energy.grug_unit.pj_dda_init", e.pjDdaInit,
                      "pJ per DDA init (once per group: the tmax/delta products) at reference_bits; scales with N^2.");
-    e.pjDdaStep = pj("energy.grug_unit.pj_dda_step", 0.8,
+    e.pjDdaStep = pj("energy.grug_unit.pj_dda_step", e.pjDdaStep,
                      "pJ per DDA cell step at reference_bits (3-way minimum and add of 3N bits); scales with N.");
-    e.pjDdaGroup = pj("energy.grug_unit.pj_dda_group", 10,
+    e.pjDdaGroup = pj("energy.grug_unit.pj_dda_group", e.pjDdaGroup,
                       "pJ per group crossed with grug_unit.dda = \"group\" (the closed-form exit's multipliers and "
                       "dividers) at reference_bits; scales with N.");
-    e.pjDoneCheck =
-        pj("energy.grug_unit.pj_done_check", 1, "pJ per done-buffer decision (hit parameter against the exit).");
-    e.referenceBits = int(c.getInt("energy.grug_unit.reference_bits", 24, 1, 64,
+    e.pjDoneCheck = pj("energy.grug_unit.pj_done_check", e.pjDoneCheck,
+                       "pJ per done-buffer decision (hit parameter against the exit).");
+    e.referenceBits = int(c.getInt("energy.grug_unit.reference_bits", e.referenceBits, 1, 64,
                                    "Fixed-point width N at which pj_dda_init and pj_dda_step are given."));
-    e.sramUm2PerBit = c.getDouble("area.sram.um2_per_bit", 0.6, 0, 1e6,
+    e.sramUm2PerBit = c.getDouble("area.sram.um2_per_bit", e.sramUm2PerBit, 0, 1e6,
                                   "SRAM area per bit (cell and array periphery), um^2, one port; CACTI-class.");
-    e.sramPortAreaFactor = c.getDouble("area.sram.port_factor", 0.5, 0, 100,
+    e.sramPortAreaFactor = c.getDouble("area.sram.port_factor", e.sramPortAreaFactor, 0, 100,
                                        "SRAM area grows by this fraction per port beyond the first.");
-    e.sramBankUm2 =
-        c.getDouble("area.sram.bank_um2", 20000, 0, 1e12, "Area per SRAM bank (decoders, sense amps, muxes), um^2.");
+    e.sramBankUm2 = c.getDouble("area.sram.bank_um2", e.sramBankUm2, 0, 1e12,
+                                "Area per SRAM bank (decoders, sense amps, muxes), um^2.");
     e.tableAreaMm2 =
-        c.getDouble("area.table_memory.mm2", 0, 0, 1e6,
+        c.getDouble("area.table_memory.mm2", e.tableAreaMm2, 0, 1e6,
                     "Table-memory (SRAM) area, mm^2; 0 = the area.sram rule at its size, ports and banks.");
     e.flipFlopUm2 =
-        c.getDouble("area.logic.flip_flop_um2", 4.52, 0, 1e6, "Area of one flip-flop (register bit), um^2.");
+        c.getDouble("area.logic.flip_flop_um2", e.flipFlopUm2, 0, 1e6, "Area of one flip-flop (register bit), um^2.");
     e.fullAdderUm2 =
-        c.getDouble("area.logic.full_adder_um2", 4.26, 0, 1e6,
+        c.getDouble("area.logic.full_adder_um2", e.fullAdderUm2, 0, 1e6,
                     "Area of one full-adder cell (adders, comparators, multiplier and divider arrays), um^2.");
-    e.logicOverhead = c.getDouble("area.logic.overhead", 2.0, 1, 100,
+    e.logicOverhead = c.getDouble("area.logic.overhead", e.logicOverhead, 1, 100,
                                   "Factor on cell area for placement density, wiring and control.");
     return e;
 }
@@ -142,7 +145,7 @@ OnChipEnergy onChipEnergy(const Params& p, const SchemeStats& st, uint64_t table
     // The DDA is set up once per group; it then steps cell by cell (grug_unit.dda =
     // "cell") or finds the exit in closed form once per group ("group"). The done
     // buffer decides once per group.
-    const bool group = p.grugUnit.dda == GrugUnitParams::Dda::Group;
+    const bool group = p.grugUnit.ddaGroup;
     r.grugUnit = {{"hash", o.hashLookups, e.pjHash},
                   {"dda_init", o.groupsVisited, e.pjDdaInit * n * n},
                   {"dda_step", group ? 0 : o.ddaSteps, e.pjDdaStep * n},
@@ -314,9 +317,9 @@ AreaReport areaReport(const Params& p, const SchemeStats& st, uint64_t tableByte
     const bool grug = st.scheme == Scheme::Grug;
     const double mm2 = 1e-6;
     const int units = p.core.count;
-    const bool groupDda = p.grugUnit.dda == GrugUnitParams::Dda::Group;
+    const bool groupDda = p.grugUnit.ddaGroup;
     const GrugUnitArea u =
-        grugUnitArea(e, p.grugBuild.fixedBits, p.grugUnit.ddaStepsPerCycle, p.grugBuild.log2Cells, groupDda);
+        grugUnitArea(e, p.grugBuild.fixedBits, int(p.grugUnit.ddaStepsPerCycle), p.grugBuild.log2Cells, groupDda);
     const double unitMm2 = grug ? u.um2 * mm2 : 0.0;
     // The done buffer is a small register file: flip-flops.
     const double doneMm2 = grug ? double(doneBufferBytes(p)) * 8.0 * e.flipFlopUm2 * e.logicOverhead * mm2 : 0.0;
