@@ -537,6 +537,15 @@ TEST(Config, DramRulesBetweenBanksAreCheckedWithTheirOrigin)
               "x.toml:2: dram.address_mapping: fields with bits lie above ro in \"chrobabgraco\", so dram.rows must "
               "give the row count (got \"chrobabgraco\")");
     EXPECT_EQ(fileError("[dram]\nrows = 1000\n"), "x.toml:2: dram.rows: must be 0 or a power of two (got 1000)");
+    // DramConfig::conflict's rules, each naming the key written (or, on a tie, its own key).
+    EXPECT_EQ(fileError("[dram]\nrefresh = true\nt_refi = 100\n"),
+              "x.toml:3: dram.t_refi: must be greater than dram.t_rfc = 160 + dram.t_rp = 12 when refresh is on "
+              "(got 100)");
+    EXPECT_EQ(fileError("[dram]\nrefresh = true\nt_rfc = 7790\n"),
+              "x.toml:3: dram.t_rfc: must be less than dram.t_refi - dram.t_rp = 7800 - 12 when refresh is on "
+              "(got 7790)");
+    EXPECT_EQ(fileError("[dram]\nrow_bytes = 64\nburst_bytes = 128\n"),
+              "x.toml:3: dram.burst_bytes: must not exceed dram.row_bytes = 64 (got 128)");
     Config c;
     c.set("dram.bank_groups", "4");
     c.set("dram.t_faw", "30");

@@ -161,19 +161,43 @@ DramConfig DramConfig::preset(const std::string& name)
     return c;
 }
 
+std::optional<DramConfig::Conflict> DramConfig::conflict() const
+{
+    const auto n = [](uint64_t v) { return std::to_string(v); };
+    if (burstBytes > rowBytes)
+        return Conflict{"burst_bytes", "must not exceed dram.row_bytes = " + n(rowBytes), "row_bytes",
+                        "must be at least dram.burst_bytes = " + n(burstBytes)};
+    if (tRas < tRcd)
+        return Conflict{"t_ras", "must be at least dram.t_rcd = " + n(tRcd), "t_rcd",
+                        "must not exceed dram.t_ras = " + n(tRas)};
+    if (bankGroups > banks)
+        return Conflict{"bank_groups", "must not exceed dram.banks = " + n(banks), "banks",
+                        "must be at least dram.bank_groups = " + n(bankGroups)};
+    if (rows != 0 && !isPowerOfTwo(rows)) return Conflict{"rows", "must be 0 or a power of two", "", ""};
+    try {
+        validateAddressMapping(*this);
+    } catch (const InputError& e) {
+        // "dram.key: message (got VALUE)": the key and the message alone.
+        const std::string what = e.what(), key = what.substr(0, what.find(':'));
+        std::string message = what.substr(what.find(':') + 2);
+        return Conflict{key.substr(key.find('.') + 1), message.substr(0, message.rfind(" (got ")), "", ""};
+    }
+    // A refresh interval must leave room for closing the banks (tRP) and the refresh itself (tRFC).
+    if (refresh && tRefi <= tRfc + tRp)
+        return Conflict{
+            "t_rfc", "must be less than dram.t_refi - dram.t_rp = " + n(tRefi) + " - " + n(tRp) + " when refresh is on",
+            "t_refi",
+            "must be greater than dram.t_rfc = " + n(tRfc) + " + dram.t_rp = " + n(tRp) + " when refresh is on"};
+    return std::nullopt;
+}
+
 void DramConfig::validate() const
 {
     RangeCheck check;
     DramConfig self = *this; // describe() is the visitors' one entry; a RangeCheck only reads
     self.describe(check);
-    // The rules between fields (Params checks the same with each key's origin).
-    if (rowBytes < burstBytes) bad("row_bytes", "must be at least burst_bytes");
     (void)dramPeriodPsFromMHz(clockMHz);
-    if (tRas < tRcd) bad("t_ras", "must be at least t_rcd");
-    if (bankGroups > banks) bad("bank_groups", "must not exceed banks");
-    if (rows != 0 && !isPowerOfTwo(rows)) bad("rows", "must be 0 or a power of two");
-    validateAddressMapping(*this);
-    if (refresh && tRefi <= tRfc + tRp) bad("t_refi", "must exceed t_rfc + t_rp");
+    if (const auto k = conflict()) bad(k->key, k->message);
 }
 
 uint64_t DramConfig::clockPs() const

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "ConfigSchema.h"
@@ -153,9 +154,20 @@ struct DramConfig {
         v.count("t_rtp", tRtp, 0, 1000000, "READ to PRECHARGE, same bank (tRTP), DRAM cycles; 0 = the burst.");
     }
 
+    // A rule between two fields that this config breaks: what to say about each side
+    // (the config names the side written last, with its origin). other is "" for a
+    // rule on one field; every message names the other side with its value.
+    struct Conflict {
+        std::string key, message;        // e.g. "t_ras", "must be at least dram.t_rcd = 12"
+        std::string other, otherMessage; // e.g. "t_rcd", "must not exceed dram.t_ras = 8"
+    };
+    // The first rule between fields that is broken (the address mapping's included), if any.
+    std::optional<Conflict> conflict() const;
+
     // "gddr3", "gddr6" or "ddr4" (DDR4-3200); anything else is an InputError.
     static DramConfig preset(const std::string& name);
-    // Throws InputError naming the dram.* key at fault.
+    // Throws InputError naming the dram.* key at fault: the ranges describe() declares,
+    // then conflict().
     void validate() const;
     // validate(), for member initialiser lists that must not see a bad config.
     const DramConfig& validated() const

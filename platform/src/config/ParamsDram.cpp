@@ -6,7 +6,6 @@
 #include <charconv>
 #include <filesystem>
 
-#include "AddressDecoder.h"
 #include "DramConfig.h"
 #include "Dramsim3Ini.h"
 #include "Config.h"
@@ -90,46 +89,15 @@ void applyImport(Config& c, DramParams& p)
     }
 }
 
-// The rules between DRAM keys.
+// The rules between DRAM keys (DramConfig::conflict, the model's own): each names
+// the key written last (Config::later), with the other's value.
 void checkDram(Config& c, const DramParams& p)
 {
-    // Each contradiction names the key written last (Config::later), with the other's value.
-    if (p.burstBytes > p.rowBytes) {
-        if (c.later("dram.burst_bytes", "dram.row_bytes") == "dram.row_bytes")
-            c.fail("dram.row_bytes", "must be at least dram.burst_bytes = " + std::to_string(p.burstBytes));
-        c.fail("dram.burst_bytes", "must not exceed dram.row_bytes = " + std::to_string(p.rowBytes));
-    }
-    if (p.tRas < p.tRcd) {
-        if (c.later("dram.t_ras", "dram.t_rcd") == "dram.t_rcd")
-            c.fail("dram.t_rcd", "must not exceed dram.t_ras = " + std::to_string(p.tRas));
-        c.fail("dram.t_ras", "must be at least dram.t_rcd = " + std::to_string(p.tRcd));
-    }
-    if (p.bankGroups > p.banks) {
-        if (c.later("dram.bank_groups", "dram.banks") == "dram.banks")
-            c.fail("dram.banks", "must be at least dram.bank_groups = " + std::to_string(p.bankGroups));
-        c.fail("dram.bank_groups", "must not exceed dram.banks = " + std::to_string(p.banks));
-    }
-    if (p.rows != 0 && (p.rows & (p.rows - 1)) != 0) c.fail("dram.rows", "must be 0 or a power of two");
-    {
-        try {
-            validateAddressMapping(p);
-        } catch (const InputError& e) {
-            // "dram.key: message (got VALUE)": fail() adds the origin and the value itself.
-            const std::string what = e.what(), key = what.substr(0, what.find(':'));
-            std::string message = what.substr(what.find(':') + 2);
-            message = message.substr(0, message.rfind(" (got "));
-            c.fail(key, message);
-        }
-    }
-    // The DRAM model's own rule: a refresh interval must leave room for closing the
-    // banks (tRP) and the refresh itself (tRFC).
-    if (p.refresh && p.tRefi <= p.tRfc + p.tRp) {
-        const std::string both = std::to_string(p.tRfc) + " + dram.t_rp = " + std::to_string(p.tRp);
-        if (c.later("dram.t_rfc", "dram.t_refi") == "dram.t_refi")
-            c.fail("dram.t_refi", "must be greater than dram.t_rfc = " + both + " when refresh is on");
-        c.fail("dram.t_rfc", "must be less than dram.t_refi - dram.t_rp = " + std::to_string(p.tRefi) + " - " +
-                                 std::to_string(p.tRp) + " when refresh is on");
-    }
+    const auto k = p.conflict();
+    if (!k) return;
+    const std::string key = "dram." + k->key, other = "dram." + k->other;
+    if (!k->other.empty() && c.later(key, other) == other) c.fail(other, k->otherMessage);
+    c.fail(key, k->message);
 }
 
 } // namespace
