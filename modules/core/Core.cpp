@@ -37,6 +37,18 @@ Core::Core(const sc_module_name& name, TimedMode mode, uint64_t quantumPs, const
 
 Core::~Core() = default;
 
+// The payload of the engine's next issue, taken from the pool, sent at issuePs.
+tlm::tlm_generic_payload* Core::issued(const CoreEngine::Issue& is, uint64_t issuePs)
+{
+    tlm::tlm_generic_payload* p = m_pool.get(is.req.addr, is.req.bytes);
+    TxnInfo& t = info(*p);
+    t.slot = is.slot;
+    t.region = is.req.region;
+    t.issuePs = issuePs;
+    m_engine.issued(is.slot);
+    return p;
+}
+
 void Core::issueMethod()
 {
     const uint64_t now = nowPs();
@@ -51,12 +63,7 @@ void Core::issueMethod()
     m_engine.prune(now);
     CoreEngine::Issue is;
     while (m_engine.peek(is) && is.timePs <= now) {
-        tlm::tlm_generic_payload* p = m_pool.get(is.req.addr, is.req.bytes);
-        TxnInfo& t = info(*p);
-        t.slot = is.slot;
-        t.region = is.req.region;
-        t.issuePs = now;
-        m_engine.issued(is.slot);
+        tlm::tlm_generic_payload* p = issued(is, now);
         traceSet(slotsWaiting, ++m_waiting);
         if (is.table) {
             m_unit->lookupAt(*p);
@@ -101,12 +108,7 @@ void Core::ltThread()
         const uint64_t now = nowPs();
         m_engine.prune(now);
         const uint64_t issue = std::max(is.timePs, now);
-        tlm::tlm_generic_payload* p = m_pool.get(is.req.addr, is.req.bytes);
-        TxnInfo& t = info(*p);
-        t.slot = is.slot;
-        t.region = is.req.region;
-        t.issuePs = issue;
-        m_engine.issued(is.slot);
+        tlm::tlm_generic_payload* p = issued(is, issue);
         sc_time d = ps(issue - now);
         if (is.table)
             m_unit->lookupLt(*p, d);

@@ -38,6 +38,7 @@ private:
     void ltThread();
     tlm::tlm_sync_enum nbBw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
     void onResponse(tlm::tlm_generic_payload& p);
+    tlm::tlm_generic_payload* issued(const CoreEngine::Issue& is, uint64_t issuePs);
 
     TimedMode m_mode;
     uint64_t m_quantumPs;
