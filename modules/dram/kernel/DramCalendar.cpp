@@ -98,9 +98,10 @@ size_t DramCalendar::epochs() const
 void DramCalendar::prune(uint64_t t)
 {
     // Cheap to skip: pruning only bounds memory and search lengths, and every bank
-    // is looked at, so do it once per 64 clocks of the kernel's time.
+    // is looked at, so do it once per 512 clocks of the kernel's time (every 64 clocks
+    // moved each bank's kept epochs eight times as often: 2.4 % more instructions).
     if (t < m_nextPrune) return;
-    m_nextPrune = t + 64 * m_t.tCk;
+    m_nextPrune = t + 512 * m_t.tCk;
     // An epoch can go once its successor has activated by t: every gap before that
     // successor lies in the past. Each bank keeps at least its last epoch (its row
     // state for whatever comes next).
