@@ -278,11 +278,12 @@ TEST(Config, OtherCrossChecks)
         const std::string e = fileError(std::string("[dram]\n") + k + " = 0\n");
         EXPECT_EQ(e.rfind(std::string("x.toml:2: dram.") + k + ":", 0), 0u) << e;
     }
-    // The model needs t_refi > t_rfc + t_rp (tRP to close the banks before each refresh).
-    const std::string r = fileError("[dram]\nrefresh = true\nt_rp = 12\nt_rfc = 100\nt_refi = 110\n");
+    // The model needs t_refi > t_rfc + t_rp + max(t_ras, t_burst, t_rtp) + t_rcd: a row
+    // opens, is read and closes between two refreshes (100 + 12 + 28 + 12 = 152 here).
+    const std::string r = fileError("[dram]\nrefresh = true\nt_rp = 12\nt_rfc = 100\nt_refi = 152\n");
     EXPECT_TRUE(r.rfind("x.toml:4: dram.t_rfc:", 0) == 0 || r.rfind("x.toml:5: dram.t_refi:", 0) == 0) << r;
     EXPECT_NE(r.find("dram.t_rp"), std::string::npos) << r;
-    EXPECT_EQ(fileError("[dram]\nrefresh = true\nt_rp = 12\nt_rfc = 100\nt_refi = 113\n"), "");
+    EXPECT_EQ(fileError("[dram]\nrefresh = true\nt_rp = 12\nt_rfc = 100\nt_refi = 153\n"), "");
 }
 
 TEST(Config, LtRefusesFixedPriorityArbitration)
@@ -538,12 +539,14 @@ TEST(Config, DramRulesBetweenBanksAreCheckedWithTheirOrigin)
               "give the row count (got \"chrobabgraco\")");
     EXPECT_EQ(fileError("[dram]\nrows = 1000\n"), "x.toml:2: dram.rows: must be 0 or a power of two (got 1000)");
     // DramConfig::conflict's rules, each naming the key written (or, on a tie, its own key).
-    EXPECT_EQ(fileError("[dram]\nrefresh = true\nt_refi = 100\n"),
-              "x.toml:3: dram.t_refi: must be greater than dram.t_rfc = 160 + dram.t_rp = 12 when refresh is on "
-              "(got 100)");
-    EXPECT_EQ(fileError("[dram]\nrefresh = true\nt_rfc = 7790\n"),
-              "x.toml:3: dram.t_rfc: must be less than dram.t_refi - dram.t_rp = 7800 - 12 when refresh is on "
-              "(got 7790)");
+    EXPECT_EQ(fileError("[dram]\nrefresh = true\nt_refi = 200\n"),
+              "x.toml:3: dram.t_refi: must be greater than dram.t_rfc + dram.t_rp + max(dram.t_ras, dram.t_burst, "
+              "dram.t_rtp) + dram.t_rcd = 160 + 12 + 28 + 12 when refresh is on (a row must open, be read and close "
+              "between two refreshes) (got 200)");
+    EXPECT_EQ(fileError("[dram]\nrefresh = true\nt_rfc = 7750\n"),
+              "x.toml:3: dram.t_rfc: must be less than dram.t_refi - dram.t_rp - max(dram.t_ras, dram.t_burst, "
+              "dram.t_rtp) - dram.t_rcd = 7800 - (12 + 28 + 12) when refresh is on (a row must open, be read and "
+              "close between two refreshes) (got 7750)");
     EXPECT_EQ(fileError("[dram]\nrow_bytes = 64\nburst_bytes = 128\n"),
               "x.toml:3: dram.burst_bytes: must not exceed dram.row_bytes = 64 (got 128)");
     Config c;

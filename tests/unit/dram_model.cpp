@@ -295,6 +295,46 @@ TEST(DramModel, RefreshBlocksTheChannelForTrfc)
     EXPECT_EQ(lt.reserve(0, 32, due), done[0].finishPs);
 }
 
+// The shortest refresh interval the config allows still lets every request through:
+// an ACT issued just before a refresh falls due is closed by it, and the next window
+// must leave room to open and read the row (DramConfig::refreshFloor). At t_refi = 200
+// on the default device AT opened and closed one row forever. Each arrival phase
+// around the refresh, at the floor + 1 to 40 clocks, in both page policies.
+TEST(DramModel, EveryRequestGetsThroughBetweenTightRefreshes)
+{
+    for (const DramPagePolicy policy : {DramPagePolicy::Open, DramPagePolicy::Closed}) {
+        for (uint32_t extra = 1; extra <= 40; ++extra) {
+            DramConfig c; // the default device: tRFC 160, tRAS 28, tRP 12, tRCD 12
+            c.channels = 1;
+            c.refresh = true;
+            c.pagePolicy = policy;
+            c.tRefi = uint32_t(c.refreshFloor()) + extra;
+            ASSERT_NO_THROW(c.validate());
+            for (uint64_t phase = 0; phase < 60; ++phase) {
+                DramModel m(c);
+                const uint64_t arrive = clocks(c, c.tRefi - 40 + phase);
+                m.enqueue(req(1, at(m, 0, 3), arrive));
+                std::vector<DramCompletion> done;
+                uint64_t now = arrive;
+                // Bounded: a livelock would run forever.
+                for (int steps = 0; done.empty() && steps < 1000; ++steps) {
+                    const uint64_t next = m.nextEventPs();
+                    ASSERT_NE(next, kNeverPs);
+                    now = std::max(now, next);
+                    m.advanceTo(now, done);
+                }
+                ASSERT_EQ(done.size(), 1u) << "t_refi " << c.tRefi << ", arrival " << arrive << " ps";
+                EXPECT_LE(done[0].finishPs, arrive + clocks(c, 2 * c.tRefi))
+                    << "t_refi " << c.tRefi << ", arrival " << arrive << " ps";
+            }
+        }
+    }
+    DramConfig tight;
+    tight.refresh = true;
+    tight.tRefi = uint32_t(tight.refreshFloor()); // 212: one clock too few
+    EXPECT_THROW(tight.validate(), InputError);
+}
+
 TEST(DramModel, FixedModelIsLatencyPlusSerialisation)
 {
     DramConfig c = oneChannel();

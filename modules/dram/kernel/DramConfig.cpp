@@ -182,12 +182,26 @@ std::optional<DramConfig::Conflict> DramConfig::conflict() const
         std::string message = what.substr(what.find(':') + 2);
         return Conflict{key.substr(key.find('.') + 1), message.substr(0, message.rfind(" (got ")), "", ""};
     }
-    // A refresh interval must leave room for closing the banks (tRP) and the refresh itself (tRFC).
-    if (refresh && tRefi <= tRfc + tRp)
-        return Conflict{
-            "t_rfc", "must be less than dram.t_refi - dram.t_rp = " + n(tRefi) + " - " + n(tRp) + " when refresh is on",
-            "t_refi",
-            "must be greater than dram.t_rfc = " + n(tRfc) + " + dram.t_rp = " + n(tRp) + " when refresh is on"};
+    // Between two refreshes a row must open, be read and close: a due refresh closes
+    // the open rows (PRE no earlier than tRAS after the ACT and tRdToPre after a RD,
+    // then tRP) and blocks the banks for tRFC, so a refresh may end up to
+    // max(tRAS, tRdToPre) + tRP + tRFC after it fell due. With less than tRCD left
+    // before the next one, an ACT issued just before it never reaches its RD: AT
+    // opened and closed the same row forever (t_refi = 200 on the default device).
+    if (refresh && tRefi <= refreshFloor()) {
+        const std::string parts = n(tRp) + " + " + n(std::max({tRas, tBurst, tRtp})) + " + " + n(tRcd);
+        return Conflict{"t_rfc",
+                        "must be less than dram.t_refi - dram.t_rp - max(dram.t_ras, dram.t_burst, dram.t_rtp) - "
+                        "dram.t_rcd = " +
+                            n(tRefi) + " - (" + parts +
+                            ") when refresh is on (a row must open, be read and close "
+                            "between two refreshes)",
+                        "t_refi",
+                        "must be greater than dram.t_rfc + dram.t_rp + max(dram.t_ras, dram.t_burst, dram.t_rtp) + "
+                        "dram.t_rcd = " +
+                            n(tRfc) + " + " + parts +
+                            " when refresh is on (a row must open, be read and close between two refreshes)"};
+    }
     return std::nullopt;
 }
 

@@ -3,6 +3,7 @@
 // datasheet-class values, validate() rejects nonsense with the config key at fault.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -123,7 +124,9 @@ struct DramConfig {
                  Choices<DramPagePolicy>{{"open", DramPagePolicy::Open}, {"closed", DramPagePolicy::Closed}},
                  "Row buffer policy: keep rows open, or precharge after every access.");
         v.flag("refresh", refresh, "Model refresh (all-bank REF every t_refi, blocking for t_rfc).");
-        v.count("t_refi", tRefi, 1, 1000000, "Refresh interval (tREFI), DRAM cycles.");
+        v.count("t_refi", tRefi, 1, 1000000,
+                "Refresh interval (tREFI), DRAM cycles; with refresh on, more than t_rfc + t_rp + "
+                "max(t_ras, t_burst, t_rtp) + t_rcd.");
         v.count("t_rfc", tRfc, 1, 1000000, "Refresh cycle time (tRFC), DRAM cycles.");
         v.count("queue_depth", queueDepth, 1, 65536, "Request queue entries per channel.");
         v.choice("backlog", backlog,
@@ -176,6 +179,8 @@ struct DramConfig {
         return *this;
     }
 
+    // With refresh on, tRefi must exceed this many clocks (see conflict()).
+    uint64_t refreshFloor() const { return uint64_t(tRfc) + tRp + std::max({tRas, tBurst, tRtp}) + tRcd; }
     uint64_t clockPs() const;
     uint32_t banksPerGroup() const { return banks / bankGroups; }
     uint32_t bankGroupOf(uint32_t bank) const { return bank / banksPerGroup(); }
