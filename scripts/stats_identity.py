@@ -153,11 +153,15 @@ def main():
         for prot in PROTECTED:
             if fnmatch.fnmatchcase(pat, prot) or fnmatch.fnmatchcase(prot, pat):
                 sys.exit(f"stats_identity: intended difference {pat} touches protected field {prot}")
-    work, names = sys.argv[1], sys.argv[2:]
     allowed = [a for a in os.environ.get("STATS_IDENTITY_MODEL_CHANGES", "").split(",") if a]
     for a in allowed:
         if a not in MODEL_CHANGES:
-            sys.exit(f"stats_identity: --allow-model-change {a}: unknown (known: {', '.join(MODEL_CHANGES)})")
+            print(f"stats_identity: --allow-model-change {a}: unknown (known: {', '.join(MODEL_CHANGES)})",
+                  file=sys.stderr)
+            sys.exit(2)
+    if sys.argv[1:] == ["--check-names"]:  # the shell script's check before any run
+        return 0
+    work, names = sys.argv[1], sys.argv[2:]
     at_cases = [c for a in allowed for c in MODEL_CHANGES[a][0]]
     for a in allowed:
         cases, why = MODEL_CHANGES[a]

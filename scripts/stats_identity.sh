@@ -41,6 +41,8 @@ while [ $# -gt 0 ]; do
   shift
 done
 for b in "$old" "$new"; do [ -x "$b" ] || { echo "stats_identity: not an executable: $b" >&2; exit 2; }; done
+# An unknown --allow-model-change name is refused before anything runs.
+STATS_IDENTITY_MODEL_CHANGES=$atchanges /usr/bin/python3 "$here/scripts/stats_identity.py" --check-names || exit 2
 scenes=${SCENES_DIR:-$here/../shared/scenes}
 jobs=${JOBS:-2}
 if [ -n "$keep" ]; then work=$keep; mkdir -p "$work"; else work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; fi
