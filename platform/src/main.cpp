@@ -90,6 +90,8 @@ void addRunCommand(CLI::App& app, Commands& c)
     runCmd->add_option("--cache-dir", run.cacheDir,
                        "Memory-image cache folder (default $GRUG_CACHE_DIR or ~/.cache/grugsim; 'none' disables)");
     runCmd->add_flag("--quiet,-q", run.quiet, "No summary table and no progress (warnings and errors still print)");
+    runCmd->add_flag("--print-config", run.printConfig,
+                     "Check the configuration, print it resolved (every key, as config.resolved.toml) and run nothing");
 }
 
 void addDramCommand(CLI::App& app, Commands& c)

@@ -2,7 +2,7 @@
 # Error messages that name what the user wrote: the flag (not the key it sets), a
 # duplicate flag, a value with a fourth number, a leaf where a table is, a cache
 # folder that is a file, and a failed ladder rung (its exit code and error text,
-# not a wait status). Every case: exit code 2. Usage: cli_messages.sh GRUGSIM WORK_DIR
+# not a wait status), and `run --print-config`. Every error case: exit code 2. Usage: cli_messages.sh GRUGSIM WORK_DIR
 set -uo pipefail
 grugsim=$1 work=$2
 rm -rf "$work" && mkdir -p "$work"
@@ -41,5 +41,16 @@ expect "--cache-dir $work/plainfile: is a file" "" -- "$grugsim" cache list --ca
 expect "ladder: rung 'functional' failed with exit code 2; its error:" "(512)" -- \
   "$grugsim" ladder -q --scene proc:nope --cache-dir none --out "$work/ladder"
 grep -qF 'unknown kind "nope"' "$work/stderr" || { echo "FAIL: the ladder does not relay the rung's error"; cat "$work/stderr"; fails=$((fails+1)); }
+# run --print-config: a bad value is refused as a run refuses it; a good config is
+# printed resolved (flags and --set applied), runs nothing, writes no --out, and
+# reads back to the same text.
+expect "--set: dram.t_rcd: must be in 1..1000000 (got 0)" "" -- "$grugsim" run --print-config --set dram.t_rcd=0
+if "$grugsim" run --print-config --cores 8 --set dram.queue_depth=7 --out "$work/pc-out" > "$work/pc.toml" 2> "$work/pc.err" \
+   && grep -qx "count = 8" "$work/pc.toml" && grep -qx "queue_depth = 7" "$work/pc.toml" && [ ! -e "$work/pc-out" ] \
+   && "$grugsim" run --print-config --config "$work/pc.toml" | cmp -s - "$work/pc.toml"; then
+  echo "ok: run --print-config prints the resolved config and runs nothing"
+else
+  echo "FAIL: run --print-config"; cat "$work/pc.err"; fails=$((fails+1))
+fi
 [ $fails -eq 0 ] || { echo "cli_messages: $fails failures"; exit 1; }
 echo "cli_messages: every message names what was written"

@@ -538,6 +538,10 @@ int runCommand(const RunOptions& opt)
     const ImageBuildParams bp =
         buildParamsFrom(p, p.run.scheme != RunParams::Scheme::Grug, p.run.scheme != RunParams::Scheme::Kd);
     rejectUnmodelled(p, cfg, timed);
+    if (opt.printConfig) {
+        std::cout << cfg.resolvedToml(); // every key, checked, as config.resolved.toml would hold it
+        return 0;
+    }
     checkOutputs(opt, p, cfg);
     const std::string cacheDir = resolveCacheDir(opt.cacheDir); // before any work, like the outputs
     checkMemory(opt, p, schemes.size(), timed);

@@ -21,6 +21,7 @@ struct RunOptions {
     std::string outDir;
     std::string cacheDir; // "" = default, "none" = off
     bool quiet = false;
+    bool printConfig = false; // print the resolved config (validated) and run nothing
 };
 
 // Returns the process exit code. InputError propagates to main (exit 2).
