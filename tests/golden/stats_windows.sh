@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # stats.max_windows bounds every per-window series: a tiny stats.window_ns used to
 # grow them without bound (GBs of stats.json, then std::bad_alloc). Now such a run
-# stops with exit 2 naming the key, in seconds and in bounded memory; a run within
+# stops with exit 2 naming the key and how far each scheme got (a scheme whose last ray
+# finished long before is more likely stuck), in seconds and in bounded memory; a run within
 # the bound is unaffected. Usage: stats_windows.sh GRUGSIM WORK_DIR
 set -uo pipefail
 grugsim=$1 work=$2
@@ -24,6 +25,8 @@ fi
 rc=$?
 if [ $rc -ne 2 ] || ! grep -qF "stats.max_windows = 2" "$work/stderr"; then
   echo "FAIL ($rc, want 2): lt past stats.max_windows=2"; cat "$work/stderr"; fails=$((fails+1))
+elif ! grep -qE "with rays still running \(kd: [0-9]+ of 16 done(, the last at [0-9.e+]+ ns)?\)" "$work/stderr"; then
+  echo "FAIL: the message does not say how far the scheme got"; cat "$work/stderr"; fails=$((fails+1))
 else
   echo "ok: lt stops at stats.max_windows=2"
 fi

@@ -83,6 +83,7 @@ public:
             for (auto& f : m_listeners) f(timePs);
     }
     bool exhausted() const { return m_next == m_jobs.size() && m_done == m_jobs.size(); }
+    size_t done() const { return m_done; }
     void onMore(std::function<void(uint64_t)> f) { m_listeners.push_back(std::move(f)); }
     const std::vector<RayJob>& jobs() const { return m_jobs; }
     const std::vector<RayResult>& results() const { return m_results; }

@@ -63,6 +63,8 @@ public:
     // The jobs, moved out once the run is over and reported (jobs() is empty then).
     std::vector<RayJob> takeJobs() { return m_source.takeJobs(); }
     bool allRaysFinished() const { return m_source.exhausted(); }
+    size_t raysDone() const { return m_source.done(); }
+    size_t raysKnown() const { return m_source.size(); } // so far: secondary rays join as they are made
     // Functional figures (reads by region, ops, hits) summed over the cores.
     SchemeStats functionalStats() const;
     TimedReport report() const; // stats.json schemes.<s>.timed

@@ -152,12 +152,22 @@ bool simulate(const TimedSpec& spec, const Machines& machines, uint64_t& limitPs
     return true;
 }
 
-[[noreturn]] void failWindows(const TimedSpec& spec, uint64_t limitPs)
+[[noreturn]] void failWindows(const TimedSpec& spec, const Machines& machines, uint64_t limitPs)
 {
     std::ostringstream msg;
     msg << "stats.max_windows = " << spec.maxWindows << ": the run simulated past " << double(limitPs) * 1e-3 << " ns ("
         << spec.maxWindows << " windows of stats.window_ns = " << double(spec.windowPs) * 1e-3
-        << ") with rays still running; set a larger stats.window_ns (or raise stats.max_windows)";
+        << ") with rays still running (";
+    // How far each scheme got: a scheme whose last ray finished long before the limit
+    // is more likely stuck than slow.
+    for (size_t i = 0; i < machines.size(); ++i) {
+        const SchemeMachine& m = *machines[i];
+        uint64_t lastPs = 0;
+        for (const RayResult& r : m.results()) lastPs = std::max(lastPs, r.endPs);
+        msg << (i ? "; " : "") << m.name() << ": " << m.raysDone() << " of " << m.raysKnown() << " done";
+        if (m.raysDone()) msg << ", the last at " << double(lastPs) * 1e-3 << " ns";
+    }
+    msg << "); set a larger stats.window_ns (or raise stats.max_windows)";
     throw InputError(msg.str());
 }
 
@@ -225,7 +235,7 @@ std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vecto
     if (!simulate(spec, machines, limitPs)) {
         progress.finish();
         if (vcd) vcd->discard();
-        failWindows(spec, limitPs);
+        failWindows(spec, machines, limitPs);
     }
     if (wallSeconds) *wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     progress.finish();
