@@ -66,8 +66,8 @@ TimedSpec timedSpecFrom(const Params& p)
     t.quantumPs = uint64_t(p.lt.quantumNs * 1000.0 + 0.5);
     t.ltContention = p.lt.contention;
     t.cores = uint32_t(p.core.count);
-    const uint64_t period = uint64_t(1e6 / p.core.clockMhz + 0.5);
-    t.windowPs = uint64_t(p.stats.windowNs * 1000.0 + 0.5);
+    const uint64_t period = p.core.periodPs();
+    t.windowPs = p.stats.windowPs();
     t.maxWindows = uint64_t(p.stats.maxWindows);
     static_cast<CoreConfig&>(t.timing) = p.core; // the core's and its GrUG unit's own configs
     static_cast<GrugUnitConfig&>(t.timing) = p.grugUnit;

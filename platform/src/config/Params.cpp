@@ -403,10 +403,8 @@ Params Params::fromConfig(Config& c)
     p.effects = EffectsParams::fromConfig(c);
     p.energy = EnergyParams::fromConfig(c);
     // What the interconnect and the table memory take from other tables.
-    const uint64_t periodPs = uint64_t(1e6 / p.core.clockMhz + 0.5),
-                   windowPs = uint64_t(p.stats.windowNs * 1000.0 + 0.5);
-    p.noc.periodPs = p.table.periodPs = periodPs;
-    p.noc.windowPs = p.table.windowPs = windowPs;
+    p.noc.periodPs = p.table.periodPs = p.core.periodPs();
+    p.noc.windowPs = p.table.windowPs = p.stats.windowPs();
     p.noc.ltContention = p.lt.contention;
     if (p.run.mode == RunParams::Mode::Lt && !p.noc.roundRobin)
         c.fail("interconnect.arbitration", "run.mode = \"lt\" cannot model it: LT books the request calendar in "

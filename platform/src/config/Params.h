@@ -89,6 +89,9 @@ struct CoreParams : CoreConfig {
     int count = 4;
     double clockMhz = 1000;
 
+    // The clock period in whole picoseconds (every timed block on this clock uses it).
+    uint64_t periodPs() const { return uint64_t(1e6 / clockMhz + 0.5); }
+
     static CoreParams fromConfig(Config& c);
 };
 
@@ -166,6 +169,8 @@ struct TraceParams {
 struct StatsParams {
     double windowNs = 1000;
     int64_t maxWindows = 1000000; // bound on every per-window series (memory, stats.json size)
+
+    uint64_t windowPs() const { return uint64_t(windowNs * 1000.0 + 0.5); }
 
     static StatsParams fromConfig(Config& c);
 };
