@@ -13,49 +13,39 @@
 namespace grug {
 
 // Intervals live in a sorted vector (bookings mostly land at or near its end, and
-// prune() drops a prefix), which costs no allocation per booking.
+// prune() drops a prefix), which costs no allocation per booking; an insert moves
+// whichever side of it is shorter, into the pruned prefix's slack when there is some.
 class Calendar {
 public:
     // The earliest start >= t at which [start, start + duration) is free.
     uint64_t earliest(uint64_t t, uint64_t duration) const
     {
-        // First interval that ends after t (ends are sorted, as the intervals are disjoint).
-        auto it = std::upper_bound(m_busy.begin() + long(m_head), m_busy.end(), t,
-                                   [](uint64_t v, const Interval& i) { return v < i.end; });
-        while (it != m_busy.end() && it->start < t + duration) {
-            if (it->end > t) t = it->end;
-            ++it;
-        }
+        for (size_t at = firstEndingAfter(t); at < m_busy.size() && m_busy[at].start < t + duration; ++at)
+            if (m_busy[at].end > t) t = m_busy[at].end;
         return t;
     }
     // Books [start, start + duration) at the earliest start >= t; returns start.
+    // One search: the scan of earliest() ends where the booking goes.
     uint64_t reserve(uint64_t t, uint64_t duration)
     {
         if (duration == 0) return t;
-        t = earliest(t, duration);
-        book(t, duration);
+        size_t at = firstEndingAfter(t);
+        while (at < m_busy.size() && m_busy[at].start < t + duration) {
+            if (m_busy[at].end > t) t = m_busy[at].end;
+            ++at;
+        }
+        // Every interval before `at` ends at or before t; m_busy[at] starts at or after the end.
+        place(at, t, t + duration);
         return t;
     }
     // Books an interval known to be free (from earliest()).
     void book(uint64_t t, uint64_t duration)
     {
         if (duration == 0) return;
-        const uint64_t end = t + duration;
-        // First interval starting at or after t; merge with touching neighbours.
-        auto next = std::lower_bound(m_busy.begin() + long(m_head), m_busy.end(), t,
-                                     [](const Interval& i, uint64_t v) { return i.start < v; });
-        const bool joinPrev = next != m_busy.begin() + long(m_head) && std::prev(next)->end == t;
-        const bool joinNext = next != m_busy.end() && next->start == end;
-        if (joinPrev && joinNext) {
-            std::prev(next)->end = next->end;
-            m_busy.erase(next);
-        } else if (joinPrev) {
-            std::prev(next)->end = end;
-        } else if (joinNext) {
-            next->start = t;
-        } else {
-            m_busy.insert(next, {t, end});
-        }
+        // First interval starting at or after t.
+        const auto next = std::lower_bound(m_busy.begin() + long(m_head), m_busy.end(), t,
+                                           [](const Interval& i, uint64_t v) { return i.start < v; });
+        place(size_t(next - m_busy.begin()), t, t + duration);
     }
     // Forgets intervals that end at or before t (nothing can be booked before t any more).
     void prune(uint64_t t)
@@ -71,6 +61,42 @@ public:
     uint64_t lastEnd() const { return intervals() ? m_busy.back().end : 0; }
 
 private:
+    size_t firstEndingAfter(uint64_t t) const
+    {
+        // Ends are sorted, as the intervals are disjoint.
+        return size_t(std::upper_bound(m_busy.begin() + long(m_head), m_busy.end(), t,
+                                       [](uint64_t v, const Interval& i) { return v < i.end; }) -
+                      m_busy.begin());
+    }
+    // Adds the free [t, end) before m_busy[at] (the first interval starting at or after
+    // end), merged with touching neighbours. An insert or an erase moves the shorter
+    // side: the tail, or the live prefix into the pruned slack before it.
+    void place(size_t at, uint64_t t, uint64_t end)
+    {
+        const bool joinPrev = at > m_head && m_busy[at - 1].end == t;
+        const bool joinNext = at < m_busy.size() && m_busy[at].start == end;
+        if (joinPrev && joinNext) {
+            m_busy[at - 1].end = m_busy[at].end;
+            if (at - m_head < m_busy.size() - at) { // drop m_busy[at]: shift the prefix right
+                std::move_backward(m_busy.begin() + long(m_head), m_busy.begin() + long(at),
+                                   m_busy.begin() + long(at) + 1);
+                ++m_head;
+            } else {
+                m_busy.erase(m_busy.begin() + long(at));
+            }
+        } else if (joinPrev) {
+            m_busy[at - 1].end = end;
+        } else if (joinNext) {
+            m_busy[at].start = t;
+        } else if (m_head > 0 && at - m_head < m_busy.size() - at) { // shift the prefix left
+            std::move(m_busy.begin() + long(m_head), m_busy.begin() + long(at), m_busy.begin() + long(m_head) - 1);
+            --m_head;
+            m_busy[at - 1] = {t, end};
+        } else {
+            m_busy.insert(m_busy.begin() + long(at), {t, end});
+        }
+    }
+
     // [start, end), disjoint, sorted. A plain struct, so inserting moves the tail
     // with one memmove (std::pair's assignment is not trivial: element by element).
     struct Interval {

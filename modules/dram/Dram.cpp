@@ -14,7 +14,7 @@ using namespace sc_core;
 Dram::Dram(const sc_module_name& name, const DramConfig& cfg, bool ltContention, const MemoryImage& img,
            uint64_t windowPs)
     : sc_module(name), tSocket("tSocket"), m_cfg(cfg), m_img(img), m_front(cfg), m_reservation(cfg, ltContention),
-      m_occ(windowPs), m_windowPs(windowPs)
+      m_occ(windowPs), m_windowPs(windowPs), m_clockPs(cfg.clockPs())
 {
     tSocket.register_nb_transport_fw(this, &Dram::nbFw);
     tSocket.register_b_transport(this, &Dram::bTransport);
@@ -33,6 +33,12 @@ void Dram::countBanks(uint64_t addr, uint32_t bytes, Region region)
     }
 }
 
+void Dram::countBursts(const std::vector<DramAddress>& bursts, Region region)
+{
+    if (m_bankRegionBursts.empty()) return;
+    for (const DramAddress& a : bursts) ++m_bankRegionBursts[size_t(a.channel) * m_cfg.banks + a.bank][size_t(region)];
+}
+
 void Dram::serve(tlm::tlm_generic_payload& p)
 {
     std::memcpy(p.get_data_ptr(), m_img.atAddress(p.get_address(), p.get_data_length()), p.get_data_length());
@@ -48,7 +54,7 @@ void Dram::account(const tlm::tlm_generic_payload& p, uint64_t finishPs)
         if (m_windowBytes.size() <= w) m_windowBytes.resize(w + 1, 0);
         m_windowBytes[w] += p.get_data_length();
     }
-    m_latency.add(finishPs - t.arrivePs, m_cfg.clockPs());
+    m_latency.add(finishPs - t.arrivePs, m_clockPs);
 }
 
 tlm::tlm_sync_enum Dram::nbFw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_time& d)
@@ -99,7 +105,7 @@ void Dram::bTransport(tlm::tlm_generic_payload& p, sc_time& d)
     info(p).arrivePs = arrive;
     m_reservation.prune(now); // no core's local time is behind the kernel's
     const uint64_t finish = m_reservation.reserve(p.get_address(), p.get_data_length(), arrive);
-    countBanks(p.get_address(), p.get_data_length(), info(p).region);
+    countBursts(m_reservation.bursts(), info(p).region); // decoded once, by the reservation
     if (m_trace) m_trace->record(p.get_address(), p.get_data_length(), arrive);
     serve(p);
     account(p, finish);

@@ -41,6 +41,7 @@ private:
     DramChannelReport channelReport(uint32_t c, uint64_t endPs, bool at) const;
     void account(const tlm::tlm_generic_payload& p, uint64_t finishPs);
     void countBanks(uint64_t addr, uint32_t bytes, Region region); // bursts per bank and region
+    void countBursts(const std::vector<DramAddress>& bursts, Region region);
     DramBanksReport banksReport() const;
 
     DramConfig m_cfg;
@@ -57,6 +58,7 @@ private:
     std::vector<uint64_t> m_windowBytes;
     std::array<uint64_t, kRegionCount> m_regionBytes{};
     WaitStats m_latency;
+    uint64_t m_clockPs; // the DRAM clock period (DramConfig::clockPs() computes it)
     // Banked model: bursts requested per (channel x banks + bank) and region, at arrival.
     std::vector<std::array<uint64_t, kRegionCount>> m_bankRegionBursts;
 };

@@ -68,7 +68,18 @@ TEST(Calendar, AgreesWithABruteForceTimelineInAnyCallOrder)
                 if (free) break;
             }
             for (uint64_t k = want; k < want + d; ++k) busy[k] = true;
-            ASSERT_EQ(c.reserve(t, d), want) << "seed " << seed << " booking " << i;
+            // Both ways of booking: reserve(), and earliest() then book() (DramCalendar's).
+            if (i % 3 == 0) {
+                ASSERT_EQ(c.earliest(t, d), want) << "seed " << seed << " booking " << i;
+                c.book(want, d);
+            } else {
+                ASSERT_EQ(c.reserve(t, d), want) << "seed " << seed << " booking " << i;
+            }
+            // The calendar holds the busy runs that end after the prune time, each as one
+            // interval (touching bookings merge).
+            size_t runs = 0;
+            for (uint64_t k = floor; k < busy.size(); ++k) runs += busy[k] && (k + 1 == busy.size() || !busy[k + 1]);
+            ASSERT_EQ(c.intervals(), runs) << "seed " << seed << " booking " << i;
             if (i % 25 == 24) c.prune(floor += r.next(60));
         }
     }

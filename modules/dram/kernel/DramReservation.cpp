@@ -16,6 +16,8 @@ DramReservation::DramReservation(const DramConfig& cfg, bool contention)
     m_stats.resize(n);
     if (!m_contention) m_idle.assign(n, m_fresh);
     m_queued.resize(n);
+    m_touched.assign(m_cfg.channels, 0);
+    m_lastRd.assign(m_cfg.channels, 0);
 }
 
 uint64_t DramReservation::admission(uint32_t channel, uint64_t t) const
@@ -131,26 +133,26 @@ uint64_t DramReservation::reserve(uint64_t addr, uint32_t bytes, uint64_t nowPs)
     bursts.clear();
     for (uint64_t i = 0; i < n; ++i) bursts.push_back(m_decoder.decode(base + i * m_decoder.burstBytes()));
 
-    uint64_t finish = 0;
-    std::vector<uint8_t>& touched = m_touched;
-    touched.assign(m_cfg.channels, 0);
+    // The channels the request needs, each once (m_touched is all zero between calls).
+    std::vector<uint32_t>& chans = m_chans;
+    chans.clear();
+    for (const DramAddress& a : bursts)
+        if (!m_touched[a.channel]) m_touched[a.channel] = 1, chans.push_back(a.channel);
+    for (uint32_t c : chans) {
+        m_touched[c] = 0;
+        m_lastRd[c] = 0;
+        // Without contention each request books a private, idle copy of its channels.
+        if (!m_contention) m_idle[c] = m_fresh;
+    }
     // Back-pressure: the request enters once every channel it needs has room.
     uint64_t entry = t;
     if (m_contention) {
-        for (const DramAddress& a : bursts) touched[a.channel] = 1;
-        for (uint32_t c = 0; c < m_cfg.channels; ++c)
-            if (touched[c]) entry = std::max(entry, admission(c, t));
+        for (uint32_t c : chans) entry = std::max(entry, admission(c, t));
         entry = m_fresh.alignUp(entry);
     }
-    std::vector<uint64_t>& lastRd = m_lastRd;
-    lastRd.assign(m_cfg.channels, 0);
+    uint64_t finish = 0;
     for (size_t i = 0; i < bursts.size(); ++i) {
         const DramAddress& a = bursts[i];
-        if (!touched[a.channel]) {
-            // Without contention each request books a private, idle copy of its channels.
-            if (!m_contention) m_idle[a.channel] = m_fresh;
-            touched[a.channel] = 1;
-        }
         // Closed page: one access per row of the request, as in DramChannel.
         bool autoPre = m_cfg.pagePolicy == DramPagePolicy::Closed;
         for (size_t j = i + 1; j < bursts.size() && autoPre; ++j)
@@ -158,13 +160,12 @@ uint64_t DramReservation::reserve(uint64_t addr, uint32_t bytes, uint64_t nowPs)
         const uint64_t done = m_contention ? m_calendar.book(a, request, autoPre, entry, m_stats[a.channel])
                                            : reserveIdleBurst(m_idle[a.channel], m_stats[a.channel], a, autoPre, t);
         finish = std::max(finish, done);
-        lastRd[a.channel] = std::max(lastRd[a.channel], done - m_t.tCl - m_t.tBurst);
+        m_lastRd[a.channel] = std::max(m_lastRd[a.channel], done - m_t.tCl - m_t.tBurst);
     }
-    for (uint32_t c = 0; c < m_cfg.channels; ++c) {
-        if (!touched[c]) continue;
+    for (uint32_t c : chans) {
         if (m_contention) {
             ChannelQueue& q = m_queued[c];
-            const Queued e{lastRd[c], entry};
+            const Queued e{m_lastRd[c], entry};
             q.byExit.insert(std::upper_bound(q.byExit.begin() + long(q.exitHead), q.byExit.end(), e.exit,
                                              [](uint64_t v, const Queued& x) { return v < x.exit; }),
                             e);

@@ -38,6 +38,8 @@ public:
     // Time in [0, endPs) with a row open or refreshing (contention on; 0 otherwise).
     uint64_t activeResidencyPs(uint32_t channel, uint64_t endPs) const;
     bool contention() const { return m_contention; }
+    // The bursts of the last reserve() of the banked model, decoded (empty for the fixed model).
+    const std::vector<DramAddress>& bursts() const { return m_bursts; }
 
 private:
     uint64_t reserveFixed(uint32_t bytes, uint64_t nowPs);
@@ -70,7 +72,8 @@ private:
     uint64_t m_nextQueuePrune = 0;
     uint64_t admission(uint32_t channel, uint64_t t) const;
     std::vector<DramAddress> m_bursts; // scratch, per request
-    std::vector<uint8_t> m_touched;    // scratch: channels of the request
+    std::vector<uint32_t> m_chans;     // scratch: the channels of the request, each once
+    std::vector<uint8_t> m_touched;    // scratch: per channel, zero between requests
     std::vector<uint64_t> m_lastRd;    // scratch: per channel, the request's last RD
     std::vector<DramStats> m_stats;
     TimingChecker m_fresh;             // an idle, precharged channel
