@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace grug {
@@ -17,9 +19,16 @@ namespace grug {
 // whichever side of it is shorter, into the pruned prefix's slack when there is some.
 class Calendar {
 public:
+    // Every booking lasts at least minDuration (a clock period, a fixed slot): a gap
+    // shorter than that can never hold one, so it is merged into its neighbours as
+    // if booked. That changes no answer and keeps the calendar short, since bookings
+    // at times off this resource's clock grid leave such slivers between them.
+    explicit Calendar(uint64_t minDuration = 1) : m_min(minDuration < 1 ? 1 : minDuration) {}
+
     // The earliest start >= t at which [start, start + duration) is free.
     uint64_t earliest(uint64_t t, uint64_t duration) const
     {
+        checkDuration(duration);
         for (size_t at = firstEndingAfter(t); at < m_busy.size() && m_busy[at].start < t + duration; ++at)
             if (m_busy[at].end > t) t = m_busy[at].end;
         return t;
@@ -29,6 +38,7 @@ public:
     uint64_t reserve(uint64_t t, uint64_t duration)
     {
         if (duration == 0) return t;
+        checkDuration(duration);
         size_t at = firstEndingAfter(t);
         while (at < m_busy.size() && m_busy[at].start < t + duration) {
             if (m_busy[at].end > t) t = m_busy[at].end;
@@ -42,6 +52,7 @@ public:
     void book(uint64_t t, uint64_t duration)
     {
         if (duration == 0) return;
+        checkDuration(duration);
         // First interval starting at or after t.
         const auto next = std::lower_bound(m_busy.begin() + long(m_head), m_busy.end(), t,
                                            [](const Interval& i, uint64_t v) { return i.start < v; });
@@ -68,13 +79,23 @@ private:
                                        [](uint64_t v, const Interval& i) { return v < i.end; }) -
                       m_busy.begin());
     }
+    void checkDuration(uint64_t duration) const
+    {
+        if (duration != 0 && duration < m_min) tooShort(duration, m_min);
+    }
+    [[noreturn]] __attribute__((noinline, cold)) static void tooShort(uint64_t duration, uint64_t minimum)
+    {
+        throw std::logic_error("calendar booking of " + std::to_string(duration) +
+                               " ps, shorter than its declared minimum of " + std::to_string(minimum));
+    }
     // Adds the free [t, end) before m_busy[at] (the first interval starting at or after
-    // end), merged with touching neighbours. An insert or an erase moves the shorter
-    // side: the tail, or the live prefix into the pruned slack before it.
+    // end), merged with the neighbours it touches or leaves a gap shorter than m_min
+    // to. An insert or an erase moves the shorter side: the tail, or the live prefix
+    // into the pruned slack before it.
     void place(size_t at, uint64_t t, uint64_t end)
     {
-        const bool joinPrev = at > m_head && m_busy[at - 1].end == t;
-        const bool joinNext = at < m_busy.size() && m_busy[at].start == end;
+        const bool joinPrev = at > m_head && t - m_busy[at - 1].end < m_min;
+        const bool joinNext = at < m_busy.size() && m_busy[at].start - end < m_min;
         if (joinPrev && joinNext) {
             m_busy[at - 1].end = m_busy[at].end;
             if (at - m_head < m_busy.size() - at) { // drop m_busy[at]: shift the prefix right
@@ -102,6 +123,7 @@ private:
     struct Interval {
         uint64_t start, end;
     };
+    uint64_t m_min;
     std::vector<Interval> m_busy;
     size_t m_head = 0; // m_busy[0, m_head) are pruned
 };

@@ -49,18 +49,18 @@ struct Lcg {
         return (s >> 33) % n;
     }
 };
-} // namespace
-
-TEST(Calendar, AgreesWithABruteForceTimelineInAnyCallOrder)
+// Random bookings of at least `minimum`, in random order, against a bitmap of busy
+// time units; the calendar holds the bitmap's busy runs that end after the prune
+// time, runs closer than `minimum` counted as one (the calendar merges such gaps).
+void agreesWithBruteForce(uint64_t minimum)
 {
-    // Random bookings, in random order, against a bitmap of busy time units.
     for (uint64_t seed = 1; seed <= 20; ++seed) {
         Lcg r{seed};
-        Calendar c;
+        Calendar c(minimum);
         std::vector<bool> busy(4096, false);
         uint64_t floor = 0; // prune time: nothing is asked before it
         for (int i = 0; i < 300; ++i) {
-            const uint64_t t = floor + r.next(600), d = 1 + r.next(12);
+            const uint64_t t = floor + r.next(600), d = minimum + r.next(12);
             uint64_t want = t;
             for (;; ++want) {
                 bool free = true;
@@ -70,17 +70,41 @@ TEST(Calendar, AgreesWithABruteForceTimelineInAnyCallOrder)
             for (uint64_t k = want; k < want + d; ++k) busy[k] = true;
             // Both ways of booking: reserve(), and earliest() then book() (DramCalendar's).
             if (i % 3 == 0) {
-                ASSERT_EQ(c.earliest(t, d), want) << "seed " << seed << " booking " << i;
+                ASSERT_EQ(c.earliest(t, d), want) << "minimum " << minimum << " seed " << seed << " booking " << i;
                 c.book(want, d);
             } else {
-                ASSERT_EQ(c.reserve(t, d), want) << "seed " << seed << " booking " << i;
+                ASSERT_EQ(c.reserve(t, d), want) << "minimum " << minimum << " seed " << seed << " booking " << i;
             }
-            // The calendar holds the busy runs that end after the prune time, each as one
-            // interval (touching bookings merge).
             size_t runs = 0;
-            for (uint64_t k = floor; k < busy.size(); ++k) runs += busy[k] && (k + 1 == busy.size() || !busy[k + 1]);
-            ASSERT_EQ(c.intervals(), runs) << "seed " << seed << " booking " << i;
+            uint64_t lastEnd = 0;
+            bool any = false;
+            for (uint64_t k = 0; k < busy.size(); ++k) {
+                if (!busy[k] || (k > 0 && busy[k - 1])) continue; // a run starts at k
+                uint64_t end = k;
+                while (end < busy.size() && busy[end]) ++end;
+                const bool merged = any && k - lastEnd < minimum;
+                if (!merged && any && lastEnd > floor) ++runs; // the run before is complete
+                any = true;
+                lastEnd = end;
+            }
+            if (any && lastEnd > floor) ++runs;
+            ASSERT_EQ(c.intervals(), runs) << "minimum " << minimum << " seed " << seed << " booking " << i;
             if (i % 25 == 24) c.prune(floor += r.next(60));
         }
     }
+}
+} // namespace
+
+TEST(Calendar, AgreesWithABruteForceTimelineInAnyCallOrder)
+{
+    agreesWithBruteForce(1);
+}
+
+TEST(Calendar, GapsShorterThanTheMinimumBookingChangeNoAnswer)
+{
+    agreesWithBruteForce(3);
+    agreesWithBruteForce(7);
+    Calendar c(10);
+    EXPECT_THROW(c.reserve(0, 5), std::logic_error) << "a booking shorter than the declared minimum";
+    EXPECT_EQ(c.reserve(0, 0), 0u) << "an empty booking books nothing";
 }

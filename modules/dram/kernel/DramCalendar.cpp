@@ -17,8 +17,11 @@ DramCalendar::DramCalendar(const DramConfig& cfg)
         ch.banks.resize(m_cfg.banks);
         ch.counts.resize(m_cfg.banks);
         ch.nextRefresh = m_cfg.refresh ? m_t.tRefi : kNeverPs;
-        if (m_groupRd) ch.groupRd.resize(m_cfg.bankGroups);
-        if (m_groupAct) ch.groupAct.resize(m_cfg.bankGroups);
+        // Each calendar's bookings all last the same time, its minimum.
+        ch.bus = Calendar(m_t.tRdToRd);
+        ch.act = Calendar(m_t.tRrdS);
+        if (m_groupRd) ch.groupRd.assign(m_cfg.bankGroups, Calendar(m_t.tRdToRdBg));
+        if (m_groupAct) ch.groupAct.assign(m_cfg.bankGroups, Calendar(m_t.tRrdL));
     }
 }
 
@@ -212,31 +215,33 @@ uint64_t DramCalendar::book(const DramAddress& a, uint64_t request, bool autoPre
     // Every new epoch activates at or after t, so its RD is no earlier than t + tRCD:
     // a hit that reads by then is chosen whatever (b) finds (ties go to the hit).
     const bool hitWins = hit.valid && hit.rd <= t + m_t.tRcd;
+    // The shortest epoch: ACT, then PRE no earlier than tRAS or the RD's tRCD + tRdToPre, then tRP.
+    const uint64_t shortest = std::max(m_t.tRas, m_t.tRcd + m_t.tRdToPre) + m_t.tRp;
     for (long k = long(first) - 1; k < long(n) && !best.valid && !hitWins; ++k) {
-        Option o;
-        o.k = k;
-        if (k < 0) {
-            o.act = t;
-        } else {
+        uint64_t preK = 0, act = t;
+        bool miss = false;
+        if (k >= 0) {
             const Epoch& e = ep[size_t(k)];
             if (e.refresh) {
-                o.preK = e.pre;
+                preK = e.pre;
             } else if (e.pre == kOpen) {
-                o.preK = std::max(e.minPre, t);
-                o.miss = true;
+                preK = std::max(e.minPre, t);
+                miss = true;
             } else {
                 // The row closes when this burst needs the bank, if that is earlier.
-                o.preK = std::max(e.minPre, std::min(e.pre, t));
-                o.miss = e.pre > t;
+                preK = std::max(e.minPre, std::min(e.pre, t));
+                miss = e.pre > t;
             }
-            o.act = std::max(t, o.preK + m_t.tRp);
+            act = std::max(t, preK + m_t.tRp);
         }
         // The slots below only move ACT and RD later, so a gap too short for the
         // unmoved ACT cannot fit: skip it without searching the calendars.
-        if (size_t(k + 1) < n &&
-            std::max(o.act + m_t.tRas, o.act + m_t.tRcd + m_t.tRdToPre) + m_t.tRp > ep[size_t(k + 1)].act)
-            continue;
-        o.act = actSlot(ch, group, o.act);
+        if (size_t(k + 1) < n && act + shortest > ep[size_t(k + 1)].act) continue;
+        Option o;
+        o.k = k;
+        o.preK = preK;
+        o.miss = miss;
+        o.act = actSlot(ch, group, act);
         o.conflict = o.act > t + (o.miss ? m_t.tRp : 0);
         o.rd = readSlot(ch, group, o.act + m_t.tRcd);
         o.minPre = std::max(o.act + m_t.tRas, o.rd + m_t.tRdToPre);

@@ -5,7 +5,8 @@
 namespace grug {
 
 InterconnectKernel::InterconnectKernel(const InterconnectConfig& cfg, uint32_t requesters)
-    : m_cfg(cfg), m_queues(requesters), m_reqOcc(cfg.windowPs), m_respOcc(cfg.windowPs), m_perRequester(requesters, 0)
+    : m_cfg(cfg), m_queues(requesters), m_reqCal(cfg.periodPs), m_respCal(cfg.periodPs), m_reqOcc(cfg.windowPs),
+      m_respOcc(cfg.windowPs), m_perRequester(requesters, 0)
 {
 }
 

@@ -115,7 +115,7 @@ private:
     std::deque<Queued> m_respQueue;             // AT: FIFO
     uint32_t m_next = 0;                        // AT: round-robin pointer
     uint64_t m_reqFreePs = 0, m_respFreePs = 0; // AT: channels busy until
-    Calendar m_reqCal, m_respCal;               // LT bookings (requests arrive out of order there)
+    Calendar m_reqCal, m_respCal;               // LT bookings (requests arrive out of order there), a period or more
     WaitStats m_reqWait, m_respWait;
     Occupancy m_reqOcc, m_respOcc;
     uint64_t m_bytes = 0, m_requests = 0, m_respBusyPs = 0;
