@@ -90,6 +90,15 @@ MODEL_CHANGES = {
     # nothing in the others (their backlog is always empty). docs/paper/TIMED.md.
     "backlog_per_channel": (["queue-full-at", "table-dram-at", "paper-conf-at-*"],
                             "the AT backlog per channel (dram.backlog = per_channel; docs/paper/TIMED.md)"),
+    # AT's table memory gives an access the port that freed last among those free when
+    # its bank is (best fit), not the earliest-free port: an access waiting for a busy
+    # bank no longer holds the port a later access to a free bank could have used. It
+    # moves the AT GrUG figures of the cases with the on-chip table (2 ports) where
+    # table banks collide (default config: table wait 0.0108 -> 0.0097 ns, LT 0.0081;
+    # total cycles -0.2 %), and nothing where the table is in DRAM.
+    "table_port_best_fit": (["default-at", "base-room-at", "baseline-terrain-at", "queue-full-at",
+                             "fixed-dram-at", "fcfs-closed-at", "bunny-at"],
+                            "AT table memory: best-fit port instead of the earliest-free one"),
 }
 MODEL_FIELDS = ["schemes.*.timed", "schemes.*.by_ray_type.*.cycles_per_ray"]
 

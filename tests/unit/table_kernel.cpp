@@ -87,6 +87,30 @@ TEST(TableKernel, PortLimit)
     }
 }
 
+// An access waiting for its bank takes the port that frees last by then, not the
+// earliest-free one, which a later access to a free bank may use meanwhile. Two
+// ports, four banks: A and B to bank 0 at 0 (B waits for the bank until 1000), C to
+// bank 1 at 0. Earliest-free, B took port 1 (free at 0) and C waited for port 0 (free
+// at 1000); best fit, B takes port 0 (free at 1000, by B's start) and C starts at 0,
+// as LT's calendars place it.
+TEST(TableKernel, AnAccessWaitingForItsBankLeavesAnIdlePortToOthers)
+{
+    TableKernel at(cfg(4, 2), 1), lt(cfg(4, 2), 1);
+    const std::vector<Access> in = {{0, 0}, {0, 16}, {0, 4}};
+    std::vector<uint64_t> atReady, ltReady;
+    for (const Access& a : in) {
+        atReady.push_back(at.reserve(a.arrivePs, a.addr, 0));
+        ltReady.push_back(lt.ltReserve(a.arrivePs, a.addr, 0, 0));
+    }
+    EXPECT_EQ(atReady, (std::vector<uint64_t>{2000, 3000, 2000})) << "C starts at its edge, a port being idle";
+    EXPECT_EQ(ltReady, atReady);
+    EXPECT_EQ(at.wait().sumPs(), 1000u) << "only B waits, for its bank";
+    // With no port free by the bank's time, the one that frees first.
+    TableKernel one(cfg(4, 2), 1);
+    for (uint64_t addr : {0, 4, 8}) one.reserve(0, addr, 0);
+    EXPECT_EQ(one.reserve(0, 12, 0), 3000u) << "ports free at 2000 and 1000, none by 0: the fourth starts at 1000";
+}
+
 // AT counts a conflict when the bank was busy at the access's edge; LT when the
 // access could not start at its edge, for a busy bank or for want of a port.
 TEST(TableKernel, BankConflictsCountedAtByBankLtByAnyDelay)

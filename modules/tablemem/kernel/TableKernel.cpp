@@ -31,8 +31,16 @@ uint64_t TableKernel::reserve(uint64_t arrivePs, uint64_t addr, uint32_t unit)
 {
     const uint64_t t = clockEdgePs(arrivePs);
     const uint32_t bank = bankOf(addr);
-    auto port = std::min_element(m_portFreePs.begin(), m_portFreePs.end());
-    const uint64_t s = std::max({t, m_bankFreePs[bank], *port});
+    const uint64_t ready = std::max(t, m_bankFreePs[bank]);
+    // Best fit: of the ports free by the time the bank is, the one that freed last, so
+    // the ports that freed earlier stay free for a later access that can start
+    // sooner (the earliest-free port, taken by an access waiting for its bank, would
+    // idle meanwhile); only when none is free by then, the one that frees first.
+    auto port = m_portFreePs.end();
+    for (auto it = m_portFreePs.begin(); it != m_portFreePs.end(); ++it)
+        if (*it <= ready && (port == m_portFreePs.end() || *it > *port)) port = it;
+    if (port == m_portFreePs.end()) port = std::min_element(m_portFreePs.begin(), m_portFreePs.end());
+    const uint64_t s = std::max(ready, *port);
     const bool conflict = m_bankFreePs[bank] > t;
     m_bankFreePs[bank] = s + m_cfg.periodPs;
     *port = s + m_cfg.periodPs;

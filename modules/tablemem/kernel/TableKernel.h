@@ -8,7 +8,9 @@
 //   dram: the table is resident in DRAM; lookups go through the interconnect (the
 //         wrapper forwards them) and only their waits are counted here (dramLookup).
 // AT calls reserve() in arrival order: each bank and port is busy until its last
-// access (exact FCFS). LT calls ltReserve() in any order (GrUG units run up to a
+// access (exact FCFS); an access takes the port that freed last among those free
+// when its bank is (best fit), so one waiting for its bank leaves an idle port to
+// a later access of another bank. LT calls ltReserve() in any order (GrUG units run up to a
 // quantum apart): banks and ports are gap-filling calendars. Waits are recorded per
 // requesting unit. Bank conflicts: AT counts an access whose bank was busy at its
 // clock edge; LT one that could not start at its clock edge (bank or port).
