@@ -1,6 +1,8 @@
 // The mapping-string address split; see AddressDecoder.h for the field rules.
 #include "AddressDecoder.h"
 
+#include <optional>
+
 #include "geometry/Error.h"
 
 namespace grug {
@@ -53,17 +55,26 @@ std::array<uint32_t, 6> fieldWidths(const DramConfig& cfg, const std::array<int,
 
 } // namespace
 
-void validateAddressMapping(const DramConfig& cfg)
+std::optional<AddressMappingProblem> addressMappingProblem(const DramConfig& cfg)
 {
     const std::array<int, 6> order = parseMapping(cfg.addressMapping);
     for (int k : order)
         if (k < 0)
-            throw InputError("dram.address_mapping: must be six distinct two-letter fields of ch, ra, bg, ba, "
-                             "ro, co, most significant first, e.g. \"rarocobgbach\" (got \"" +
-                             cfg.addressMapping + "\")");
+            return AddressMappingProblem{"address_mapping",
+                                         "must be six distinct two-letter fields of ch, ra, bg, ba, ro, co, most "
+                                         "significant first, e.g. \"rarocobgbach\"",
+                                         " (got \"" + cfg.addressMapping + "\")"};
     if (fieldWidths(cfg, order)[4] == ~0u)
-        throw InputError("dram.address_mapping: fields with bits lie above ro in \"" + cfg.addressMapping +
-                         "\", so dram.rows must give the row count");
+        return AddressMappingProblem{"address_mapping",
+                                     "fields with bits lie above ro in \"" + cfg.addressMapping +
+                                         "\", so dram.rows must give the row count",
+                                     ""};
+    return std::nullopt;
+}
+
+void validateAddressMapping(const DramConfig& cfg)
+{
+    if (const auto p = addressMappingProblem(cfg)) throw InputError("dram." + p->key + ": " + p->message + p->got);
 }
 
 AddressDecoder::AddressDecoder(const DramConfig& cfg) : m_offsetBits(log2Exact(cfg.burstBytes))

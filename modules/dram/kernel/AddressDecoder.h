@@ -17,6 +17,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "DramConfig.h"
@@ -24,8 +25,14 @@
 
 namespace grug {
 
-// Throws InputError naming dram.address_mapping (or dram.rows) when the string is
-// not six distinct fields of ch, ra, bg, ba, ro, co, or needs dram.rows.
+// What is wrong with dram.address_mapping, if anything: the string is not six
+// distinct fields of ch, ra, bg, ba, ro, co, or needs dram.rows. The key (within
+// [dram]), the message, and the value it got (" (got ...)", or empty).
+struct AddressMappingProblem {
+    std::string key, message, got;
+};
+std::optional<AddressMappingProblem> addressMappingProblem(const DramConfig& cfg);
+// Throws InputError "dram.KEY: MESSAGE (got ...)" for that problem.
 void validateAddressMapping(const DramConfig& cfg);
 
 class AddressDecoder {

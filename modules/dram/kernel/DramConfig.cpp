@@ -174,14 +174,7 @@ std::optional<DramConfig::Conflict> DramConfig::conflict() const
         return Conflict{"bank_groups", "must not exceed dram.banks = " + n(banks), "banks",
                         "must be at least dram.bank_groups = " + n(bankGroups)};
     if (rows != 0 && !isPowerOfTwo(rows)) return Conflict{"rows", "must be 0 or a power of two", "", ""};
-    try {
-        validateAddressMapping(*this);
-    } catch (const InputError& e) {
-        // "dram.key: message (got VALUE)": the key and the message alone.
-        const std::string what = e.what(), key = what.substr(0, what.find(':'));
-        std::string message = what.substr(what.find(':') + 2);
-        return Conflict{key.substr(key.find('.') + 1), message.substr(0, message.rfind(" (got ")), "", ""};
-    }
+    if (const auto p = addressMappingProblem(*this)) return Conflict{p->key, p->message, "", ""};
     // Between two refreshes a row must open, be read and close: a due refresh closes
     // the open rows (PRE no earlier than tRAS after the ACT and tRdToPre after a RD,
     // then tRP) and blocks the banks for tRFC, so a refresh may end up to
