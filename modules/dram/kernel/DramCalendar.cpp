@@ -220,6 +220,13 @@ uint64_t DramCalendar::book(const DramAddress& a, uint64_t request, bool autoPre
     for (long k = long(first) - 1; k < long(n) && !best.valid && !hitWins; ++k) {
         uint64_t preK = 0, act = t;
         bool miss = false;
+        if (k >= long(first) && size_t(k + 1) < n) {
+            // From here on PRE >= t, so the ACT below is at least this epoch's minPre
+            // (a refresh: its end) + tRP, whatever t: a gap too short for that is
+            // skipped before the exact rule.
+            const Epoch& e = ep[size_t(k)];
+            if ((e.refresh ? e.pre : e.minPre) + m_t.tRp + shortest > ep[size_t(k + 1)].act) continue;
+        }
         if (k >= 0) {
             const Epoch& e = ep[size_t(k)];
             if (e.refresh) {
