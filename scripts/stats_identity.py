@@ -99,6 +99,16 @@ MODEL_CHANGES = {
     "table_port_best_fit": (["default-at", "base-room-at", "baseline-terrain-at", "queue-full-at",
                              "fixed-dram-at", "fcfs-closed-at", "bunny-at"],
                             "AT table memory: best-fit port instead of the earliest-free one"),
+    # Two LT rules, closer to AT together (docs/LADDER.md, the paper-2009 paragraph): a
+    # request held back by a full DRAM controller queue enters at the first exit with
+    # room counting the requests held back before it (they all used to enter at the
+    # first exit), and LT books the interconnect in whole cycles from the clock edge
+    # (off-grid out-of-order bookings left unusable slivers). It moves the LT cases
+    # whose queues fill or whose times are off the core clock: the 16-core depth-2
+    # case (kd -56 % -> +4 % cycles against AT), the table in DRAM, paper-2009.
+    "lt_backlog_and_noc_cycles": (["queue-full-lt", "table-dram-lt", "paper-conf-lt"],
+                                  "LT: held-back requests take one queue exit each; the interconnect "
+                                  "booked in whole cycles"),
 }
 MODEL_FIELDS = ["schemes.*.timed", "schemes.*.by_ray_type.*.cycles_per_ray"]
 

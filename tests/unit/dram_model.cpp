@@ -454,6 +454,36 @@ TEST(DramReservation, AFullControllerQueueHoldsRequestsBack)
     }
 }
 
+// Requests held back by a full queue enter it one per request that leaves, in
+// order, as from AT's FIFO backlog: with room for two, eight requests arriving
+// together (eight banks, one channel) enter as each earlier one has its last burst
+// read, so each RD is at least tRCD after the RD of the request two before it. (The
+// rule used to look only at the requests in the queue at an arrival, so every
+// request held back at once entered at the first exit: the queue held up to seven,
+// and a paper-2009 LT run was 18 % fast for GrUG.) AT's banked model is the
+// reference: the same finish times within one command-bus clock per request.
+TEST(DramReservation, HeldBackRequestsEnterOneExitEachInOrder)
+{
+    DramConfig c = oneChannel();
+    c.queueDepth = 2;
+    DramModel m(c);
+    DramReservation lt(c, true);
+    std::vector<DramRequest> reqs;
+    std::vector<uint64_t> f;
+    for (uint32_t b = 0; b < 8; ++b) {
+        reqs.push_back(req(b, at(m, b, 1), 0));
+        f.push_back(lt.reserve(at(m, b, 1), 32, 0));
+    }
+    for (size_t k = 2; k < f.size(); ++k)
+        EXPECT_GE(f[k], f[k - 2] + clocks(c, c.tRcd)) << "request " << k << " entered before request " << k - 2
+                                                        << " left";
+    const std::vector<DramCompletion> done = drive(m, reqs);
+    for (size_t k = 0; k < f.size(); ++k) {
+        EXPECT_GE(done[k].finishPs + clocks(c, k + 1), f[k]) << "request " << k;
+        EXPECT_LE(done[k].finishPs, f[k] + clocks(c, k + 1)) << "request " << k;
+    }
+}
+
 TEST(DramReservation, WithoutContentionLoadIsIgnored)
 {
     DramConfig c = DramConfig::preset("gddr3");

@@ -190,6 +190,25 @@ TEST(InterconnectKernel, LtRequestsOutOfOrderFillGaps)
     EXPECT_EQ(k.requestsPerRequester(), (std::vector<uint64_t>{2, 1, 1}));
 }
 
+// LT books whole cycles from the clock edge at or after a request's time, so bookings
+// made out of order leave no gap shorter than a cycle between them. Six requests
+// 1.5 cycles apart, booked first, used to leave six half-cycle slivers that three
+// later-booked requests at 0 could not use: they went after the last (8500, 9500,
+// 10500) and the channel carried nine requests in 11.5 cycles, where AT's arbiter
+// (time order) carries them in nine. Now the three take the free cycles between.
+// The price: an off-grid request on an idle channel waits for the next edge.
+TEST(InterconnectKernel, LtBookingsOutOfOrderLeaveNoSliversOfCycles)
+{
+    InterconnectKernel k(cfg(), 3);
+    for (uint64_t t : {0, 1500, 3000, 4500, 6000, 7500}) k.ltRequest(0, 0, t);
+    std::vector<uint64_t> later;
+    for (int i = 0; i < 3; ++i) later.push_back(k.ltRequest(1, 0, 0) - k.latencyPs());
+    EXPECT_EQ(later, (std::vector<uint64_t>{1000, 4000, 7000})) << "the free cycles before 8000, not after 8500";
+    EXPECT_EQ(k.ltRequest(2, 0, 10300) - k.latencyPs(), 11000u) << "the next clock edge (AT: 10300)";
+    // Responses alike: a 64-byte response at 2200 takes the cycle at 3000.
+    EXPECT_EQ(k.ltResponse(64, 0, 2200), 3000u + 1000 + 4000);
+}
+
 TEST(InterconnectKernel, LtResponsesOutOfOrderFillGaps)
 {
     InterconnectKernel k(cfg(), 1);

@@ -24,18 +24,19 @@ uint64_t DramReservation::admission(uint32_t channel, uint64_t t) const
 {
     const ChannelQueue& q = m_queued[channel];
     if (q.byExit.size() - q.exitHead < m_cfg.queueDepth) return t; // cannot be full
-    // In the queue at t: entry <= t < exit. Room appears when (in - depth + 1) of
-    // them have left: at the (in - depth)-th smallest of their exits.
-    const auto live = std::upper_bound(q.byExit.begin() + long(q.exitHead), q.byExit.end(), t,
-                                       [](uint64_t v, const Queued& e) { return v < e.exit; });
-    const size_t later =
-        size_t(q.entries.end() - std::upper_bound(q.entries.begin() + long(q.entryHead), q.entries.end(), t));
-    const size_t in = size_t(q.byExit.end() - live) - later;
-    if (in < m_cfg.queueDepth) return t;
-    size_t k = in - m_cfg.queueDepth;
-    if (later == 0) return live[long(k)].exit;
-    for (auto it = live;; ++it) // skip the ones that enter after t
-        if (it->entry <= t && k-- == 0) return it->exit;
+    // The queue at tau holds #(exit > tau) - #(entry > tau) of the booked requests
+    // (entry <= exit), those that wait to enter included: a request held back before
+    // this one enters at an exit and keeps the queue full, as AT's FIFO backlog does.
+    // The request enters at the first tau >= t with room: t, or an exit after it.
+    auto ex = std::upper_bound(q.byExit.begin() + long(q.exitHead), q.byExit.end(), t,
+                               [](uint64_t v, const Queued& e) { return v < e.exit; });
+    auto en = std::upper_bound(q.entries.begin() + long(q.entryHead), q.entries.end(), t);
+    for (uint64_t tau = t;;) {
+        if (size_t(q.byExit.end() - ex) - size_t(q.entries.end() - en) < m_cfg.queueDepth) return tau;
+        tau = ex->exit; // a full queue holds a request that leaves after tau
+        while (ex != q.byExit.end() && ex->exit <= tau) ++ex;
+        while (en != q.entries.end() && *en <= tau) ++en;
+    }
 }
 
 void DramReservation::prune(uint64_t t)

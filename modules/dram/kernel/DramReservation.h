@@ -54,8 +54,11 @@ private:
     uint64_t m_requests = 0;
     // Contention on: the controller queue of each channel, as the banked model bounds it
     // (queueDepth requests whose last burst has not been read yet). A request that finds
-    // it full enters when enough of the requests in it at its arrival have left: the
-    // back-pressure AT applies. Entries are [entry, last RD issue).
+    // it full enters at the first exit after which it has room, counting every booked
+    // request, those held back to enter later included: each request held back takes
+    // one exit, in turn, as from AT's FIFO backlog (the back-pressure AT applies; the
+    // rule used to count only the requests in the queue at an arrival, so requests held
+    // back together all entered at the first exit). Entries are [entry, last RD issue).
     // The entries live twice, sorted: by exit (with their entry) and as bare entry
     // times. At t the queue holds #(exit > t) - #(entry > t) of them (entry <= exit),
     // two binary searches; both lists drop what ends (exits) or starts (entries) at

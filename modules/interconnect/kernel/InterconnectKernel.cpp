@@ -95,7 +95,7 @@ uint64_t InterconnectKernel::ltRequest(uint32_t requester, uint64_t nowPs, uint6
 {
     if (m_cfg.ltContention) {
         m_reqCal.prune(nowPs);
-        const uint64_t start = m_reqCal.reserve(tPs, requestSlotPs());
+        const uint64_t start = m_reqCal.reserve(alignUp(tPs), requestSlotPs());
         m_reqWait.add(start - tPs, m_cfg.periodPs);
         tPs = start;
     }
@@ -108,7 +108,7 @@ uint64_t InterconnectKernel::ltResponse(uint64_t bytes, uint64_t nowPs, uint64_t
     const uint64_t busy = responseBusyPs(bytes);
     if (m_cfg.ltContention) {
         m_respCal.prune(nowPs);
-        const uint64_t start = m_respCal.reserve(tPs, busy);
+        const uint64_t start = m_respCal.reserve(alignUp(tPs), busy);
         m_respWait.add(start - tPs, m_cfg.periodPs);
         tPs = start;
     }

@@ -12,7 +12,13 @@
 // to decide next. LT calls ltRequest()/ltResponse() in any order (cores run up to a
 // quantum apart): they book the request and response channels on gap-filling
 // calendars in call order (there is no arbiter), or with ltContention = false pay
-// the latencies only. Both keep the same counters and produce the same stats.
+// the latencies only. LT books whole cycles, from the clock edge at or after a
+// request's time (alignUp): bookings made out of order at times off the clock grid
+// (a core's issue follows a DRAM response, on the DRAM's clock) used to leave gaps
+// shorter than a cycle between them that no booking could use, which took up to 5 % of a
+// saturated channel's capacity that AT's arbiter, deciding in time order, never loses.
+// The price is up to a cycle for an off-grid request on an idle channel.
+// Both keep the same counters and produce the same stats.
 #pragma once
 
 #include <cstdint>
@@ -57,6 +63,8 @@ public:
     // --- the rules ---
     uint64_t latencyPs() const { return uint64_t(m_cfg.latencyCycles) * m_cfg.periodPs; }
     uint64_t requestSlotPs() const { return m_cfg.periodPs; }
+    // The clock edge at or after t (LT books whole cycles).
+    uint64_t alignUp(uint64_t t) const { return (t + m_cfg.periodPs - 1) / m_cfg.periodPs * m_cfg.periodPs; }
     uint64_t responseBusyPs(uint64_t bytes) const
     {
         return (bytes + m_cfg.bytesPerCycle - 1) / m_cfg.bytesPerCycle * m_cfg.periodPs;
