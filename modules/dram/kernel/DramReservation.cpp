@@ -28,11 +28,20 @@ uint64_t DramReservation::admission(uint32_t channel, uint64_t t) const
     // (entry <= exit), those that wait to enter included: a request held back before
     // this one enters at an exit and keeps the queue full, as AT's FIFO backlog does.
     // The request enters at the first tau >= t with room: t, or an exit after it.
-    auto ex = std::upper_bound(q.byExit.begin() + long(q.exitHead), q.byExit.end(), t,
+    // A booking only adds to the queue, never takes from it: where the last scan found
+    // no room (from its t up to its answer), there is none now. A request at or after
+    // that t resumes from the answer (full queues held back a long line: the scan
+    // would walk it again for every request).
+    uint64_t tau = t >= q.scanFrom ? std::max(t, q.scanTo) : t;
+    auto ex = std::upper_bound(q.byExit.begin() + long(q.exitHead), q.byExit.end(), tau,
                                [](uint64_t v, const Queued& e) { return v < e.exit; });
-    auto en = std::upper_bound(q.entries.begin() + long(q.entryHead), q.entries.end(), t);
-    for (uint64_t tau = t;;) {
-        if (size_t(q.byExit.end() - ex) - size_t(q.entries.end() - en) < m_cfg.queueDepth) return tau;
+    auto en = std::upper_bound(q.entries.begin() + long(q.entryHead), q.entries.end(), tau);
+    for (;;) {
+        if (size_t(q.byExit.end() - ex) - size_t(q.entries.end() - en) < m_cfg.queueDepth) {
+            q.scanFrom = t;
+            q.scanTo = tau;
+            return tau;
+        }
         tau = ex->exit; // a full queue holds a request that leaves after tau
         while (ex != q.byExit.end() && ex->exit <= tau) ++ex;
         while (en != q.entries.end() && *en <= tau) ++en;

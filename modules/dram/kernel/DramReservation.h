@@ -70,6 +70,8 @@ private:
         std::vector<Queued> byExit;
         std::vector<uint64_t> entries;
         size_t exitHead = 0, entryHead = 0; // pruned prefixes
+        // The last admission scan: from scanFrom it found room first at scanTo.
+        mutable uint64_t scanFrom = ~uint64_t(0), scanTo = 0;
     };
     std::vector<ChannelQueue> m_queued;
     uint64_t m_nextQueuePrune = 0;
