@@ -475,8 +475,8 @@ TEST(DramReservation, HeldBackRequestsEnterOneExitEachInOrder)
         f.push_back(lt.reserve(at(m, b, 1), 32, 0));
     }
     for (size_t k = 2; k < f.size(); ++k)
-        EXPECT_GE(f[k], f[k - 2] + clocks(c, c.tRcd)) << "request " << k << " entered before request " << k - 2
-                                                        << " left";
+        EXPECT_GE(f[k], f[k - 2] + clocks(c, c.tRcd))
+            << "request " << k << " entered before request " << k - 2 << " left";
     const std::vector<DramCompletion> done = drive(m, reqs);
     for (size_t k = 0; k < f.size(); ++k) {
         EXPECT_GE(done[k].finishPs + clocks(c, k + 1), f[k]) << "request " << k;
