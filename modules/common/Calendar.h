@@ -29,9 +29,8 @@ public:
     uint64_t earliest(uint64_t t, uint64_t duration) const
     {
         checkDuration(duration);
-        for (size_t at = firstEndingAfter(t); at < m_busy.size() && m_busy[at].start < t + duration; ++at)
-            if (m_busy[at].end > t) t = m_busy[at].end;
-        return t;
+        size_t at;
+        return scan(t, duration, at);
     }
     // Books [start, start + duration) at the earliest start >= t; returns start.
     // One search: the scan of earliest() ends where the booking goes.
@@ -39,12 +38,8 @@ public:
     {
         if (duration == 0) return t;
         checkDuration(duration);
-        size_t at = firstEndingAfter(t);
-        while (at < m_busy.size() && m_busy[at].start < t + duration) {
-            if (m_busy[at].end > t) t = m_busy[at].end;
-            ++at;
-        }
-        // Every interval before `at` ends at or before t; m_busy[at] starts at or after the end.
+        size_t at;
+        t = scan(t, duration, at);
         place(at, t, t + duration);
         return t;
     }
@@ -72,12 +67,17 @@ public:
     uint64_t lastEnd() const { return intervals() ? m_busy.back().end : 0; }
 
 private:
-    size_t firstEndingAfter(uint64_t t) const
+    // The earliest start >= t free for `duration`, and where a booking there goes: every
+    // interval before m_busy[at] ends by the start, m_busy[at] starts after its end.
+    uint64_t scan(uint64_t t, uint64_t duration, size_t& at) const
     {
-        // Ends are sorted, as the intervals are disjoint.
-        return size_t(std::upper_bound(m_busy.begin() + long(m_head), m_busy.end(), t,
-                                       [](uint64_t v, const Interval& i) { return v < i.end; }) -
-                      m_busy.begin());
+        // First interval that ends after t (ends are sorted, as the intervals are disjoint).
+        at = size_t(std::upper_bound(m_busy.begin() + long(m_head), m_busy.end(), t,
+                                     [](uint64_t v, const Interval& i) { return v < i.end; }) -
+                    m_busy.begin());
+        for (; at < m_busy.size() && m_busy[at].start < t + duration; ++at)
+            if (m_busy[at].end > t) t = m_busy[at].end;
+        return t;
     }
     void checkDuration(uint64_t duration) const
     {

@@ -27,16 +27,13 @@ void Dram::countBanks(uint64_t addr, uint32_t bytes, Region region)
     if (m_bankRegionBursts.empty()) return;
     const AddressDecoder& d = m_front.model().decoder();
     const uint64_t base = d.burstBase(addr), n = d.burstCount(addr, std::max<uint32_t>(bytes, 1));
-    for (uint64_t i = 0; i < n; ++i) {
-        const DramAddress a = d.decode(base + i * d.burstBytes());
-        ++m_bankRegionBursts[size_t(a.channel) * m_cfg.banks + a.bank][size_t(region)];
-    }
+    for (uint64_t i = 0; i < n; ++i) countBurst(d.decode(base + i * d.burstBytes()), region);
 }
 
 void Dram::countBursts(const std::vector<DramAddress>& bursts, Region region)
 {
     if (m_bankRegionBursts.empty()) return;
-    for (const DramAddress& a : bursts) ++m_bankRegionBursts[size_t(a.channel) * m_cfg.banks + a.bank][size_t(region)];
+    for (const DramAddress& a : bursts) countBurst(a, region);
 }
 
 void Dram::serve(tlm::tlm_generic_payload& p)

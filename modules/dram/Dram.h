@@ -40,8 +40,12 @@ private:
     DramEnergyReport energyReport(uint64_t endPs, bool at) const;
     DramChannelReport channelReport(uint32_t c, uint64_t endPs, bool at) const;
     void account(const tlm::tlm_generic_payload& p, uint64_t finishPs);
-    void countBanks(uint64_t addr, uint32_t bytes, Region region); // bursts per bank and region
-    void countBursts(const std::vector<DramAddress>& bursts, Region region);
+    void countBanks(uint64_t addr, uint32_t bytes, Region region);           // bursts per bank and region
+    void countBursts(const std::vector<DramAddress>& bursts, Region region); // already decoded (LT)
+    void countBurst(const DramAddress& a, Region region)
+    {
+        ++m_bankRegionBursts[size_t(a.channel) * m_cfg.banks + a.bank][size_t(region)];
+    }
     DramBanksReport banksReport() const;
 
     DramConfig m_cfg;
