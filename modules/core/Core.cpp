@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include <tlm_utils/tlm_quantumkeeper.h>
-
 #include "Sequencer.h"
 
 namespace grug {
@@ -90,11 +88,42 @@ void Core::onResponse(tlm::tlm_generic_payload& p)
     Sequencer::get().now(m_decision);
 }
 
+namespace {
+
+// tlm_utils::tlm_quantumkeeper's rules in integer picoseconds: the same sync points
+// (the next multiple of the quantum after the kernel's time at a reset), the same
+// waits, without an sc_time conversion and a kernel call per request.
+class QuantumKeeper {
+public:
+    explicit QuantumKeeper(uint64_t quantumPs) : m_quantum(quantumPs) { reset(); }
+    // The kernel's time: it moves only in sync() (or another wait of the thread).
+    uint64_t now() const { return m_now; }
+    void set(uint64_t localPs) { m_local = localPs; }
+    bool needSync() const { return m_now + m_local >= m_next; }
+    void sync()
+    {
+        sc_core::wait(ps(m_local));
+        reset();
+    }
+    // After another wait: the kernel's time moved; the sync point stays, as
+    // tlm_quantumkeeper's does (the next request then syncs at once).
+    void woke() { m_now = nowPs(); }
+    void reset()
+    {
+        m_now = nowPs();
+        m_local = 0;
+        m_next = m_now + (m_quantum ? m_quantum - m_now % m_quantum : 0);
+    }
+
+private:
+    uint64_t m_quantum, m_now = 0, m_local = 0, m_next = 0;
+};
+
+} // namespace
+
 void Core::ltThread()
 {
-    tlm_utils::tlm_quantumkeeper qk;
-    qk.set_global_quantum(ps(m_quantumPs));
-    qk.reset();
+    QuantumKeeper qk(m_quantumPs);
     CoreEngine::Issue is;
     for (;;) {
         if (!m_engine.peek(is)) {
@@ -102,10 +131,11 @@ void Core::ltThread()
             qk.sync(); // other cores may wake our slots meanwhile: look again before sleeping
             if (m_engine.peek(is) || m_source.exhausted()) continue;
             wait(m_wakeEvent); // other cores may still spawn secondary rays
+            qk.woke();
             continue;
         }
         // The core's local time is the issue time; it may run ahead of the kernel by a quantum.
-        const uint64_t now = nowPs();
+        const uint64_t now = qk.now();
         m_engine.prune(now);
         const uint64_t issue = std::max(is.timePs, now);
         tlm::tlm_generic_payload* p = issued(is, issue);
@@ -116,8 +146,8 @@ void Core::ltThread()
             iSocket->b_transport(*p, d);
         m_engine.respond(is.slot, now + uint64_t(d.value()), p->get_data_ptr());
         m_pool.put(p);
-        qk.set(ps(issue - now));
-        if (qk.need_sync()) qk.sync();
+        qk.set(issue - now);
+        if (qk.needSync()) qk.sync();
     }
 }
 
