@@ -12,7 +12,13 @@ CoreEngine::CoreEngine(const CoreTiming& t, const KernelFactory& make, RaySource
     uint32_t n = std::max<uint32_t>(1, t.raysInFlight);
     if (t.grug) n = std::min(n, std::max<uint32_t>(1, t.doneBufferCapacity));
     m_slots.resize(n);
+    m_issueAt.assign(n, kNever);
     for (auto& s : m_slots) s.kernel = m_make();
+}
+
+void CoreEngine::mark(const Slot& s)
+{
+    m_issueAt[size_t(&s - m_slots.data())] = s.busy && !s.waiting ? s.readyPs : kNever;
 }
 
 uint64_t CoreEngine::alu(uint64_t readyPs, uint64_t cycles)
@@ -45,6 +51,7 @@ void CoreEngine::startRay(Slot& s, uint64_t nowPs)
         if (!m_rays.next(index)) {
             if (s.busy) --m_active;
             s.busy = false;
+            mark(s);
             return;
         }
         if (!s.busy) ++m_active;
@@ -65,7 +72,7 @@ void CoreEngine::startRay(Slot& s, uint64_t nowPs)
         uint64_t ready = alu(nowPs, m_t.cyclesRaySetup);
         if (m_t.grug) ready += uint64_t(m_t.hashInitCycles + m_t.hashCycles) * m_t.corePeriodPs;
         s.readyPs = ready;
-        if (!s.kernel->done()) return;
+        if (!s.kernel->done()) return mark(s);
         complete(s, ready);
         nowPs = ready;
     }
@@ -100,21 +107,18 @@ void CoreEngine::wake(uint64_t timePs)
 
 bool CoreEngine::peek(Issue& out) const
 {
-    bool found = false;
-    for (uint32_t i = 0; i < m_slots.size(); ++i) {
-        const Slot& s = m_slots[i];
-        if (!s.busy || s.waiting) continue;
-        if (!found || s.readyPs < out.timePs) {
-            out.slot = i;
-            out.timePs = s.readyPs;
-            found = true;
-        }
-    }
-    if (found) {
-        out.req = m_slots[out.slot].kernel->request();
-        out.table = isTableRegion(out.req.region);
-    }
-    return found;
+    // The slot that may issue first (the lowest index among equals), from the
+    // compact issue times (kNever: no ray, or a request in flight).
+    uint64_t best = kNever;
+    uint32_t slot = 0;
+    for (uint32_t i = 0; i < m_issueAt.size(); ++i)
+        if (m_issueAt[i] < best) best = m_issueAt[i], slot = i;
+    if (best == kNever) return false;
+    out.slot = slot;
+    out.timePs = best;
+    out.req = m_slots[slot].kernel->request();
+    out.table = isTableRegion(out.req.region);
+    return true;
 }
 
 void CoreEngine::issued(uint32_t slot)
@@ -123,11 +127,18 @@ void CoreEngine::issued(uint32_t slot)
     GRUG_CHECK(s.busy && !s.waiting, "issue from an idle slot");
     s.waiting = true;
     s.issuePs = s.readyPs;
+    mark(s);
 }
 
 void CoreEngine::respond(uint32_t slot, uint64_t timePs, const uint8_t* data)
 {
-    Slot& s = m_slots[slot];
+    supplied(m_slots[slot], timePs, data);
+    mark(m_slots[slot]);
+}
+
+void CoreEngine::supplied(Slot& s, uint64_t timePs, const uint8_t* data)
+{
+    const uint32_t slot = uint32_t(&s - m_slots.data());
     GRUG_CHECK(s.waiting, "response for a slot with nothing in flight");
     s.waiting = false;
     const MemRequest req = s.kernel->request();

@@ -171,6 +171,11 @@ private:
         bool inGroup = false;
     };
     void startRay(Slot& s, uint64_t nowPs);
+    // respond()'s work; respond() then marks the slot.
+    void supplied(Slot& s, uint64_t timePs, const uint8_t* data);
+    // Keeps m_issueAt[slot] in step with the slot (after every change of busy, waiting or readyPs).
+    void mark(const Slot& s);
+    static constexpr uint64_t kNever = ~uint64_t(0);
     void finishRay(Slot& s, uint64_t nowPs);
     void complete(Slot& s, uint64_t nowPs); // records the ray's result (finishRay without the next start)
     uint64_t alu(uint64_t readyPs, uint64_t cycles);
@@ -179,6 +184,7 @@ private:
     KernelFactory m_make;
     RaySource& m_rays;
     std::vector<Slot> m_slots;
+    std::vector<uint64_t> m_issueAt; // per slot: readyPs when it may issue, else kNever (peek's scan)
     // The ALU and the DDA serve one thing at a time. Calendars, not "busy until": in
     // LT, responses (and so the compute they start) reach the engine in issue order,
     // not in time order; booked in time order (AT) a calendar is exactly busy-until.
