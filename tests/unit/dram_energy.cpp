@@ -120,8 +120,9 @@ TEST(DramEnergy, LtResidencyMatchesAtOnASparseStream)
     }
 }
 
-// The active-standby residency's union of open intervals, added in any order and
-// settled as time passes, against a bitmap of covered time units.
+// The active-standby residency's union of open intervals (also the LT DRAM queue's
+// known-full times), added in any order and settled as time passes, against a bitmap
+// of covered time units.
 TEST(DramEnergy, IntervalUnionAgreesWithABruteForceCover)
 {
     for (uint64_t seed = 1; seed <= 20; ++seed) {
@@ -142,6 +143,11 @@ TEST(DramEnergy, IntervalUnionAgreesWithABruteForceCover)
             uint64_t want = 0;
             for (uint64_t k = 0; k < until; ++k) want += cover[k];
             ASSERT_EQ(u.length(until), want) << "seed " << seed << " step " << i;
+            // endAt: the end of the run of covered units that holds t, or t.
+            const uint64_t t = floor + next(500);
+            uint64_t end = t;
+            while (end < cover.size() && cover[end]) ++end;
+            ASSERT_EQ(u.endAt(t), end) << "seed " << seed << " step " << i << " at " << t;
         }
     }
 }

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "AddressDecoder.h"
+#include "ControllerQueue.h"
 #include "DramChannel.h"
 #include "DramConfig.h"
 #include "DramFrontEnd.h"
@@ -481,6 +482,53 @@ TEST(DramReservation, HeldBackRequestsEnterOneExitEachInOrder)
     for (size_t k = 0; k < f.size(); ++k) {
         EXPECT_GE(done[k].finishPs + clocks(c, k + 1), f[k]) << "request " << k;
         EXPECT_LE(done[k].finishPs, f[k] + clocks(c, k + 1)) << "request " << k;
+    }
+}
+
+// The LT controller queue's admission against a scan of every booked request: the
+// first tau >= t, among t and the exits after it, at which fewer than `depth`
+// requests have entered and not left. Requests enter where admission says (held
+// back in line when it is full) and are asked about and booked in any time order
+// within a window, with the queue pruned as the window moves on, as LT's cores do.
+TEST(ControllerQueue, AdmissionAgreesWithAScanOfEveryRequest)
+{
+    struct Booked {
+        uint64_t entry, exit;
+    };
+    for (uint32_t depth : {1u, 2u, 5u}) {
+        for (uint64_t seed = 1; seed <= 8; ++seed) {
+            std::mt19937_64 rng(seed * 977 + depth);
+            auto next = [&rng](uint64_t n) { return rng() % n; };
+            ControllerQueue q(depth);
+            std::vector<Booked> all;
+            auto held = [&all](uint64_t tau) {
+                size_t n = 0;
+                for (const Booked& b : all) n += b.entry <= tau && tau < b.exit;
+                return n;
+            };
+            uint64_t floor = 0;
+            for (int i = 0; i < 400; ++i) {
+                const uint64_t t = floor + next(200);
+                std::vector<uint64_t> candidates{t};
+                for (const Booked& b : all)
+                    if (b.exit > t) candidates.push_back(b.exit);
+                std::sort(candidates.begin(), candidates.end());
+                uint64_t want = 0;
+                for (uint64_t tau : candidates)
+                    if (held(tau) < depth) {
+                        want = tau;
+                        break;
+                    }
+                const uint64_t got = q.admission(t);
+                ASSERT_EQ(got, want) << "depth " << depth << " seed " << seed << " request " << i << " at " << t;
+                const uint64_t probe = floor + next(400);
+                ASSERT_EQ(q.occupancy(probe), held(probe)) << "at " << probe;
+                const uint64_t exit = got + 1 + next(60);
+                q.add(got, exit);
+                all.push_back({got, exit});
+                if (i % 25 == 24) q.prune(floor += next(40));
+            }
+        }
     }
 }
 

@@ -15,37 +15,9 @@ DramReservation::DramReservation(const DramConfig& cfg, bool contention)
     const uint32_t n = m_cfg.model == DramModelKind::Fixed ? 1 : m_cfg.channels;
     m_stats.resize(n);
     if (!m_contention) m_idle.assign(n, m_fresh);
-    m_queued.resize(n);
+    m_queued.assign(n, ControllerQueue(m_cfg.queueDepth));
     m_touched.assign(m_cfg.channels, 0);
     m_lastRd.assign(m_cfg.channels, 0);
-}
-
-uint64_t DramReservation::admission(uint32_t channel, uint64_t t) const
-{
-    const ChannelQueue& q = m_queued[channel];
-    if (q.byExit.size() - q.exitHead < m_cfg.queueDepth) return t; // cannot be full
-    // The queue at tau holds #(exit > tau) - #(entry > tau) of the booked requests
-    // (entry <= exit), those that wait to enter included: a request held back before
-    // this one enters at an exit and keeps the queue full, as AT's FIFO backlog does.
-    // The request enters at the first tau >= t with room: t, or an exit after it.
-    // A booking only adds to the queue, never takes from it: where the last scan found
-    // no room (from its t up to its answer), there is none now. A request at or after
-    // that t resumes from the answer (full queues held back a long line: the scan
-    // would walk it again for every request).
-    uint64_t tau = t >= q.scanFrom ? std::max(t, q.scanTo) : t;
-    auto ex = std::upper_bound(q.byExit.begin() + long(q.exitHead), q.byExit.end(), tau,
-                               [](uint64_t v, const Queued& e) { return v < e.exit; });
-    auto en = std::upper_bound(q.entries.begin() + long(q.entryHead), q.entries.end(), tau);
-    for (;;) {
-        if (size_t(q.byExit.end() - ex) - size_t(q.entries.end() - en) < m_cfg.queueDepth) {
-            q.scanFrom = t;
-            q.scanTo = tau;
-            return tau;
-        }
-        tau = ex->exit; // a full queue holds a request that leaves after tau
-        while (ex != q.byExit.end() && ex->exit <= tau) ++ex;
-        while (en != q.entries.end() && *en <= tau) ++en;
-    }
 }
 
 void DramReservation::prune(uint64_t t)
@@ -54,18 +26,7 @@ void DramReservation::prune(uint64_t t)
     m_calendar.prune(t);
     if (t < m_nextQueuePrune) return;
     m_nextQueuePrune = t + 64 * m_t.tCk;
-    for (ChannelQueue& q : m_queued) {
-        while (q.exitHead < q.byExit.size() && q.byExit[q.exitHead].exit <= t) ++q.exitHead;
-        while (q.entryHead < q.entries.size() && q.entries[q.entryHead] <= t) ++q.entryHead;
-        if (q.exitHead > 64 && q.exitHead * 2 > q.byExit.size()) {
-            q.byExit.erase(q.byExit.begin(), q.byExit.begin() + long(q.exitHead));
-            q.exitHead = 0;
-        }
-        if (q.entryHead > 64 && q.entryHead * 2 > q.entries.size()) {
-            q.entries.erase(q.entries.begin(), q.entries.begin() + long(q.entryHead));
-            q.entryHead = 0;
-        }
-    }
+    for (ControllerQueue& q : m_queued) q.prune(t);
 }
 
 std::vector<DramBankCounts> DramReservation::bankCounts(uint32_t channel) const
@@ -157,7 +118,7 @@ uint64_t DramReservation::reserve(uint64_t addr, uint32_t bytes, uint64_t nowPs)
     // Back-pressure: the request enters once every channel it needs has room.
     uint64_t entry = t;
     if (m_contention) {
-        for (uint32_t c : chans) entry = std::max(entry, admission(c, t));
+        for (uint32_t c : chans) entry = std::max(entry, m_queued[c].admission(t));
         entry = m_fresh.alignUp(entry);
     }
     uint64_t finish = 0;
@@ -173,14 +134,7 @@ uint64_t DramReservation::reserve(uint64_t addr, uint32_t bytes, uint64_t nowPs)
         m_lastRd[a.channel] = std::max(m_lastRd[a.channel], done - m_t.tCl - m_t.tBurst);
     }
     for (uint32_t c : chans) {
-        if (m_contention) {
-            ChannelQueue& q = m_queued[c];
-            const Queued e{m_lastRd[c], entry};
-            q.byExit.insert(std::upper_bound(q.byExit.begin() + long(q.exitHead), q.byExit.end(), e.exit,
-                                             [](uint64_t v, const Queued& x) { return v < x.exit; }),
-                            e);
-            q.entries.insert(std::upper_bound(q.entries.begin() + long(q.entryHead), q.entries.end(), entry), entry);
-        }
+        if (m_contention) m_queued[c].add(entry, m_lastRd[c]);
         ++m_stats[c].reads;
         m_stats[c].addLatency(finish - nowPs);
     }

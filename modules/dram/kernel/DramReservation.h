@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "AddressDecoder.h"
+#include "ControllerQueue.h"
 #include "DramCalendar.h"
 #include "DramConfig.h"
 #include "DramStats.h"
@@ -52,30 +53,11 @@ private:
     AddressDecoder m_decoder;
     DramCalendar m_calendar; // contention on
     uint64_t m_requests = 0;
-    // Contention on: the controller queue of each channel, as the banked model bounds it
-    // (queueDepth requests whose last burst has not been read yet). A request that finds
-    // it full enters at the first exit after which it has room, counting every booked
-    // request, those held back to enter later included: each request held back takes
-    // one exit, in turn, as from AT's FIFO backlog (the back-pressure AT applies; the
-    // rule used to count only the requests in the queue at an arrival, so requests held
-    // back together all entered at the first exit). Entries are [entry, last RD issue).
-    // The entries live twice, sorted: by exit (with their entry) and as bare entry
-    // times. At t the queue holds #(exit > t) - #(entry > t) of them (entry <= exit),
-    // two binary searches; both lists drop what ends (exits) or starts (entries) at
-    // or before the kernel's time, which no later t can precede.
-    struct Queued {
-        uint64_t exit, entry;
-    };
-    struct ChannelQueue {
-        std::vector<Queued> byExit;
-        std::vector<uint64_t> entries;
-        size_t exitHead = 0, entryHead = 0; // pruned prefixes
-        // The last admission scan: from scanFrom it found room first at scanTo.
-        mutable uint64_t scanFrom = ~uint64_t(0), scanTo = 0;
-    };
-    std::vector<ChannelQueue> m_queued;
+    // Contention on: the controller queue of each channel, as the banked model bounds
+    // it (queueDepth requests whose last burst has not been read yet); pruned every
+    // 64 DRAM clocks of the kernel's time.
+    std::vector<ControllerQueue> m_queued;
     uint64_t m_nextQueuePrune = 0;
-    uint64_t admission(uint32_t channel, uint64_t t) const;
     std::vector<DramAddress> m_bursts; // scratch, per request
     std::vector<uint32_t> m_chans;     // scratch: the channels of the request, each once
     std::vector<uint8_t> m_touched;    // scratch: per channel, zero between requests

@@ -39,6 +39,15 @@ public:
         while (n < m_open.size() && m_open[n].end <= t) m_settled += m_open[n].end - m_open[n].begin, ++n;
         if (n) m_open.erase(m_open.begin(), m_open.begin() + long(n));
     }
+    // The end of the interval that holds t (begin <= t < end), or t when none does.
+    uint64_t endAt(uint64_t t) const
+    {
+        auto it = std::upper_bound(m_open.begin(), m_open.end(), t,
+                                   [](uint64_t v, const Interval& i) { return v < i.begin; });
+        if (it == m_open.begin()) return t;
+        --it;
+        return it->end > t ? it->end : t;
+    }
     // The union's length within [0, until).
     uint64_t length(uint64_t until) const
     {
