@@ -35,11 +35,15 @@ struct TxnInfo : tlm::tlm_extension<TxnInfo> {
     void copy_from(const tlm::tlm_extension_base& e) override { *this = static_cast<const TxnInfo&>(e); }
 };
 
+// Every payload of the model comes from a TxnPool, which keeps its TxnInfo beside it
+// as well as in its extension array: info() is a load, not a library call per hop.
+struct TxnPayload : tlm::tlm_generic_payload {
+    TxnInfo* txn = nullptr;
+};
+
 inline TxnInfo& info(tlm::tlm_generic_payload& p)
 {
-    TxnInfo* i = nullptr;
-    p.get_extension(i);
-    return *i;
+    return *static_cast<TxnPayload&>(p).txn;
 }
 
 inline uint64_t nowPs()
@@ -77,6 +81,7 @@ public:
             auto* ext = new TxnInfo;
             ext->poolIndex = uint32_t(m_all.size() - 1);
             e->p.set_extension(ext);
+            e->p.txn = ext;
         } else {
             e = m_free.back();
             m_free.pop_back();
@@ -96,7 +101,7 @@ public:
 
 private:
     struct Entry {
-        tlm::tlm_generic_payload p;
+        TxnPayload p;
         std::vector<uint8_t> data;
     };
     std::vector<std::unique_ptr<Entry>> m_all;
