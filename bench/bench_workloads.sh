@@ -13,13 +13,17 @@
 #   W1-kd      the same with --scheme kd
 #   W2-lt      paper-2009, conference.glb, --mode lt --scheme both, 480x270
 #   W2-func    functional on the same rays as W2 (sum of the schemes' wall_seconds)
+#   W2-wait    W2 as a user waits for it: the schemes at once (run's default -j), the
+#              timed simulation's elapsed_seconds (a binary without -j: its sum)
 #   cornell-4  cornell_box.glb 64x64 --mode at, default config, 4 cores (whole process)
 #   cornell-16 the same with 16 cores (whole process)
 #   cached-1x1 conference.glb at 512^3, 1x1 pixels, both schemes, cached image (whole process)
 #   build-512  the same with --cache-dir none: the kd + GrUG build (whole process)
 # Simulation seconds are timing.json's simulation_wall_seconds for timed runs and
 # the sum of the per-scheme wall_seconds for functional runs; "whole process" is
-# the process's wall time. Env: SCENES_DIR.
+# the process's wall time. Every workload but W2-wait runs a binary that has
+# `run -j` with -j 1 (schemes one after the other, each alone on the machine, as
+# older binaries and functional runs do). Env: SCENES_DIR.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 new=$here/build/release/platform/grugsim old='' reps=3 only='' oldcfg=''
@@ -47,13 +51,14 @@ declare -A args=(
   [W1-grug]="--config $paper --scene $conf --mode at --scheme grug --width 120 --height 68"
   [W1-kd]="--config $paper --scene $conf --mode at --scheme kd --width 120 --height 68"
   [W2-lt]="--config $paper --scene $conf --mode lt --scheme both --width 480 --height 270"
+  [W2-wait]="--config $paper --scene $conf --mode lt --scheme both --width 480 --height 270"
   [W2-func]="--config $paper --scene $conf --mode functional --scheme both --width 480 --height 270"
   [cornell-4]="--scene $scenes/cornell_box.glb --mode at --width 64 --height 64 --set core.count=4"
   [cornell-16]="--scene $scenes/cornell_box.glb --mode at --width 64 --height 64 --set core.count=16"
   [cached-1x1]="--scene $conf --grid 512 --width 1 --height 1 --scheme both --mode functional"
   [build-512]="--scene $conf --grid 512 --width 1 --height 1 --scheme both --mode functional --cache-dir none"
 )
-order=(W1-grug W1-kd W2-lt W2-func cornell-4 cornell-16 cached-1x1 build-512)
+order=(W1-grug W1-kd W2-lt W2-wait W2-func cornell-4 cornell-16 cached-1x1 build-512)
 declare -A whole=([cornell-4]=1 [cornell-16]=1 [cached-1x1]=1 [build-512]=1)
 
 # One run: prints the seconds the workload is measured in.
@@ -62,6 +67,9 @@ measure() { # bin name
   rm -rf "$out"
   local extra=(--cache-dir "$cache")
   [[ ${args[$name]} == *"--cache-dir none"* ]] && extra=()
+  local jobs=0
+  "$bin" run --help 2>/dev/null | grep -q -- '--jobs' && jobs=1
+  [ $jobs = 1 ] && [ "$name" != W2-wait ] && extra+=(-j 1)
   local t0 t1
   t0=$(date +%s.%N)
   local a=${args[$name]}
@@ -72,7 +80,9 @@ measure() { # bin name
   if [ -n "${whole[$name]:-}" ]; then
     awk -v a="$t1" -v b="$t0" 'BEGIN{print a-b}'
   else
-    /usr/bin/python3 -c "import json; t=json.load(open('$out/timing.json')); print(t.get('simulation_wall_seconds') or sum(s['wall_seconds'] for s in t['schemes'].values()))"
+    local key=simulation_wall_seconds
+    [ "$name" = W2-wait ] && [ $jobs = 1 ] && key=elapsed_seconds
+    /usr/bin/python3 -c "import json; t=json.load(open('$out/timing.json')); print(t.get('$key') or sum(s['wall_seconds'] for s in t['schemes'].values()))"
   fi
 }
 median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }

@@ -89,6 +89,10 @@ void addRunCommand(CLI::App& app, Commands& c)
                        "Output folder: stats.json, timing.json, config.resolved.toml, frame.exr, PNG previews");
     runCmd->add_option("--cache-dir", run.cacheDir,
                        "Memory-image cache folder (default $GRUG_CACHE_DIR or ~/.cache/grugsim; 'none' disables)");
+    runCmd->add_option("-j,--jobs", run.jobs,
+                       "Timed runs of several schemes: simulate up to N at once, each in its own process "
+                       "(default: one per scheme, up to the CPUs; 1: one after the other). Changes no figure")
+        ->check(CLI::Range(1, 1024));
     runCmd->add_flag("--quiet,-q", run.quiet, "No summary table and no progress (warnings and errors still print)");
     runCmd->add_flag("--print-config", run.printConfig,
                      "Check the configuration, print it resolved (every key, as config.resolved.toml) and run nothing");

@@ -35,6 +35,7 @@ doc = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nod
        "buffers": [{"byteLength": len(pos), "uri": "data:application/octet-stream;base64," + base64.b64encode(pos).decode()}]}
 open(f"{w}/nan.gltf", "w").write(json.dumps(doc))
 PY
+expect "--jobs: Value 0 not in range 1 to 1024" -- --mode lt -j 0
 expect "missing.glb" -- --scene "$work/missing.glb"
 expect "garbage.glb" -- --scene "$work/garbage.glb"
 expect "outside the scene folder" -- --scene "$work/outside.gltf"

@@ -207,7 +207,9 @@ std::vector<std::string> calibratedArgs(const RungSchemes& ref)
 // `grugsim run` with the options every rung shares.
 std::string commonCommand(const LadderOptions& opt)
 {
-    std::string common = quote(opt.self) + " run -q";
+    // -j 1: a rung's schemes one after the other, so that each wall time is its own
+    // alone on the machine (the rungs' times are compared).
+    std::string common = quote(opt.self) + " run -q -j 1";
     if (!opt.configFile.empty()) common += " --config " + quote(opt.configFile);
     for (const FlagOverride& f : opt.flagOverrides) common += " " + f.flag + " " + quote(f.value);
     for (const auto& s : opt.sets) common += " --set " + quote(s);

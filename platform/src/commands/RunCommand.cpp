@@ -8,6 +8,8 @@
 #include <iostream>
 #include <memory>
 
+#include <sched.h>
+
 #include <nlohmann/json.hpp>
 
 #include "AtomicFile.h"
@@ -188,23 +190,40 @@ void removeStaleOutputs(const std::string& outDir, const std::vector<std::string
 // simulated alone (runTimedApart). A trace (VCD or Chrome) holds every scheme in one
 // file, so it keeps them side by side in one kernel; then `shared` is set and every
 // scheme's wallSeconds is that kernel's. `total` is the wall time of all simulation.
+// Apart, `atOnce` children simulate at a time; `elapsed` is the wall time of all of it.
 std::vector<TimedSchemeResult> simulate(const MemoryImage& img, const std::vector<Scheme>& schemes,
                                         const std::vector<RayJob>& primaries, const SecondaryRays* secondary,
-                                        const TimedSpec& spec, double* total, bool* shared,
-                                        std::vector<std::string>* warnings)
+                                        const TimedSpec& spec, int atOnce, double* total, double* elapsed,
+                                        bool* shared, std::vector<std::string>* warnings)
 {
     *shared = schemes.size() > 1 && (!spec.vcdPath.empty() || !spec.trace.chromePath.empty());
     std::vector<TimedSchemeResult> results;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto since = [&t0] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     if (schemes.size() > 1 && !*shared) {
         std::vector<double> walls;
-        results = runTimedApart(img, schemes, primaries, secondary, spec, &walls);
+        results = runTimedApart(img, schemes, primaries, secondary, spec, &walls, atOnce);
+        *elapsed = since();
         *total = 0;
         for (double w : walls) *total += w;
         return results;
     }
     results = runTimed(img, schemes, primaries, secondary, spec, total, warnings);
+    *elapsed = since();
     for (TimedSchemeResult& r : results) r.functional.wallSeconds = *total;
     return results;
+}
+
+// The schemes a timed run simulates at once: --jobs, or one per scheme up to the
+// CPUs this process may run on.
+int schemesAtOnce(const RunOptions& opt, size_t schemes)
+{
+    if (schemes < 2) return 1;
+    int cpus = 1;
+    cpu_set_t set;
+    if (sched_getaffinity(0, sizeof set, &set) == 0) cpus = std::max(1, CPU_COUNT(&set));
+    const int want = opt.jobs > 0 ? opt.jobs : cpus;
+    return int(std::min<size_t>(size_t(want), schemes));
 }
 
 // The rays of a rays file, counted without parsing; 0 (unknown) for a pipe or device,
@@ -276,7 +295,9 @@ struct RunInputs {
 struct RunResults {
     std::vector<SchemeStats> stats;
     std::vector<TimedReport> timedReports;
-    double timedWall = 0;
+    double timedWall = 0;    // the sum of the schemes' simulation wall times
+    double timedElapsed = 0; // the wall time of the timed simulation, start to end
+    int atOnce = 1;          // schemes simulated at once (each in its own process)
     uint64_t primaries = 0, mismatches = 0;
     bool sharedKernel = false; // timed: the schemes ran side by side in one kernel (a trace holds both)
     InvalidRays invalid;       // the primary rays by fault
@@ -348,8 +369,10 @@ RunResults runTimedMode(const RunInputs& in, const TimedSpec& spec)
     RunResults r;
     std::vector<RayJob> primaries = primaryJobs(*in.timedRays, in.query);
     *in.timedRays = {};
-    auto results =
-        simulate(in.img, in.schemes, primaries, in.secondary, spec, &r.timedWall, &r.sharedKernel, &r.warnings);
+    r.atOnce = schemesAtOnce(in.opt, in.schemes.size());
+    auto results = simulate(in.img, in.schemes, primaries, in.secondary, spec, r.atOnce, &r.timedWall,
+                            &r.timedElapsed, &r.sharedKernel, &r.warnings);
+    if (r.sharedKernel) r.atOnce = 1;
     r.primaries = primaries.size();
     primaries = {};
     std::vector<std::vector<RayJob>> jobs;
@@ -424,7 +447,11 @@ nlohmann::json statsJson(const RunInputs& in, const Config& cfg, const CacheResu
         timing["schemes"][schemeName(st.scheme)] = schemeTimingJson(st);
     }
     if (timed) {
-        timing["simulation_wall_seconds"] = r.timedWall; // every scheme's simulation
+        timing["simulation_wall_seconds"] = r.timedWall; // every scheme's simulation, summed
+        // With schemes simulated at once (grugsim run --jobs) their times overlap:
+        // elapsed_seconds is the timed simulation's wall time, start to end.
+        timing["schemes_at_once"] = r.atOnce;
+        timing["elapsed_seconds"] = r.timedElapsed;
         // Each scheme's wall_seconds is its own simulation's, unless a trace made the
         // schemes share one kernel: then it is that kernel's, one figure for all.
         timing["shared_kernel"] = r.sharedKernel;
@@ -516,6 +543,15 @@ void printSummary(const RunOptions& opt, const nlohmann::json& j, const RunResul
     const std::map<std::string, SchemeReport> reports = schemeReports(j);
     std::cout << rayTypeTable(reports);
     if (timed) std::cout << timedSummary(j["workload"]["mode"].get<std::string>(), reports);
+    if (timed && r.stats.size() > 1) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "  simulated in %.3g s: %s (%.3g s of simulation in all)\n", r.timedElapsed,
+                      r.sharedKernel ? "the schemes side by side in one kernel"
+                      : r.atOnce > 1 ? "the schemes at once, each in its own process"
+                                     : "the schemes one after the other, each in its own process",
+                      r.timedWall);
+        std::cout << buf;
+    }
     std::cout << "  image " << (img.fromCache ? "loaded from cache" : "built") << " in " << img.buildSeconds << " s"
               << (opt.outDir.empty() ? "" : "; results in " + opt.outDir) << "\n";
 }

@@ -22,6 +22,10 @@ struct RunOptions {
     std::string cacheDir; // "" = default, "none" = off
     bool quiet = false;
     bool printConfig = false; // print the resolved config (validated) and run nothing
+    // Timed runs of several schemes: how many simulate at once, each in its own
+    // process (0 = one per scheme, up to the CPUs this process may use). Not a config
+    // key: it changes no figure, only how soon they come.
+    int jobs = 0;
 };
 
 // Returns the process exit code. InputError propagates to main (exit 2).

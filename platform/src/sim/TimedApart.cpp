@@ -1,6 +1,7 @@
 // Timed runs of several schemes, each alone in a child process (see TimedRun.h).
 #include "TimedRun.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -171,15 +172,26 @@ std::string readChild(int fd, pid_t pid, int* status)
     return data;
 }
 
-TimedSchemeResult runOneApart(const MemoryImage& img, Scheme scheme, const std::vector<RayJob>& jobs,
-                              const SecondaryRays* secondary, const TimedSpec& spec, double* wall)
+struct Child {
+    pid_t pid = -1;
+    int fd = -1;
+    Scheme scheme{};
+};
+
+Child startChild(const MemoryImage& img, Scheme scheme, const std::vector<RayJob>& jobs,
+                 const SecondaryRays* secondary, const TimedSpec& spec)
 {
     int fds[2];
     if (::pipe(fds) != 0) throw std::runtime_error(std::string("pipe failed: ") + std::strerror(errno));
     std::fflush(nullptr); // nothing buffered is written twice
     const pid_t parent = ::getpid();
     const pid_t pid = ::fork();
-    if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+    if (pid < 0) {
+        const int err = errno;
+        ::close(fds[0]);
+        ::close(fds[1]);
+        throw std::runtime_error(std::string("fork failed: ") + std::strerror(err));
+    }
     if (pid == 0) {
         ::close(fds[0]);
         ::prctl(PR_SET_PDEATHSIG, SIGKILL);
@@ -187,10 +199,16 @@ TimedSchemeResult runOneApart(const MemoryImage& img, Scheme scheme, const std::
         runChild(fds[1], img, scheme, jobs, secondary, spec);
     }
     ::close(fds[1]);
+    return Child{pid, fds[0], scheme};
+}
+
+// Everything the child wrote, then its result (or its error, rethrown).
+TimedSchemeResult finishChild(const Child& c, double* wall)
+{
     int status = 0;
     Bytes b;
-    b.data() = readChild(fds[0], pid, &status);
-    const std::string who = std::string("the timed simulation of ") + schemeName(scheme);
+    b.data() = readChild(c.fd, c.pid, &status);
+    const std::string who = std::string("the timed simulation of ") + schemeName(c.scheme);
     GRUG_CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0 && !b.data().empty(),
                who << " ended with " << (WIFSIGNALED(status) ? "signal " : "status ")
                    << (WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status)) << " and no result");
@@ -203,20 +221,45 @@ TimedSchemeResult runOneApart(const MemoryImage& img, Scheme scheme, const std::
     return getResult(b, wall);
 }
 
+void stopChild(const Child& c)
+{
+    ::kill(c.pid, SIGKILL);
+    ::close(c.fd);
+    int status = 0;
+    while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+}
+
 } // namespace
 
 std::vector<TimedSchemeResult> runTimedApart(const MemoryImage& img, const std::vector<Scheme>& schemes,
                                              const std::vector<RayJob>& jobs, const SecondaryRays* secondary,
-                                             const TimedSpec& spec, std::vector<double>* wallSeconds)
+                                             const TimedSpec& spec, std::vector<double>* wallSeconds, int atOnce)
 {
     std::vector<TimedSchemeResult> out;
     if (wallSeconds) wallSeconds->clear();
-    for (Scheme s : schemes) {
-        double wall = 0;
+    const size_t limit = size_t(std::max(1, atOnce));
+    std::vector<Child> running; // started, in scheme order
+    size_t next = 0;
+    auto start = [&] {
+        const Scheme s = schemes[next++];
         TimedSpec alone = spec; // a scheme's DRAM trace keeps the name it has beside the others
         if (!spec.dramTracePath.empty()) alone.dramTracePath = dramTracePathFor(spec.dramTracePath, s, schemes.size());
-        out.push_back(runOneApart(img, s, jobs, secondary, alone, &wall));
-        if (wallSeconds) wallSeconds->push_back(wall);
+        running.push_back(startChild(img, s, jobs, secondary, alone));
+    };
+    try {
+        while (next < schemes.size() && running.size() < limit) start();
+        while (!running.empty()) {
+            const Child c = running.front();
+            running.erase(running.begin());
+            double wall = 0;
+            out.push_back(finishChild(c, &wall)); // reaps c, also when it throws
+            if (wallSeconds) wallSeconds->push_back(wall);
+            if (next < schemes.size()) start();
+        }
+    } catch (...) {
+        for (const Child& r : running) stopChild(r);
+        throw;
     }
     return out;
 }

@@ -28,13 +28,16 @@ std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vecto
                                         const std::vector<RayJob>& jobs, const SecondaryRays* secondary,
                                         const TimedSpec& spec, double* wallSeconds = nullptr,
                                         std::vector<std::string>* warnings = nullptr);
-// The same results, each scheme simulated alone in a child process of its own, one
-// after the other (SystemC allows one simulation per process), so that each has its
-// own wall time (`wallSeconds`, per scheme). The models share nothing, so every figure
-// equals the side-by-side run's. Errors of a child are rethrown (InputError: exit 2).
+// The same results, each scheme simulated alone in a child process of its own
+// (SystemC allows one simulation per process), up to `atOnce` of them at a time, so
+// that each has its own wall time (`wallSeconds`, per scheme). The models share
+// nothing, so every figure equals the side-by-side run's, at any `atOnce`. Errors of
+// a child are rethrown (InputError: exit 2), in scheme order; the children still
+// running then are stopped.
 std::vector<TimedSchemeResult> runTimedApart(const MemoryImage& img, const std::vector<Scheme>& schemes,
                                              const std::vector<RayJob>& jobs, const SecondaryRays* secondary,
-                                             const TimedSpec& spec, std::vector<double>* wallSeconds);
+                                             const TimedSpec& spec, std::vector<double>* wallSeconds,
+                                             int atOnce = 1);
 // Primary rays only.
 std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vector<Scheme>& schemes,
                                         const std::vector<Ray>& rays, Query q, const TimedSpec& spec,

@@ -117,8 +117,9 @@ PointRun startPoint(const std::string& self, const SweepSpec& spec, const std::v
         args.push_back("--set");
         args.push_back(k + "=" + v);
     }
-    for (const std::string& a :
-         {std::string("--out"), r.tmp.string(), std::string("-q"), std::string("--cache-dir"), cacheDir.string()})
+    // -j 1: a point's schemes one after the other; the sweep's -j runs points at once.
+    for (const std::string& a : {std::string("--out"), r.tmp.string(), std::string("-q"), std::string("-j"),
+                                 std::string("1"), std::string("--cache-dir"), cacheDir.string()})
         args.push_back(a);
     const std::string errFile = (r.tmp / "stderr.txt").string();
     std::fflush(nullptr);
