@@ -36,11 +36,27 @@ uint64_t ControllerQueue::scan(uint64_t t)
     }
 }
 
+namespace {
+
+// Inserts v into the sorted v[head, end) after every element <= v (upper_bound's
+// place). Bookings are mostly the latest so far: look at the last few first.
+void insertSorted(std::vector<uint64_t>& vec, size_t head, uint64_t v)
+{
+    size_t i = vec.size();
+    const size_t stop = i - head > 8 ? i - 8 : head;
+    while (i > stop && vec[i - 1] > v) --i;
+    if (i == stop && i > head && vec[i - 1] > v)
+        i = size_t(std::upper_bound(vec.begin() + long(head), vec.begin() + long(stop), v) - vec.begin());
+    vec.insert(vec.begin() + long(i), v);
+}
+
+} // namespace
+
 void ControllerQueue::add(uint64_t entry, uint64_t exit)
 {
     GRUG_CHECK(entry <= exit, "DRAM queue entry at " << entry << " after its exit at " << exit);
-    m_exits.insert(std::upper_bound(m_exits.begin() + long(m_exitHead), m_exits.end(), exit), exit);
-    m_entries.insert(std::upper_bound(m_entries.begin() + long(m_entryHead), m_entries.end(), entry), entry);
+    insertSorted(m_exits, m_exitHead, exit);
+    insertSorted(m_entries, m_entryHead, entry);
 }
 
 void ControllerQueue::prune(uint64_t t)
