@@ -39,7 +39,8 @@ REPO = os.path.dirname(HERE)
 def run(args, scene, mode, width, height, scheme="both", extra=(), view=True, primary=True):
     with tempfile.TemporaryDirectory(prefix="grug-timed-") as out:
         cmd = [args.grugsim, "run", "--config", args.config, "--scene", os.path.join(args.scenes_dir, scene),
-               "--scheme", scheme, "--mode", mode, "--width", str(width), "--height", str(height), "--out", out, "-q"]
+               "--scheme", scheme, "--mode", mode, "--width", str(width), "--height", str(height), "--out", out, "-q",
+               "-j", "1"]  # its own pool runs points at once; each scheme's wall time is its own
         cmd += (PRIMARY_ONLY if primary else []) + (VIEWS.get(scene, []) if view else []) + list(extra)
         if args.cache_dir:
             cmd += ["--cache-dir", args.cache_dir]

@@ -91,7 +91,8 @@ void addRunCommand(CLI::App& app, Commands& c)
                        "Memory-image cache folder (default $GRUG_CACHE_DIR or ~/.cache/grugsim; 'none' disables)");
     runCmd->add_option("-j,--jobs", run.jobs,
                        "Timed runs of several schemes: simulate up to N at once, each in its own process "
-                       "(default: one per scheme, up to the CPUs; 1: one after the other). Changes no figure")
+                       "(default: one per scheme, up to the CPUs; 1: one after the other). Changes no simulated figure; "
+                       "each scheme's wall_seconds is then taken beside the other's")
         ->check(CLI::Range(1, 1024));
     runCmd->add_flag("--quiet,-q", run.quiet, "No summary table and no progress (warnings and errors still print)");
     runCmd->add_flag("--print-config", run.printConfig,

@@ -51,6 +51,7 @@ struct TimedSpec {
     uint64_t dramTraceMaxBytes = 0;
     bool quiet = false;
     double progressIntervalS = 10.0; // progress lines on a non-terminal stderr; 0 = none
+    bool progressLines = false;      // lines even on a terminal (schemes simulated at once share it)
 };
 
 class SchemeMachine : public sc_core::sc_module {

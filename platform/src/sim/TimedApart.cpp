@@ -245,6 +245,7 @@ std::vector<TimedSchemeResult> runTimedApart(const MemoryImage& img, const std::
         const Scheme s = schemes[next++];
         TimedSpec alone = spec; // a scheme's DRAM trace keeps the name it has beside the others
         if (!spec.dramTracePath.empty()) alone.dramTracePath = dramTracePathFor(spec.dramTracePath, s, schemes.size());
+        if (limit > 1) alone.progressLines = true; // two bars would redraw over each other
         running.push_back(startChild(img, s, jobs, secondary, alone));
     };
     try {

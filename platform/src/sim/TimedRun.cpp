@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "AtomicFile.h"
 #include "MemoryBudget.h"
 #include "Progress.h"
@@ -216,7 +218,8 @@ std::vector<TimedSchemeResult> runTimed(const MemoryImage& img, const std::vecto
             m->dram().recordTo(dramTraces.back().get());
         }
     const std::string label = schemes.size() == 1 ? std::string("simulating ") + schemeName(schemes[0]) : "simulating";
-    Progress progress(jobs.size() * schemes.size(), label, spec.quiet, spec.progressIntervalS);
+    Progress progress(jobs.size() * schemes.size(), label, spec.quiet, spec.progressIntervalS,
+                      !spec.progressLines && ::isatty(2) == 1, stderr);
     progress.setTotal([&machines] { // secondary rays join the queues as rays finish
         uint64_t n = 0;
         for (const auto& m : machines) n += m->jobs().size();
