@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "Clock.h"
 #include "geometry/Error.h"
 
 namespace grug {
@@ -63,7 +64,7 @@ uint64_t DramCalendar::actSlot(const Channel& ch, uint32_t group, uint64_t t) co
             if (moved) next = std::max(moved, t + m_t.tCk); // always progress
         }
         if (next == t) return t;
-        t = (next + m_t.tCk - 1) / m_t.tCk * m_t.tCk; // commands stay on the clock grid
+        t = clockEdgeAtOrAfter(next, m_t.tCk); // commands stay on the clock grid
     }
 }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "BankState.h"
+#include "Clock.h"
 #include "DramConfig.h"
 #include "DramTypes.h"
 
@@ -36,7 +37,7 @@ public:
     uint64_t refreshUntil() const { return m_refreshUntil; }
     uint64_t commandBusFree() const { return m_cmdBusFree; }
     const DramTimingPs& timing() const { return m_t; }
-    uint64_t alignUp(uint64_t ps) const { return (ps + m_t.tCk - 1) / m_t.tCk * m_t.tCk; }
+    uint64_t alignUp(uint64_t ps) const { return clockEdgeAtOrAfter(ps, m_t.tCk); }
 
 private:
     DramTimingPs m_t;

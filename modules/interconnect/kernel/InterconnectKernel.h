@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "Calendar.h"
+#include "Clock.h"
 #include "ConfigSchema.h"
 #include "InterconnectReport.h"
 #include "WaitStats.h"
@@ -64,7 +65,7 @@ public:
     uint64_t latencyPs() const { return uint64_t(m_cfg.latencyCycles) * m_cfg.periodPs; }
     uint64_t requestSlotPs() const { return m_cfg.periodPs; }
     // The clock edge at or after t (LT books whole cycles).
-    uint64_t alignUp(uint64_t t) const { return (t + m_cfg.periodPs - 1) / m_cfg.periodPs * m_cfg.periodPs; }
+    uint64_t alignUp(uint64_t t) const { return clockEdgeAtOrAfter(t, m_cfg.periodPs); }
     uint64_t responseBusyPs(uint64_t bytes) const
     {
         return (bytes + m_cfg.bytesPerCycle - 1) / m_cfg.bytesPerCycle * m_cfg.periodPs;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "Calendar.h"
+#include "Clock.h"
 #include "ConfigSchema.h"
 #include "TableMemoryReport.h"
 #include "WaitStats.h"
@@ -53,7 +54,7 @@ public:
     const TableMemoryConfig& config() const { return m_cfg; }
 
     // --- the rules ---
-    uint64_t clockEdgePs(uint64_t tPs) const { return (tPs + m_cfg.periodPs - 1) / m_cfg.periodPs * m_cfg.periodPs; }
+    uint64_t clockEdgePs(uint64_t tPs) const { return clockEdgeAtOrAfter(tPs, m_cfg.periodPs); }
     uint32_t bankOf(uint64_t addr) const;
     uint64_t readyPs(uint64_t startPs) const { return startPs + uint64_t(m_cfg.latencyCycles) * m_cfg.periodPs; }
 
