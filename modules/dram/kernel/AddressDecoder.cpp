@@ -60,13 +60,11 @@ std::optional<AddressMappingProblem> addressMappingProblem(const DramConfig& cfg
     const std::array<int, 6> order = parseMapping(cfg.addressMapping);
     for (int k : order)
         if (k < 0)
-            return AddressMappingProblem{"address_mapping",
-                                         "must be six distinct two-letter fields of ch, ra, bg, ba, ro, co, most "
+            return AddressMappingProblem{"must be six distinct two-letter fields of ch, ra, bg, ba, ro, co, most "
                                          "significant first, e.g. \"rarocobgbach\"",
                                          " (got \"" + cfg.addressMapping + "\")"};
     if (fieldWidths(cfg, order)[4] == ~0u)
-        return AddressMappingProblem{"address_mapping",
-                                     "fields with bits lie above ro in \"" + cfg.addressMapping +
+        return AddressMappingProblem{"fields with bits lie above ro in \"" + cfg.addressMapping +
                                          "\", so dram.rows must give the row count",
                                      ""};
     return std::nullopt;
@@ -74,7 +72,7 @@ std::optional<AddressMappingProblem> addressMappingProblem(const DramConfig& cfg
 
 void validateAddressMapping(const DramConfig& cfg)
 {
-    if (const auto p = addressMappingProblem(cfg)) throw InputError("dram." + p->key + ": " + p->message + p->got);
+    if (const auto p = addressMappingProblem(cfg)) throw InputError("dram.address_mapping: " + p->message + p->got);
 }
 
 AddressDecoder::AddressDecoder(const DramConfig& cfg) : m_offsetBits(log2Exact(cfg.burstBytes))

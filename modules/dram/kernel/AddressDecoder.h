@@ -26,13 +26,13 @@
 namespace grug {
 
 // What is wrong with dram.address_mapping, if anything: the string is not six
-// distinct fields of ch, ra, bg, ba, ro, co, or needs dram.rows. The key (within
-// [dram]), the message, and the value it got (" (got ...)", or empty).
+// distinct fields of ch, ra, bg, ba, ro, co, or needs dram.rows. The message, and
+// the value it got (" (got ...)", or empty).
 struct AddressMappingProblem {
-    std::string key, message, got;
+    std::string message, got;
 };
 std::optional<AddressMappingProblem> addressMappingProblem(const DramConfig& cfg);
-// Throws InputError "dram.KEY: MESSAGE (got ...)" for that problem.
+// Throws InputError "dram.address_mapping: MESSAGE (got ...)" for that problem.
 void validateAddressMapping(const DramConfig& cfg);
 
 class AddressDecoder {

@@ -38,7 +38,7 @@ uint64_t ControllerQueue::scan(uint64_t t)
 
 namespace {
 
-// Inserts v into the sorted v[head, end) after every element <= v (upper_bound's
+// Inserts v into the sorted vec[head, end) after every element <= v (upper_bound's
 // place). Bookings are mostly the latest so far: look at the last few first.
 void insertSorted(std::vector<uint64_t>& vec, size_t head, uint64_t v)
 {

@@ -174,7 +174,7 @@ std::optional<DramConfig::Conflict> DramConfig::conflict() const
         return Conflict{"bank_groups", "must not exceed dram.banks = " + n(banks), "banks",
                         "must be at least dram.bank_groups = " + n(bankGroups)};
     if (rows != 0 && !isPowerOfTwo(rows)) return Conflict{"rows", "must be 0 or a power of two", "", ""};
-    if (const auto p = addressMappingProblem(*this)) return Conflict{p->key, p->message, "", ""};
+    if (const auto p = addressMappingProblem(*this)) return Conflict{"address_mapping", p->message, "", ""};
     // Between two refreshes a row must open, be read and close: a due refresh closes
     // the open rows (PRE no earlier than tRAS after the ACT and tRdToPre after a RD,
     // then tRP) and blocks the banks for tRFC, so a refresh may end up to
